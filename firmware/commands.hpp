@@ -1,0 +1,15 @@
+// The guidedog subcommands: each registers itself on the CLI and runs from main().
+#pragma once
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace gd::firmware {
+
+using CommandFn = std::function<int()>;
+
+// Each returns the function that runs the subcommand once CLI11 has parsed its options.
+CommandFn add_run_command(CLI::App& app);
+// Tools that only the linked board provides (sim: render, check-scene).
+void add_board_tools(CLI::App& app, std::vector<std::pair<CLI::App*, CommandFn>>& out);
+
+}  // namespace gd::firmware

@@ -1,0 +1,29 @@
+// guidedog: the machine guide dog's firmware. One binary; its tools are subcommands.
+#include <cstdio>
+#include <exception>
+#include <vector>
+
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"guidedog: firmware of the machine guide dog (Pioneer 3 base, two-mirror omni-camera).\n"
+               "The board (simulated dog or real hardware) is chosen when the binary is linked."};
+  app.require_subcommand(1);
+  std::vector<std::pair<CLI::App*, gd::firmware::CommandFn>> commands;
+  gd::firmware::CommandFn run_fn = gd::firmware::add_run_command(app);
+  gd::firmware::add_board_tools(app, commands);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    if (app.got_subcommand("run")) return run_fn();
+    for (auto& [sub, fn] : commands)
+      if (sub->parsed()) return fn();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "guidedog: %s\n", e.what());
+    return 2;
+  }
+  return 1;
+}

@@ -1,0 +1,96 @@
+// Simulator tools of the sim board: `render` (an omni-image of any scene at any pose) and `check-scene`.
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "commands.hpp"
+#include "omni_optics.hpp"
+#include "renderer.hpp"
+#include "scene.hpp"
+#include "sim_dog.hpp"
+#include "world.hpp"
+
+namespace gd::firmware {
+namespace {
+
+struct RenderOptions {
+  std::string scene = "default";
+  std::vector<double> pose{0, 0, 0};  // x_m, y_m, heading_deg
+  bool pose_given = false;
+  int width_px = 1600;
+  float exposure_ms = 8.0f;
+  double time_s = 0;
+  std::string out = "omni.png";
+  std::string truth_out;
+};
+
+int render(const RenderOptions& o) {
+  const sim::Scene scene = sim::load_scene(sim::resolve_scene_path(o.scene));
+  sim::World world(scene);
+  const sim::OmniOptics optics(sim::camera_spec_for_width(o.width_px));
+  sim::Renderer renderer(optics, scene.seed);
+  sim::Pose2 pose = scene.start_pose;
+  if (o.pose_given) {
+    if (o.pose.size() != 3) throw std::runtime_error("--pose takes x_m y_m heading_deg");
+    pose = {o.pose[0], o.pose[1], o.pose[2] * M_PI / 180};
+  }
+  world.set_time(o.time_s);
+  std::vector<std::uint8_t> rgb(static_cast<std::size_t>(optics.spec().width_px) * optics.spec().height_px * 3, 0);
+  sim::GroundTruth gt;
+  renderer.render(world, pose, o.exposure_ms, 0, rgb, o.truth_out.empty() ? nullptr : &gt);
+  cv::Mat img(optics.spec().height_px, optics.spec().width_px, CV_8UC3, rgb.data());
+  cv::Mat bgr;
+  cv::cvtColor(img, bgr, cv::COLOR_RGB2BGR);
+  if (!cv::imwrite(o.out, bgr)) throw std::runtime_error(o.out + ": cannot write");
+  if (!o.truth_out.empty()) {
+    // Object classes as a false-colour image: which mirror and which object each pixel sees.
+    cv::Mat lab(optics.spec().height_px, optics.spec().width_px, CV_8UC3, cv::Scalar(0, 0, 0));
+    for (int i = 0; i < lab.rows * lab.cols; ++i) {
+      if (gt.mirror[i] == 0) continue;
+      const std::uint16_t id = gt.object[i];
+      const int cls = id < world.objects().size() ? static_cast<int>(world.objects()[id].cls) : 16;
+      lab.at<cv::Vec3b>(i / lab.cols, i % lab.cols) = cv::Vec3b(static_cast<std::uint8_t>((cls * 53) % 255), static_cast<std::uint8_t>((cls * 97) % 255),
+                                                               static_cast<std::uint8_t>(gt.mirror[i] == 1 ? 230 : 120));
+    }
+    if (!cv::imwrite(o.truth_out, lab)) throw std::runtime_error(o.truth_out + ": cannot write");
+  }
+  std::printf("rendered %s at (%.2f, %.2f, %.1f deg), %dx%d, exposure %.2f ms -> %s\n", scene.name.c_str(), pose.x_m, pose.y_m,
+              pose.heading_rad * 180 / M_PI, optics.spec().width_px, optics.spec().height_px, o.exposure_ms, o.out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+void add_board_tools(CLI::App& app, std::vector<std::pair<CLI::App*, CommandFn>>& out) {
+  {
+    auto opt = std::make_shared<RenderOptions>();
+    CLI::App* sub = app.add_subcommand("render", "sim: write the omni-image of a scene at a pose (PNG)");
+    sub->add_option("--scene", opt->scene, "scene name or path")->capture_default_str();
+    sub->add_option("--pose", opt->pose, "x_m y_m heading_deg in the GCS (default: the scene's start pose)")->expected(3)->each([opt](const std::string&) { opt->pose_given = true; });
+    sub->add_option("--width", opt->width_px, "image width in pixels (height = 3/4)")->capture_default_str();
+    sub->add_option("--exposure", opt->exposure_ms, "exposure in ms")->capture_default_str();
+    sub->add_option("--time", opt->time_s, "scene time in s (clouds, pedestrians)")->capture_default_str();
+    sub->add_option("--out", opt->out, "output PNG")->capture_default_str();
+    sub->add_option("--truth", opt->truth_out, "also write a false-colour PNG of the ground-truth object classes");
+    out.emplace_back(sub, [opt]() { return render(*opt); });
+  }
+  {
+    auto path = std::make_shared<std::string>();
+    CLI::App* sub = app.add_subcommand("check-scene", "sim: validate a scene file and print what it holds");
+    sub->add_option("scene", *path, "scene name or path")->required();
+    out.emplace_back(sub, [path]() {
+      const sim::Scene s = sim::load_scene(sim::resolve_scene_path(*path));
+      const sim::World w(s);
+      std::printf("%s: ok: route %.1f m, %zu hydrants, %zu light poles, %zu sewer covers, %zu boxes, %zu bins, %zu pedestrians, "
+                  "%zu trees, %zu walls, %zu markings, %zu markers, %zu clouds; %zu primitives\n",
+                  s.source_path.c_str(), w.route_length_m(), s.hydrants.size(), s.poles.size(), s.sewers.size(), s.boxes.size(), s.bins.size(),
+                  s.pedestrians.size(), s.trees.size(), s.walls.size(), s.markings.size(), s.markers.size(), s.light.clouds.size(), w.prims().size());
+      return 0;
+    });
+  }
+}
+
+}  // namespace gd::firmware

@@ -1,0 +1,47 @@
+// The mobile base as the firmware sees it: velocity commands out, odometry and status in.
+#pragma once
+#include <cstdint>
+
+#include "hal/status.hpp"
+
+namespace gd::hal {
+
+struct OdometryPose {
+  double x_m = 0, y_m = 0, heading_rad = 0;  // robot odometry frame (reset at connect)
+};
+
+struct BaseState {
+  bool connected = false;        // handshake done and SIPs arriving
+  bool motors_enabled = false;
+  bool stalled = false;          // a wheel stalled (collision)
+  OdometryPose odometry;         // unwrapped from the 15-bit counters
+  double left_vel_m_s = 0, right_vel_m_s = 0;
+  double rotvel_rad_s = 0;
+  double battery_v = 0;
+  std::uint32_t sips = 0;
+  std::int64_t last_sip_us = 0;
+};
+
+struct BaseLinkCounters {
+  std::uint32_t bad_packets = 0;    // dropped for checksum or framing
+  std::uint32_t junk_bytes = 0;
+  std::uint32_t bad_sips = 0;       // truncated or malformed SIP
+  std::uint32_t handshake_failures = 0;
+  std::uint32_t link_losses = 0;
+  std::uint32_t write_faults = 0;
+};
+
+class BaseLink {
+ public:
+  virtual ~BaseLink() = default;
+  // Non-blocking: reads what arrived, advances the handshake, sends due commands and keep-alives.
+  virtual Status poll(std::int64_t now_us) = 0;
+  virtual void set_velocity(double v_m_s, double w_rad_s) = 0;
+  virtual void stop() = 0;         // decelerate to rest
+  virtual void emergency_stop() = 0;
+  virtual void disconnect() = 0;   // ENABLE 0, CLOSE
+  virtual const BaseState& state() const = 0;
+  virtual const BaseLinkCounters& counters() const = 0;
+};
+
+}  // namespace gd::hal

@@ -1,0 +1,46 @@
+// The board: every device of one guide dog, created once by the backend linked in (sim or linux).
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+
+#include "hal/base_link.hpp"
+#include "hal/camera.hpp"
+#include "hal/clock.hpp"
+#include "hal/handle.hpp"
+#include "hal/serial_port.hpp"
+
+namespace gd::hal {
+
+struct BoardOptions {
+  std::string scene = "default";  // sim: scene name or path
+  int width_px = 1600;            // camera width; height is 3/4 of it
+  bool realtime = false;          // sim: wall-clock time instead of the stepped clock
+  std::uint64_t seed = 0;         // sim: 0 = the scene's seed
+  std::string config_path;        // linux: device configuration file
+};
+
+// One point of the firmware's own track, for reports (odometry as the firmware believes it).
+struct TrackPoint {
+  std::int64_t t_us = 0;
+  OdometryPose odometry;
+};
+
+class Board {
+ public:
+  virtual ~Board() = default;
+  virtual const char* name() const = 0;
+  virtual Clock& clock() = 0;
+  virtual Camera& camera() = 0;
+  virtual SerialPort& base_serial() = 0;
+  virtual Handle& handle() = 0;
+  // Called once at shutdown: the sim writes its ground truth and the drawing of the run; linux does nothing.
+  virtual void write_report(const std::string& out_dir, std::span<const TrackPoint> track) = 0;
+
+  // Defined by the backend chosen at link time (hal/sim or hal/linux). Throws std::runtime_error with a
+  // clear message when a device or file is missing or invalid.
+  static std::unique_ptr<Board> create(const BoardOptions& options);
+};
+
+}  // namespace gd::hal

@@ -1,0 +1,191 @@
+// Host side of the Pioneer link: handshake state machine, commands on change and every 500 ms, SIP odometry unwrap.
+#include "arcos_base_link.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gd::hal {
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}
+
+ArcosBaseLink::ArcosBaseLink(SerialPort& port, ArcosLinkConfig cfg) : port_(port), cfg_(cfg) {}
+
+Status ArcosBaseLink::send(const arcos::Packet& p) {
+  const Status s = port_.write(p.view());
+  if (s != Status::ok) ++counters_.write_faults;
+  return s;
+}
+
+void ArcosBaseLink::start_handshake(std::int64_t now_us) {
+  rx_.reset();
+  state_.connected = false;
+  static constexpr std::uint8_t kModemInit[] = {'W', 'M', 'S', '2', '\r'};  // ARIA's init string; the robot ignores it
+  (void)port_.write(kModemInit);
+  phase_ = Phase::sync0;
+  phase_start_us_ = now_us;
+  attempts_ = 1;
+  send(arcos::command(arcos::SYNC0));
+}
+
+Status ArcosBaseLink::poll(std::int64_t now_us) {
+  if (!port_.is_open()) {
+    if (port_.open() != Status::ok) return Status::fault;
+    phase_ = Phase::closed;
+  }
+  if (phase_ == Phase::closed) start_handshake(now_us);
+  if (phase_ == Phase::backoff && now_us - phase_start_us_ >= cfg_.retry_ms * 1000LL) start_handshake(now_us);
+
+  std::array<std::uint8_t, 512> buf{};
+  for (int guard = 0; guard < 64; ++guard) {
+    std::size_t n = 0;
+    const Status s = port_.read(buf, n);
+    if (s == Status::fault) {
+      port_.close();
+      if (state_.connected) ++counters_.link_losses;
+      state_.connected = false;
+      phase_ = Phase::closed;
+      return Status::fault;
+    }
+    if (n == 0) break;
+    if (rx_.in_packet() && now_us - last_byte_us_ > 100000) rx_.reset();  // stale partial packet
+    last_byte_us_ = now_us;
+    arcos::Packet p;
+    for (std::size_t i = 0; i < n; ++i)
+      if (rx_.push(buf[i], p)) on_packet(p, now_us);
+  }
+  counters_.bad_packets = rx_.bad_checksums();
+  counters_.junk_bytes = rx_.junk_bytes();
+
+  switch (phase_) {
+    case Phase::sync0:
+    case Phase::sync1:
+    case Phase::sync2:
+      if (now_us - phase_start_us_ > cfg_.sync_reply_timeout_ms * 1000LL) {
+        if (++attempts_ > cfg_.max_sync_attempts) {
+          ++counters_.handshake_failures;
+          phase_ = Phase::backoff;
+          phase_start_us_ = now_us;
+          return Status::timeout;
+        }
+        // ARIA: after missing replies send CLOSE, then restart at SYNC0.
+        send(arcos::command(arcos::CLOSE));
+        phase_ = Phase::sync0;
+        phase_start_us_ = now_us;
+        send(arcos::command(arcos::SYNC0));
+      }
+      return Status::ok;
+    case Phase::running: {
+      if (now_us - state_.last_sip_us > cfg_.link_timeout_ms * 1000LL) {
+        ++counters_.link_losses;
+        state_.connected = false;
+        phase_ = Phase::backoff;
+        phase_start_us_ = now_us;
+        return Status::timeout;
+      }
+      if (estop_requested_) {
+        send(arcos::command(arcos::ESTOP));
+        estop_requested_ = false;
+        stop_requested_ = false;
+        sent_v_ = sent_w_ = 0;
+        last_send_us_ = now_us;
+      } else if (stop_requested_) {
+        send(arcos::command(arcos::STOP));
+        stop_requested_ = false;
+        sent_v_ = sent_w_ = 0;
+        last_send_us_ = now_us;
+      }
+      const bool due = now_us - last_send_us_ >= cfg_.keepalive_ms * 1000LL;
+      if (cmd_v_mm_s_ != sent_v_ || due) { send(arcos::command_int(arcos::VEL, cmd_v_mm_s_)); sent_v_ = cmd_v_mm_s_; last_send_us_ = now_us; }
+      if (cmd_w_deg_s_ != sent_w_ || due) { send(arcos::command_int(arcos::RVEL, cmd_w_deg_s_)); sent_w_ = cmd_w_deg_s_; last_send_us_ = now_us; }
+      return Status::ok;
+    }
+    default:
+      return Status::ok;
+  }
+}
+
+void ArcosBaseLink::on_packet(const arcos::Packet& p, std::int64_t now_us) {
+  const std::uint8_t t = p.type();
+  switch (phase_) {
+    case Phase::sync0:
+      if (t == arcos::SYNC0) { phase_ = Phase::sync1; phase_start_us_ = now_us; send(arcos::command(arcos::SYNC1)); }
+      else if (t == arcos::kSipStopped || t == arcos::kSipMoving) send(arcos::command(arcos::CLOSE));  // stale session
+      return;
+    case Phase::sync1:
+      if (t == arcos::SYNC1) { phase_ = Phase::sync2; phase_start_us_ = now_us; send(arcos::command(arcos::SYNC2)); }
+      else { phase_ = Phase::sync0; phase_start_us_ = now_us; send(arcos::command(arcos::SYNC0)); }
+      return;
+    case Phase::sync2:
+      if (t != arcos::SYNC2) { phase_ = Phase::sync0; phase_start_us_ = now_us; send(arcos::command(arcos::SYNC0)); return; }
+      send(arcos::command_int(arcos::OPEN, 1));
+      send(arcos::command_int(arcos::ENABLE, 1));
+      send(arcos::command_int(arcos::SETV, static_cast<int>(cfg_.max_vel_m_s * 1000)));
+      send(arcos::command_int(arcos::SETRV, static_cast<int>(cfg_.max_rotvel_rad_s * 180 / kPi)));
+      phase_ = Phase::running;
+      state_.last_sip_us = now_us;  // the first SIP is due within one SIP period
+      have_last_ = false;
+      state_.odometry = {};
+      sent_v_ = sent_w_ = 1 << 20;
+      last_send_us_ = now_us;
+      return;
+    case Phase::running:
+      if (t == arcos::kSipStopped || t == arcos::kSipMoving) {
+        arcos::Sip s;
+        if (!arcos::decode_sip(p, s)) { ++counters_.bad_sips; return; }
+        if (have_last_) {
+          state_.odometry.x_m += arcos::wrap_delta_15bit(s.x_raw, last_sip_.x_raw) * 1e-3;
+          state_.odometry.y_m += arcos::wrap_delta_15bit(s.y_raw, last_sip_.y_raw) * 1e-3;
+        } else {
+          // First SIP after connect: start from the robot's own counters, read as signed 15-bit
+          // values (+-16.4 m), so that our frame is the robot's odometry frame; deltas unwrap after it.
+          auto signed15 = [](std::uint16_t raw) { const int v = raw & 0x7FFF; return (v >= 0x4000 ? v - 0x8000 : v) * 1e-3; };
+          state_.odometry.x_m = signed15(s.x_raw);
+          state_.odometry.y_m = signed15(s.y_raw);
+        }
+        state_.odometry.heading_rad = std::remainder(s.th_raw * arcos::kAngleConvRad, 2 * kPi);
+        last_sip_ = s;
+        have_last_ = true;
+        state_.left_vel_m_s = s.left_vel_mm_s * 1e-3;
+        state_.right_vel_m_s = s.right_vel_mm_s * 1e-3;
+        state_.rotvel_rad_s = s.optional_fields >= 3 ? s.rotvel_ddeg_s * 0.1 * kPi / 180
+                                                     : (s.right_vel_mm_s - s.left_vel_mm_s) * 0.5 * arcos::kDiffConv;
+        state_.battery_v = (s.optional_fields >= 1 ? s.battery_x10_dv : s.battery_dv) * 0.1;
+        state_.motors_enabled = (s.flags & 1) != 0;
+        state_.stalled = (s.stall_bumpers & 0x0101) != 0;
+        state_.connected = true;
+        state_.last_sip_us = now_us;
+        ++state_.sips;
+      }
+      return;
+    default:
+      return;
+  }
+}
+
+void ArcosBaseLink::set_velocity(double v_m_s, double w_rad_s) {
+  cmd_v_mm_s_ = static_cast<int>(std::lround(std::clamp(v_m_s, -cfg_.max_vel_m_s, cfg_.max_vel_m_s) * 1000));
+  cmd_w_deg_s_ = static_cast<int>(std::lround(std::clamp(w_rad_s, -cfg_.max_rotvel_rad_s, cfg_.max_rotvel_rad_s) * 180 / kPi));
+}
+
+void ArcosBaseLink::stop() {
+  cmd_v_mm_s_ = cmd_w_deg_s_ = 0;
+  stop_requested_ = true;
+}
+
+void ArcosBaseLink::emergency_stop() {
+  cmd_v_mm_s_ = cmd_w_deg_s_ = 0;
+  estop_requested_ = true;
+}
+
+void ArcosBaseLink::disconnect() {
+  if (port_.is_open() && phase_ == Phase::running) {
+    send(arcos::command(arcos::STOP));
+    send(arcos::command_int(arcos::ENABLE, 0));
+    send(arcos::command_int(arcos::CLOSE, 1));
+  }
+  phase_ = Phase::closed;
+  state_.connected = false;
+}
+
+}  // namespace gd::hal

@@ -1,0 +1,9 @@
+// Link-time board selection: this file makes the simulated guide dog the board of the binary.
+#include "hal/board.hpp"
+#include "sim_dog.hpp"
+
+namespace gd::hal {
+
+std::unique_ptr<Board> Board::create(const BoardOptions& options) { return std::make_unique<sim::SimDog>(options); }
+
+}  // namespace gd::hal

@@ -1,0 +1,60 @@
+// Wires the simulated guide dog together and records the ground truth of a run.
+#include "sim_dog.hpp"
+
+#include <stdexcept>
+
+#include "map_report.hpp"
+
+namespace gd::sim {
+
+OmniCameraSpec camera_spec_for_width(int width_px) {
+  if (width_px < 160 || width_px > 3200 || width_px % 4 != 0) {
+    throw std::runtime_error("camera width " + std::to_string(width_px) + " px must be a multiple of 4 in [160, 3200]");
+  }
+  OmniCameraSpec s;
+  s.width_px = width_px;
+  s.height_px = width_px * 3 / 4;
+  return s;
+}
+
+namespace {
+Scene load_checked(const hal::BoardOptions& opt) {
+  Scene s = load_scene(resolve_scene_path(opt.scene));
+  if (opt.seed != 0) s.seed = opt.seed;
+  return s;
+}
+}  // namespace
+
+SimDog::SimDog(const hal::BoardOptions& opt)
+    : scene_(load_checked(opt)),
+      world_(scene_),
+      optics_(camera_spec_for_width(opt.width_px)),
+      renderer_(optics_, scene_.seed),
+      base_(&world_, BaseParams{}, scene_.odometry, scene_.seed, scene_.start_pose),
+      pty_(base_),
+      clock_(opt.realtime ? static_cast<hal::Clock*>(&realtime_) : static_cast<hal::Clock*>(&stepped_)),
+      camera_(renderer_, world_, base_, *clock_),
+      handle_(*clock_),
+      serial_("", 9600) {
+  if (pty_.open() != hal::Status::ok) throw std::runtime_error("cannot open a pseudo-terminal for the simulated Pioneer");
+  serial_.set_device_path(pty_.device_path());
+  stepped_.set_step_hook(&SimDog::step_hook, this);
+  realtime_.set_step_hook(&SimDog::step_hook, this);
+  truth_.reserve(1 << 16);
+}
+
+void SimDog::step_hook(void* self, std::int64_t now_us) { static_cast<SimDog*>(self)->step(now_us); }
+
+void SimDog::step(std::int64_t now_us) {
+  pty_.service(now_us);
+  if (now_us >= next_truth_us_ && truth_.size() < truth_.capacity()) {
+    truth_.push_back({now_us, base_.true_pose(), base_.odometry_pose(), base_.collisions()});
+    next_truth_us_ = now_us + 100000;
+  }
+}
+
+void SimDog::write_report(const std::string& out_dir, std::span<const hal::TrackPoint> track) {
+  write_map_report(out_dir, world_, truth_, track);
+}
+
+}  // namespace gd::sim

@@ -1,0 +1,68 @@
+// The simulated guide dog: world, Pioneer on a pty, omni-camera and handle, all stepped by one clock.
+#pragma once
+#include <memory>
+#include <vector>
+
+#include "hal/board.hpp"
+#include "hal/linux/serial_termios.hpp"
+#include "omni_optics.hpp"
+#include "pioneer_sim.hpp"
+#include "pty_robot.hpp"
+#include "renderer.hpp"
+#include "scene.hpp"
+#include "sim_camera.hpp"
+#include "sim_clock.hpp"
+#include "sim_handle.hpp"
+#include "world.hpp"
+
+namespace gd::sim {
+
+struct TruthSample {
+  std::int64_t t_us = 0;
+  Pose2 true_pose;
+  Pose2 robot_odometry;  // what the robot's own odometry said at that time
+  std::uint32_t collisions = 0;
+};
+
+OmniCameraSpec camera_spec_for_width(int width_px);
+
+class SimDog final : public hal::Board {
+ public:
+  explicit SimDog(const hal::BoardOptions& opt);
+  const char* name() const override { return "sim"; }
+  hal::Clock& clock() override { return *clock_; }
+  hal::Camera& camera() override { return camera_; }
+  hal::SerialPort& base_serial() override { return serial_; }
+  hal::Handle& handle() override { return handle_; }
+  void write_report(const std::string& out_dir, std::span<const hal::TrackPoint> track) override;
+
+  // Simulator-only access, for tests and reports.
+  World& world() { return world_; }
+  PioneerSim& base() { return base_; }
+  PtyRobot& pty() { return pty_; }
+  SimCamera& sim_camera() { return camera_; }
+  SimHandle& sim_handle() { return handle_; }
+  const OmniOptics& optics() const { return optics_; }
+  const std::vector<TruthSample>& truth() const { return truth_; }
+
+ private:
+  static void step_hook(void* self, std::int64_t now_us);
+  void step(std::int64_t now_us);
+
+  Scene scene_;
+  World world_;
+  OmniOptics optics_;
+  Renderer renderer_;
+  PioneerSim base_;
+  PtyRobot pty_;
+  SteppedClock stepped_;
+  RealtimeClock realtime_;
+  hal::Clock* clock_;
+  SimCamera camera_;
+  SimHandle handle_;
+  hal::TermiosSerialPort serial_;
+  std::vector<TruthSample> truth_;
+  std::int64_t next_truth_us_ = 0;
+};
+
+}  // namespace gd::sim

@@ -1,0 +1,17 @@
+# Test tiers: unit (pure code), component (against hal/mock and the sim parts, with injected faults), sil (whole firmware on the simulated dog).
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(gd_test name tier)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main gd_warnings)
+  target_compile_definitions(${name} PRIVATE GUIDEDOG_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GUIDEDOG_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} TEST_PREFIX "${tier}." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${tier} SKIP_RETURN_CODE 77)
+endfunction()
+
+add_subdirectory(unit)
+add_subdirectory(component)
+add_subdirectory(sil)
+if(GUIDEDOG_BENCH)
+  add_subdirectory(bench)
+endif()
