@@ -29,6 +29,7 @@ void ArcosBaseLink::start_handshake(std::int64_t now_us) {
 }
 
 Status ArcosBaseLink::poll(std::int64_t now_us) {
+  if (shut_down_) return Status::closed;
   if (!port_.is_open()) {
     if (port_.open() != Status::ok) return Status::fault;
     phase_ = Phase::closed;
@@ -186,6 +187,7 @@ void ArcosBaseLink::disconnect() {
   }
   phase_ = Phase::closed;
   state_.connected = false;
+  shut_down_ = true;
 }
 
 }  // namespace gd::hal

@@ -27,6 +27,7 @@ class ArcosBaseLink final : public BaseLink {
   void stop() override;
   void emergency_stop() override;
   void disconnect() override;
+  void reconnect() { shut_down_ = false; phase_ = Phase::closed; }
   const BaseState& state() const override { return state_; }
   const BaseLinkCounters& counters() const override { return counters_; }
 
@@ -46,6 +47,7 @@ class ArcosBaseLink final : public BaseLink {
   std::int64_t phase_start_us_ = 0, last_send_us_ = 0, last_byte_us_ = 0;
   int cmd_v_mm_s_ = 0, cmd_w_deg_s_ = 0, sent_v_ = 1 << 20, sent_w_ = 1 << 20;
   bool stop_requested_ = false, estop_requested_ = false;
+  bool shut_down_ = false;  // after disconnect(): poll() does nothing until reconnect()
   bool have_last_ = false;
   arcos::Sip last_sip_{};
 };

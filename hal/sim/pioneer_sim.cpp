@@ -117,6 +117,7 @@ void PioneerSim::handle(const arcos::Packet& p, std::int64_t now_us) {
   watchdog_tripped_ = false;  // ARCOS resumes as soon as communication is restored
   int arg = 0;
   const bool has_arg = arcos::decode_int_arg(p, arg);
+  last_cmd_ = {t, has_arg, arg};
   switch (t) {
     case arcos::PULSE: break;
     case arcos::CLOSE:
@@ -182,6 +183,7 @@ void PioneerSim::handle(const arcos::Packet& p, std::int64_t now_us) {
       break;
     case arcos::CONFIG:
       send_config();
+      ++configs_;
       break;
     default:
       break;  // SONAR, ENCODER, HOSTBAUD, BATTERYINFO, SAY...: accepted and ignored, like AMRISim

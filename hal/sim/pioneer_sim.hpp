@@ -29,6 +29,20 @@ struct BaseParams {
 
 enum class LinkState : std::uint8_t { idle, sync1, sync2, ready, open };
 
+// The last command the robot accepted, as decoded (for tests of the protocol).
+struct CommandRecord {
+  std::uint8_t type = 0xFF;
+  bool has_arg = false;
+  int arg = 0;
+};
+
+// Controller set-points, in SI units (for tests).
+struct DriveSetpoints {
+  double target_v_m_s = 0, target_w_rad_s = 0, heading_target_rad = 0;
+  bool heading_mode = false;
+  double max_v_m_s = 0, max_w_rad_s = 0, accel_m_s2 = 0, decel_m_s2 = 0, rot_accel_rad_s2 = 0, rot_decel_rad_s2 = 0;
+};
+
 class PioneerSim {
  public:
   PioneerSim(const World* world, BaseParams params, Odometry odo_errors, std::uint64_t seed, Pose2 start_true);
@@ -56,6 +70,11 @@ class PioneerSim {
   std::uint32_t bad_packets() const { return rx_.bad_checksums(); }
   std::uint32_t commands_handled() const { return commands_; }
   std::uint32_t sips_sent() const { return sips_; }
+  std::uint32_t configs_sent() const { return configs_; }
+  const CommandRecord& last_command() const { return last_cmd_; }
+  DriveSetpoints setpoints() const {
+    return {target_v_, target_w_, target_heading_, heading_mode_, max_v_, max_w_, accel_, decel_, rot_accel_, rot_decel_};
+  }
   void set_battery_dv(int dv) { battery_dv_ = dv; }
   void set_true_pose(const Pose2& p) { true_pose_ = p; }
 
@@ -89,7 +108,8 @@ class PioneerSim {
   double odo_x_m_ = 0, odo_y_m_ = 0, odo_th_rad_ = 0;
   double left_diam_m_, right_diam_m_, true_base_m_;
   double travelled_m_ = 0;
-  std::uint32_t collisions_ = 0, commands_ = 0, sips_ = 0;
+  std::uint32_t collisions_ = 0, commands_ = 0, sips_ = 0, configs_ = 0;
+  CommandRecord last_cmd_;
   int last_collision_object_ = -1;
   int battery_dv_ = 130;
 };

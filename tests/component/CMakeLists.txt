@@ -1,1 +1,4 @@
-
+gd_test(component_pioneer component test_pioneer_sim.cpp)
+target_link_libraries(component_pioneer PRIVATE gd_sim)
+gd_test(component_link component test_base_link_pty.cpp)
+target_link_libraries(component_link PRIVATE gd_sim)

@@ -1,1 +1,9 @@
-
+gd_test(unit_arcos unit test_arcos_packet.cpp)
+target_link_libraries(unit_arcos PRIVATE gd_pioneer)
+gd_test(unit_optics unit test_optics.cpp)
+target_link_libraries(unit_optics PRIVATE gd_sim)
+gd_test(unit_scene unit test_scene_loader.cpp)
+target_link_libraries(unit_scene PRIVATE gd_sim)
+gd_test(unit_drive_plan unit test_drive_plan.cpp ${PROJECT_SOURCE_DIR}/firmware/drive_plan.cpp)
+target_link_libraries(unit_drive_plan PRIVATE gd_hal_iface yaml-cpp)
+target_include_directories(unit_drive_plan PRIVATE ${PROJECT_SOURCE_DIR}/firmware)
