@@ -98,10 +98,17 @@ int run(const RunOptions& o) {
   link.disconnect();
   clock.sleep_until(clock.now_us() + 200000);
   board->write_report(o.out_dir, track);
+  {
+    // The firmware's own log: what it believed (odometry from the SIPs).
+    std::ofstream f(fs::path(o.out_dir) / "track.csv");
+    f << "t_s,odo_x_m,odo_y_m,odo_heading_rad\n";
+    for (const auto& p : track) f << p.t_us * 1e-6 << ',' << p.odometry.x_m << ',' << p.odometry.y_m << ',' << p.odometry.heading_rad << '\n';
+    if (!f) std::fprintf(stderr, "guidedog: cannot write %s/track.csv\n", o.out_dir.c_str());
+  }
   const auto& c = link.counters();
   std::printf("guidedog run: %s after %.1f s, %d snapshots, %u SIPs, %u bad packets, %u link losses\n",
               done ? "plan finished" : "TIME LIMIT", clock.now_us() * 1e-6, snapshots, link.state().sips, c.bad_packets, c.link_losses);
-  std::printf("guidedog run: wrote %s/map.png, %s/truth.csv and the snapshots\n", o.out_dir.c_str(), o.out_dir.c_str());
+  std::printf("guidedog run: wrote %s/map.png, truth.csv, track.csv and the snapshots\n", o.out_dir.c_str());
   return done ? 0 : 3;
 }
 

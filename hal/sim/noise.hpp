@@ -21,4 +21,10 @@ inline std::uint64_t splitmix64(std::uint64_t& s) {
   return z ^ (z >> 31);
 }
 
+// Seeds that differ by one must not give overlapping splitmix sequences (their states step by the same gamma).
+inline std::uint64_t hash_seed(std::uint64_t seed) {
+  std::uint64_t s = seed * 0xD1342543DE82EF95ULL + 0x2545F4914F6CDD1DULL;
+  return splitmix64(s);
+}
+
 }  // namespace gd::sim

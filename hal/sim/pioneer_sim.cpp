@@ -28,7 +28,7 @@ double approach(double cur, double target, double up, double down, double dt) {
 }  // namespace
 
 PioneerSim::PioneerSim(const World* world, BaseParams params, Odometry err, std::uint64_t seed, Pose2 start)
-    : world_(world), params_(std::move(params)), err_(err), rng_(seed * 0x9E3779B97F4A7C15ULL + 1), true_pose_(start) {
+    : world_(world), params_(std::move(params)), err_(err), rng_(hash_seed(seed)), true_pose_(start) {
   max_v_ = params_.max_vel_m_s;
   max_w_ = params_.max_rotvel_deg_s * kDeg;
   accel_ = params_.accel_m_s2;

@@ -199,10 +199,10 @@ void Renderer::render(World& world, const Pose2& pose, float exposure_ms, std::u
         const float lin[3] = {radiance.r * gain, radiance.g * gain, radiance.b * gain};
         std::uint8_t* out = &rgb[static_cast<std::size_t>(ray.pixel) * 3];
         for (int ch = 0; ch < 3; ++ch) {
-          float v = lin[ch];
-          if (v > knee) v = 255.0f - span_sh * std::exp(-(v - knee) / span_sh);
+          // Noise is added to the collected charge before the shoulder, so a saturated pixel reads full scale.
           const float g = gauss_[(h >> (ch * 10)) & 4095u];
-          v += g * sigma_by_dn_[static_cast<int>(v)];
+          float v = lin[ch] + g * sigma_by_dn_[static_cast<int>(std::min(lin[ch], 255.0f))];
+          if (v > knee) v = 255.0f - span_sh * std::exp(-(v - knee) / span_sh);
           out[ch] = static_cast<std::uint8_t>(std::clamp(v + 0.5f, 0.0f, 255.0f));
         }
         if (gt) {

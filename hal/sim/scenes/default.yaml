@@ -20,7 +20,7 @@ light_poles:
   - {pos: [35.0, 0.75], diameter_m: 0.2, height_m: 5.0}
   - {pos: [57.706, 9.331], diameter_m: 0.2, height_m: 5.0}
 sewer_covers:
-  - {pos: [27.0, -0.55], diameter_m: 0.6, handle_height_m: 0.05}
+  - {pos: [27.0, -0.7], diameter_m: 0.6, handle_height_m: 0.05}
 bins:
   - {pos: [55.073, 5.571], diameter_m: 0.5, height_m: 0.9, color: green}
 trees:
@@ -50,6 +50,6 @@ light:
   clouds:
     - {start_s: 40, ramp_s: 3, hold_s: 6, sun_factor: 0.45}
 odometry:
-  wheel_diameter_ratio: 1.0002
+  wheel_diameter_ratio: 0.9999
   wheelbase_ratio: 1.003
-  slip_sigma_per_sqrt_m: 0.0015
+  slip_sigma_per_sqrt_m: 0.0003

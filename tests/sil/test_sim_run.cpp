@@ -1,0 +1,59 @@
+// SIL: the guidedog binary runs the default plan on the simulated dog (stepped clock) and its outputs agree
+// with the simulator's ground truth.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+namespace {
+
+std::vector<std::vector<double>> read_csv(const std::filesystem::path& p) {
+  std::ifstream f(p);
+  std::string line;
+  std::getline(f, line);  // header
+  std::vector<std::vector<double>> rows;
+  while (std::getline(f, line)) {
+    std::vector<double> r;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) r.push_back(std::stod(cell));
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+TEST(SimRun, DefaultPlanFinishesWithoutCollisionAndTheFirmwareOdometryIsTheRobots) {
+  namespace fs = std::filesystem;
+  const fs::path out = fs::temp_directory_path() / "gd_sil_run";
+  fs::remove_all(out);
+  const std::string cmd = std::string(GUIDEDOG_BINARY_DIR) + "/firmware/guidedog run --width 320 --out " + out.string() + " > " +
+                          (out.string() + ".log") + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << "see " << out << ".log";
+  for (const char* f : {"map.png", "truth.csv", "track.csv", "omni_start.png", "omni_bend.png", "omni_end.png"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  const auto truth = read_csv(out / "truth.csv");
+  const auto track = read_csv(out / "track.csv");
+  ASSERT_GT(truth.size(), 100u);
+  ASSERT_GT(track.size(), 100u);
+  EXPECT_EQ(truth.back()[7], 0.0) << "collisions";
+  // Planned end: 40 m east, then 26.5 m along the 25.64 deg segment. Odometry-only driving drifts, but
+  // stays on the sidewalk with the default scene's error parameters.
+  const double ex = 40 + 26.5 * std::cos(25.64 * M_PI / 180), ey = 26.5 * std::sin(25.64 * M_PI / 180);
+  EXPECT_LT(std::hypot(truth.back()[1] - ex, truth.back()[2] - ey), 1.5);
+  // The firmware's odometry (decoded from SIPs over the pty) is the robot's own, up to one SIP period old.
+  std::size_t j = 0;
+  double worst = 0;
+  for (const auto& ft : track) {
+    while (j + 1 < truth.size() && truth[j + 1][0] <= ft[0]) ++j;
+    worst = std::max(worst, std::hypot(ft[1] - truth[j][4], ft[2] - truth[j][5]));
+  }
+  EXPECT_LT(worst, 0.1);  // 0.8 m/s * one 100 ms SIP period + sampling
+  // And the odometry has drifted from the truth by a measurable amount: the sim is not ideal.
+  EXPECT_GT(std::hypot(truth.back()[1] - truth.back()[4], truth.back()[2] - truth.back()[5]), 0.01);
+}
+
+}  // namespace
