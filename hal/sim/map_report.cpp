@@ -2,6 +2,7 @@
 #include "map_report.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
@@ -93,6 +94,21 @@ void write_map_report(const std::string& out_dir, const World& world, const std:
   const std::string png = (fs::path(out_dir) / "map.png").string();
   if (!cv::imwrite(png, img)) throw std::runtime_error(png + ": cannot write the map drawing");
 
+  if (!truth.empty()) {
+    // What happened, from the simulator's side (the firmware never sees these numbers).
+    const TruthSample& e = truth.back();
+    const Pose2 o = compose(start, e.robot_odometry);
+    double travelled = 0;
+    for (std::size_t i = 1; i < truth.size(); ++i)
+      travelled += std::hypot(truth[i].true_pose.x_m - truth[i - 1].true_pose.x_m, truth[i].true_pose.y_m - truth[i - 1].true_pose.y_m);
+    double s_m = 0, lat_m = 0;
+    world.route_coords(e.true_pose.x_m, e.true_pose.y_m, s_m, lat_m);
+    std::printf("sim truth: travelled %.1f m in %.1f s; end at (%.2f, %.2f) m, %.1f m along the route, %.2f m %s of its centre line\n",
+                travelled, e.t_us * 1e-6, e.true_pose.x_m, e.true_pose.y_m, s_m, std::abs(lat_m), lat_m >= 0 ? "left" : "right");
+    std::printf("sim truth: odometry says (%.2f, %.2f) m, %.1f deg: drift %.2f m and %.2f deg; %u collisions\n", o.x_m, o.y_m,
+                o.heading_rad * 180 / M_PI, std::hypot(o.x_m - e.true_pose.x_m, o.y_m - e.true_pose.y_m),
+                std::remainder(o.heading_rad - e.true_pose.heading_rad, 2 * M_PI) * 180 / M_PI, e.collisions);
+  }
   const fs::path csv = fs::path(out_dir) / "truth.csv";
   std::ofstream f(csv);
   if (!f) throw std::runtime_error(csv.string() + ": cannot write");

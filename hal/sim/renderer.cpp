@@ -130,7 +130,7 @@ void Renderer::render(World& world, const Pose2& pose, float exposure_ms, std::u
       // Cull: prims whose bounding sphere meets this tile's ray cones.
       std::uint16_t* cand = &cand_[ti * kMaxTileCandidates];
       int nc = 0;
-      bool overflow = false;
+      bool overflow = !culling_;
       Vec3f axis_w[2];
       for (int m = 0; m < 2; ++m) axis_w[m] = rot(tile.cone[m].ax, tile.cone[m].ay, tile.cone[m].az);
       for (int i = 0; i < np && !overflow; ++i) {

@@ -44,8 +44,9 @@ class Renderer {
   void render(World& world, const Pose2& pose_gcs, float exposure_ms, std::uint32_t frame_index,
               std::span<std::uint8_t> rgb, GroundTruth* gt = nullptr, Roi roi = {});
 
-  // Noise-free linear radiance of one ray (for tests of the exposure model).
   std::size_t active_pixels() const { return rays_.size(); }
+  // Cone culling on (default) or off: off traces every ray against every primitive (the naive reference).
+  void set_culling(bool on) { culling_ = on; }
 
  private:
   struct TileRay {
@@ -67,6 +68,7 @@ class Renderer {
   const OmniOptics& optics_;
   int w_ = 0, h_ = 0, tiles_x_ = 0, tiles_y_ = 0;
   std::uint64_t seed_;
+  bool culling_ = true;
   SensorModel sensor_;
   std::vector<TileRay> rays_;
   std::vector<Tile> tiles_;

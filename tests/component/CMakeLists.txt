@@ -11,6 +11,8 @@ gd_test(component_odometry component test_odometry.cpp)
 target_link_libraries(component_odometry PRIVATE gd_sim)
 gd_test(component_handle component test_sim_handle.cpp)
 target_link_libraries(component_handle PRIVATE gd_sim)
-# Replaces operator new to count allocations; not meaningful under ASan's allocator, so built without it.
+# Replaces the global operator new to count allocations (works with ASan, which sees the malloc underneath).
 gd_test(component_no_alloc component test_no_alloc.cpp)
 target_link_libraries(component_no_alloc PRIVATE gd_sim)
+# GCC warns about malloc/free inside replacement operators new/delete, which is what replacing them means.
+target_compile_options(component_no_alloc PRIVATE -Wno-mismatched-new-delete)
