@@ -10,8 +10,10 @@
 namespace gd::firmware {
 namespace {
 
+// One file per test: CTest runs the tests of this binary in parallel processes.
 std::string write_temp(const std::string& text) {
-  const auto p = std::filesystem::temp_directory_path() / "gd_plan_test.yaml";
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const auto p = std::filesystem::temp_directory_path() / (std::string("gd_plan_") + info->name() + ".yaml");
   std::ofstream(p) << text;
   return p.string();
 }
