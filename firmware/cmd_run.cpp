@@ -121,6 +121,9 @@ CommandFn add_run_command(CLI::App& app) {
   sub->add_option("--plan", opt->plan, "scripted drive plan (YAML)")->capture_default_str();
   sub->add_option("--out", opt->out_dir, "output folder for images, map and logs")->capture_default_str();
   sub->add_option("--width", opt->board.width_px, "camera width in pixels (height = 3/4)")->capture_default_str();
+  sub->add_option("--mount-height", opt->board.mount_height_m, "sim: height of Mirror A's focus above the ground, m")->capture_default_str();
+  sub->add_option("--slant", opt->board.slant_deg, "sim: slant of the optical axis, deg")->capture_default_str();
+  sub->add_option("--exposure-latency", opt->board.exposure_latency_frames, "sim: frames until a new exposure shows")->capture_default_str();
   sub->add_option("--seed", opt->board.seed, "sim: random seed (0 = the scene's)")->capture_default_str();
   sub->add_option("--max-time", opt->max_time_s, "stop after this many seconds")->capture_default_str();
   sub->add_flag("--realtime", opt->board.realtime, "sim: run on the wall clock instead of the stepped clock");

@@ -21,6 +21,7 @@ struct RenderOptions {
   std::vector<double> pose{0, 0, 0};  // x_m, y_m, heading_deg
   bool pose_given = false;
   int width_px = 1600;
+  double mount_height_m = 0.90, slant_deg = 35.0;
   float exposure_ms = 8.0f;
   double time_s = 0;
   std::string out = "omni.png";
@@ -30,7 +31,7 @@ struct RenderOptions {
 int render(const RenderOptions& o) {
   const sim::Scene scene = sim::load_scene(sim::resolve_scene_path(o.scene));
   sim::World world(scene);
-  const sim::OmniOptics optics(sim::camera_spec_for_width(o.width_px));
+  const sim::OmniOptics optics(sim::camera_spec_for_width(o.width_px, o.mount_height_m, o.slant_deg));
   sim::Renderer renderer(optics, scene.seed);
   sim::Pose2 pose = scene.start_pose;
   if (o.pose_given) {
@@ -71,6 +72,8 @@ void add_board_tools(CLI::App& app, std::vector<std::pair<CLI::App*, CommandFn>>
     sub->add_option("--scene", opt->scene, "scene name or path")->capture_default_str();
     sub->add_option("--pose", opt->pose, "x_m y_m heading_deg in the GCS (default: the scene's start pose)")->expected(3)->each([opt](const std::string&) { opt->pose_given = true; });
     sub->add_option("--width", opt->width_px, "image width in pixels (height = 3/4)")->capture_default_str();
+    sub->add_option("--mount-height", opt->mount_height_m, "height of Mirror A's focus above the ground, m")->capture_default_str();
+    sub->add_option("--slant", opt->slant_deg, "slant of the optical axis, deg")->capture_default_str();
     sub->add_option("--exposure", opt->exposure_ms, "exposure in ms")->capture_default_str();
     sub->add_option("--time", opt->time_s, "scene time in s (clouds, pedestrians)")->capture_default_str();
     sub->add_option("--out", opt->out, "output PNG")->capture_default_str();

@@ -7,13 +7,21 @@
 
 namespace gd::sim {
 
-OmniCameraSpec camera_spec_for_width(int width_px) {
+OmniCameraSpec camera_spec_for_width(int width_px, double mount_height_m, double slant_deg) {
   if (width_px < 160 || width_px > 3200 || width_px % 4 != 0) {
     throw std::runtime_error("camera width " + std::to_string(width_px) + " px must be a multiple of 4 in [160, 3200]");
+  }
+  if (!(mount_height_m >= 0.4 && mount_height_m <= 1.6)) {
+    throw std::runtime_error("mount height " + std::to_string(mount_height_m) + " m must be in [0.4, 1.6] (above the 0.27 m body)");
+  }
+  if (!(slant_deg >= 0.0 && slant_deg <= 45.0)) {
+    throw std::runtime_error("slant " + std::to_string(slant_deg) + " deg must be in [0, 45]: beyond 46 deg Mirror A sees no ground");
   }
   OmniCameraSpec s;
   s.width_px = width_px;
   s.height_px = width_px * 3 / 4;
+  s.height_m = mount_height_m;
+  s.slant_rad = slant_deg * 3.14159265358979323846 / 180.0;
   return s;
 }
 
@@ -23,17 +31,24 @@ Scene load_checked(const hal::BoardOptions& opt) {
   if (opt.seed != 0) s.seed = opt.seed;
   return s;
 }
+SimCameraConfig camera_config(const hal::BoardOptions& opt) {
+  if (opt.exposure_latency_frames < 0 || opt.exposure_latency_frames > 30)
+    throw std::runtime_error("exposure latency " + std::to_string(opt.exposure_latency_frames) + " frames must be in [0, 30]");
+  SimCameraConfig c;
+  c.exposure_latency_frames = opt.exposure_latency_frames;
+  return c;
+}
 }  // namespace
 
 SimDog::SimDog(const hal::BoardOptions& opt)
     : scene_(load_checked(opt)),
       world_(scene_),
-      optics_(camera_spec_for_width(opt.width_px)),
+      optics_(camera_spec_for_width(opt.width_px, opt.mount_height_m, opt.slant_deg)),
       renderer_(optics_, scene_.seed),
       base_(&world_, BaseParams{}, scene_.odometry, scene_.seed, scene_.start_pose),
       pty_(base_),
       clock_(opt.realtime ? static_cast<hal::Clock*>(&realtime_) : static_cast<hal::Clock*>(&stepped_)),
-      camera_(renderer_, world_, base_, *clock_),
+      camera_(renderer_, world_, base_, *clock_, camera_config(opt)),
       handle_(*clock_),
       serial_("", 9600) {
   if (pty_.open() != hal::Status::ok) throw std::runtime_error("cannot open a pseudo-terminal for the simulated Pioneer");

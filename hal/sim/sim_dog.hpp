@@ -24,7 +24,8 @@ struct TruthSample {
   std::uint32_t collisions = 0;
 };
 
-OmniCameraSpec camera_spec_for_width(int width_px);
+// Camera spec for an image width and mount; throws std::runtime_error on values the dog cannot have.
+OmniCameraSpec camera_spec_for_width(int width_px, double mount_height_m = 0.90, double slant_deg = 35.0);
 
 class SimDog final : public hal::Board {
  public:

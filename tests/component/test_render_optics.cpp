@@ -7,6 +7,7 @@
 
 #include "omni_optics.hpp"
 #include "renderer.hpp"
+#include "scene.hpp"
 #include "world.hpp"
 
 namespace gd::sim {
@@ -96,6 +97,33 @@ TEST(RenderOptics, MarkersLandOnTheirAnalyticPixelsInBothMirrors) {
   EXPECT_GE(accepted, 1000);
   RecordProperty("worst_px", std::to_string(worst));
   std::printf("markers: %d, mean error %.3f px, worst %.3f px\n", accepted, sum / (2.0 * accepted), worst);
+}
+
+}  // namespace
+}  // namespace gd::sim
+
+namespace gd::sim {
+namespace {
+
+TEST(RenderOptics, EveryCalibrationMarkerIsSeenByBothMirrors) {
+  const Scene scene = load_scene(resolve_scene_path("calibration"));
+  World world(scene);
+  const OmniOptics optics(OmniCameraSpec{});
+  Renderer renderer(optics, 1);
+  std::vector<std::uint8_t> rgb(1600 * 1200 * 3);
+  GroundTruth gt;
+  renderer.render(world, scene.start_pose, 8.0f, 0, rgb, &gt);
+  std::vector<int> seen_a(scene.markers.size()), seen_b(scene.markers.size());
+  for (std::size_t k = 0; k < gt.object.size(); ++k) {
+    if (gt.object[k] >= world.objects().size()) continue;
+    const ObjectInfo& oi = world.objects()[gt.object[k]];
+    if (oi.cls != ObjectClass::marker) continue;
+    (gt.mirror[k] == 1 ? seen_a : seen_b)[oi.index]++;
+  }
+  for (std::size_t i = 0; i < scene.markers.size(); ++i) {
+    EXPECT_GE(seen_a[i], 8) << "marker " << i << " in Mirror A";
+    EXPECT_GE(seen_b[i], 2) << "marker " << i << " in Mirror B";
+  }
 }
 
 }  // namespace

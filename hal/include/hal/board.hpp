@@ -16,6 +16,9 @@ namespace gd::hal {
 struct BoardOptions {
   std::string scene = "default";  // sim: scene name or path
   int width_px = 1600;            // camera width; height is 3/4 of it
+  double mount_height_m = 0.90;   // sim: height of Mirror A's focus above the ground (thesis H)
+  double slant_deg = 35.0;        // sim: optical axis slanted up (thesis gamma)
+  int exposure_latency_frames = 2;  // sim: frames until a new exposure shows
   bool realtime = false;          // sim: wall-clock time instead of the stepped clock
   std::uint64_t seed = 0;         // sim: 0 = the scene's seed
   std::string config_path;        // linux: device configuration file

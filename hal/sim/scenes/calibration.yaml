@@ -13,6 +13,7 @@ curb: {height_m: 0.12, color: gray}
 markings:
   - {from: [0.4, 0.0], to: [8.0, 0.0], width_m: 0.05, color: blue}
 light: {sun_azimuth_deg: 160, sun_elevation_deg: 60, sun_irradiance: 1.0, sky_irradiance: 0.4}
+start_pose: {pos: [0, 0], heading_deg: 0}
 markers:
   - {pos: [1.871, -2.22, 1.519], radius_m: 0.035, color: green}
   - {pos: [2.462, -1.625, 0.675], radius_m: 0.035, color: green}
