@@ -187,7 +187,10 @@ void Renderer::render(World& world, const Pose2& pose, float exposure_ms, std::u
             obj = kObjSky;
             point = d;
           }
-          if (obj != kObjSky || hit.prim >= 0) {
+          if (hit.prim >= 0 && prims[hit.prim].emission > 0) {
+            const float em = prims[hit.prim].emission;
+            radiance = {albedo.r * em, albedo.g * em, albedo.b * em};
+          } else if (obj != kObjSky || hit.prim >= 0) {
             const float ns = n.dot(sun);
             float e = sky_e * (0.5f + 0.5f * n.z);
             if (ns > 0 && sun_e > 0 && !world.in_shadow(point + n * 2e-3f)) e += sun_e * ns;

@@ -89,10 +89,11 @@ struct Marking {  // paint flat on the ground: road lines, the calibration line 
   Rgb color{0.85f, 0.85f, 0.80f};
 };
 
-struct Marker {  // calibration target: a small coloured sphere at a surveyed position
+struct Marker {  // calibration target: a small sphere at a surveyed position, optionally a glowing LED
   double x_m = 0, y_m = 0, z_m = 0;
   double radius_m = 0.04;
   Rgb color{0.1f, 0.8f, 0.2f};
+  double emission = 0.0;  // > 0: self-luminous, radiance = color * emission whatever the light
 };
 
 struct Cloud {  // dims the direct sun by sun_factor, ramping in and out over ramp_s

@@ -280,7 +280,7 @@ Scene load_scene(const std::string& path) {
     s.markings.push_back(m);
   });
   c.each(root, "markers", "markers", [&](const YAML::Node& n, const std::string& w) {
-    c.only(n, {"pos", "radius_m", "color"}, w);
+    c.only(n, {"pos", "radius_m", "color", "emission"}, w);
     const YAML::Node p = n["pos"];
     if (!p || !p.IsSequence() || p.size() != 3) c.fail(p ? p : n, w + ".pos must be [x, y, z] in metres");
     Marker m;
@@ -290,6 +290,7 @@ Scene load_scene(const std::string& path) {
     if (m.z_m < 0 || m.z_m > 20) c.fail(p, w + ".pos z must be in [0, 20] m");
     m.radius_m = c.opt(n, "radius_m", m.radius_m, 0.005, 0.5, w);
     m.color = c.color(n, "color", m.color, w);
+    m.emission = c.opt(n, "emission", 0.0, 0.0, 100.0, w);
     s.markers.push_back(m);
   });
 

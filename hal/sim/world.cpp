@@ -271,7 +271,9 @@ World::World(const Scene& scene) : scene_(scene) {
   for (std::size_t i = 0; i < scene_.markers.size(); ++i) {
     const Marker& m = scene_.markers[i];
     const int obj = add_object(ObjectClass::marker, static_cast<int>(i));
-    add_prim(sphere(obj, m.color, m.x_m, m.y_m, m.z_m, m.radius_m));
+    Prim pr = sphere(obj, m.color, m.x_m, m.y_m, m.z_m, m.radius_m);
+    pr.emission = static_cast<float>(m.emission);
+    add_prim(pr);
   }
   first_marking_obj_ = static_cast<int>(objects_.size());
   for (std::size_t i = 0; i < scene_.markings.size(); ++i) add_object(ObjectClass::marking, static_cast<int>(i));

@@ -27,6 +27,7 @@ struct Prim {
   PrimKind kind = PrimKind::cylinder;
   std::uint16_t object_id = 0;
   Rgb albedo;
+  float emission = 0;            // > 0: self-luminous (radiance = albedo * emission)
   float cx = 0, cy = 0, cz = 0;  // centre (sphere: centre; cylinder/box: axis at (cx, cy))
   float r = 0;                   // cylinder/sphere radius
   float z0 = 0, z1 = 0;          // cylinder/box vertical extent

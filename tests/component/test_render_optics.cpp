@@ -105,7 +105,7 @@ TEST(RenderOptics, MarkersLandOnTheirAnalyticPixelsInBothMirrors) {
 namespace gd::sim {
 namespace {
 
-TEST(RenderOptics, EveryCalibrationMarkerIsSeenByBothMirrors) {
+TEST(RenderOptics, CalibrationMarkersAreSeenByTheMirrorsTheSceneSays) {
   const Scene scene = load_scene(resolve_scene_path("calibration"));
   World world(scene);
   const OmniOptics optics(OmniCameraSpec{});
@@ -120,8 +120,12 @@ TEST(RenderOptics, EveryCalibrationMarkerIsSeenByBothMirrors) {
     if (oi.cls != ObjectClass::marker) continue;
     (gt.mirror[k] == 1 ? seen_a : seen_b)[oi.index]++;
   }
+  // Markers 0-18 are in the stereo overlap, 19-33 cover the rest of Mirror B's wider view (see the scene file).
+  ASSERT_EQ(scene.markers.size(), 34u);
   for (std::size_t i = 0; i < scene.markers.size(); ++i) {
-    EXPECT_GE(seen_a[i], 8) << "marker " << i << " in Mirror A";
+    if (i < 19) {
+      EXPECT_GE(seen_a[i], 8) << "marker " << i << " in Mirror A";
+    }
     EXPECT_GE(seen_b[i], 2) << "marker " << i << " in Mirror B";
   }
 }
