@@ -1,3 +1,4 @@
-# Vision: pure code over images and calibration tables (calibration, detectors). Filled by issues 3 and 4.
-add_library(gd_vision INTERFACE)
-target_include_directories(gd_vision INTERFACE ${PROJECT_SOURCE_DIR})
+# Vision: pure code over images and calibration tables (no HAL, no simulator types).
+add_library(gd_vision STATIC mirror_rings.cpp radial_model.cpp led_markers.cpp omni_geometry.cpp pano_calibration.cpp)
+target_include_directories(gd_vision PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(gd_vision PUBLIC Eigen3::Eigen PRIVATE gd_warnings)

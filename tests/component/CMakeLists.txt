@@ -16,3 +16,5 @@ gd_test(component_no_alloc component test_no_alloc.cpp)
 target_link_libraries(component_no_alloc PRIVATE gd_sim)
 # GCC warns about malloc/free inside replacement operators new/delete, which is what replacing them means.
 target_compile_options(component_no_alloc PRIVATE -Wno-mismatched-new-delete)
+gd_test(component_pano_calibration component test_pano_calibration.cpp)
+target_link_libraries(component_pano_calibration PRIVATE gd_sim gd_vision)
