@@ -90,3 +90,52 @@ TEST(PanoCalibration, ElevationFromTheCalibratedModelsMatchesTheOptics) {
 
 }  // namespace
 }  // namespace gd
+
+namespace gd {
+namespace {
+
+TEST(PanoCalibration, ABadSurveyPointIsNamedAndDoesNotMoveTheElevations) {
+  const vision::CalibrationResult good = vision::calibrate_from_leds(site().view(), site().survey, {});
+  ASSERT_TRUE(good.ok) << good.reason;
+  auto bad_survey = site().survey;
+  bad_survey[9].z_m += 0.25;  // the trainer misread one marker's height by 25 cm (about 5 deg of elevation)
+  const vision::CalibrationResult bad = vision::calibrate_from_leds(site().view(), bad_survey, {});
+  ASSERT_TRUE(bad.ok) << bad.reason;
+  ASSERT_EQ(bad.cal.outliers_a.size(), 1u);
+  EXPECT_EQ(bad.cal.outliers_a[0], 9);
+  const ElevationError eg = elevation_error(good.cal, site().optics), eb = elevation_error(bad.cal, site().optics);
+  EXPECT_LT(std::abs(eb.rms_deg[0] - eg.rms_deg[0]), 0.02);
+  EXPECT_LT(std::abs(eb.rms_deg[1] - eg.rms_deg[1]), 0.02);
+}
+
+TEST(PanoCalibration, PointSetsThatCannotConstrainTheFitAreRefused) {
+  std::vector<vision::RadialPoint> pts;
+  for (int i = 0; i < 5; ++i) pts.push_back({500.0 - 10 * i, (10 + 5 * i) * M_PI / 180, i});
+  vision::RadialFit f = vision::fit_radial(pts);
+  EXPECT_FALSE(f.ok);
+  EXPECT_NE(f.reason.find("too few points"), std::string::npos) << f.reason;
+  pts.clear();
+  for (int i = 0; i < 12; ++i) pts.push_back({400.0 + 0.1 * i, 20 * M_PI / 180, i});  // all at one elevation
+  f = vision::fit_radial(pts);
+  EXPECT_FALSE(f.ok);
+  EXPECT_NE(f.reason.find("do not constrain"), std::string::npos) << f.reason;
+  pts.clear();
+  for (int i = 0; i < 12; ++i) pts.push_back({400.0 - 20 * (i % 3), (10 + 10 * (i % 3)) * M_PI / 180, i});  // 3 elevations
+  f = vision::fit_radial(pts);
+  EXPECT_FALSE(f.ok);
+  EXPECT_NE(f.reason.find("distinct elevations"), std::string::npos) << f.reason;
+}
+
+TEST(PanoCalibration, NoMarkersInViewIsAClearFailure) {
+  sim::Scene scene = site().scene;
+  scene.markers.clear();
+  sim::World world(scene);
+  std::vector<std::uint8_t> rgb(1600 * 1200 * 3, 0);
+  site().renderer.render(world, scene.start_pose, 8.0f, 1, rgb);
+  const vision::CalibrationResult r = vision::calibrate_from_leds({rgb.data(), 1600, 1200, 4800}, site().survey, {});
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.reason.find("too few points"), std::string::npos) << r.reason;
+}
+
+}  // namespace
+}  // namespace gd
