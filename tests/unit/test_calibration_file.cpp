@@ -1,0 +1,171 @@
+// Calibration file and lookup tables: round trip, every kind of bad file refused whole (the previous
+// calibration and the saved file survive), and the quantized tables against the models.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+
+#include "vision/calibration_file.hpp"
+#include "vision/pano_tables.hpp"
+
+namespace gd::vision {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A calibration from synthetic, smooth, decreasing radial functions (the fit is what the real one does).
+PanoCalibration synthetic() {
+  PanoCalibration c;
+  c.width_px = 400;
+  c.height_px = 300;
+  c.center_col_px = 199.7;
+  c.center_row_px = 149.2;
+  c.rim_a_px = 147.7;
+  c.rim_b_px = 66.8;
+  std::vector<RadialPoint> pa, pb;
+  for (int i = 0; i <= 20; ++i) {
+    const double a = (5 + 1.9 * i) * M_PI / 180;
+    pa.push_back({147 - 80 * (a - 0.087) / 0.66 + 3 * std::sin(3 * a), a, i});
+    const double b = (-18 + 4.5 * i) * M_PI / 180;
+    pb.push_back({66 - 65 * (b + 0.314) / 1.57 + 2 * std::cos(2 * b), b, 100 + i});
+  }
+  const RadialFit fa = fit_radial(pa), fb = fit_radial(pb);
+  EXPECT_TRUE(fa.ok && fb.ok);
+  c.model_a = fa.model;
+  c.model_b = fb.model;
+  c.rms_a_px = fa.rms_px;
+  c.rms_b_px = fb.rms_px;
+  return c;
+}
+
+std::string temp_path(const std::string& name) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path dir = fs::temp_directory_path() / (std::string("gd_cal_") + info->name());
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return (dir / name).string();
+}
+
+std::string slurp(const std::string& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+TEST(CalibrationFile, RoundTripsExactly) {
+  const PanoCalibration c = synthetic();
+  const std::string p = temp_path("cal.json");
+  ASSERT_TRUE(save_calibration(p, c).ok);
+  PanoCalibration back;
+  const FileStatus st = load_calibration(p, back);
+  ASSERT_TRUE(st.ok) << st.reason;
+  EXPECT_EQ(back.center_col_px, c.center_col_px);
+  EXPECT_EQ(back.model_a.coef, c.model_a.coef);
+  EXPECT_EQ(back.model_b.degree, c.model_b.degree);
+  double a1 = 0, a2 = 0, t = 0;
+  EXPECT_EQ(c.pixel_to_ray(330, 150, a1, t), back.pixel_to_ray(330, 150, a2, t));
+  EXPECT_EQ(a1, a2);
+}
+
+TEST(CalibrationFile, BadFilesAreRefusedWholeAndThePreviousCalibrationStays) {
+  const PanoCalibration c = synthetic();
+  const std::string p = temp_path("cal.json");
+  ASSERT_TRUE(save_calibration(p, c).ok);
+  const std::string good = slurp(p);
+  PanoCalibration in_use = c;  // what the dog runs on
+  struct Case { const char* what; std::string text; const char* says; };
+  std::string corrupt = good;
+  corrupt[corrupt.find("\"col\": ") + 8] ^= 0x01;  // one digit of the centre changed
+  std::string newer = good;
+  newer.replace(newer.find("\"version\": 1"), 12, "\"version\": 2");
+  std::string missing = good;
+  missing.replace(missing.find("\"rms_px\""), 8, "\"rms_XX\"");
+  const Case cases[] = {
+      {"corrupt", corrupt, "checksum mismatch"},
+      {"truncated", good.substr(0, good.size() / 2), "truncated"},
+      {"empty", "", "truncated"},
+      {"foreign json", "{\"hello\": 1}", "not a guidedog calibration file"},
+      {"foreign text", "guidedog_scene: 1\n", "truncated"},
+      {"newer", newer, "newer than this firmware"},
+      {"missing field", missing, "checksum mismatch"},
+  };
+  for (const Case& k : cases) {
+    const std::string bad = temp_path(std::string("bad_") + std::to_string(&k - cases) + ".json");
+    std::ofstream(bad) << k.text;
+    PanoCalibration out = in_use;
+    const FileStatus st = load_calibration(bad, out);
+    EXPECT_FALSE(st.ok) << k.what;
+    EXPECT_NE(st.reason.find(k.says), std::string::npos) << k.what << ": " << st.reason;
+    EXPECT_NE(st.reason.find(bad), std::string::npos) << "the message names the file";
+    EXPECT_EQ(out.model_a.coef, in_use.model_a.coef) << k.what << ": a refused file must not change the calibration";
+  }
+  EXPECT_FALSE(load_calibration(temp_path("does_not_exist.json"), in_use).ok);
+}
+
+TEST(CalibrationFile, SavingKeepsThePreviousFileAndAFailedSaveChangesNothing) {
+  PanoCalibration c = synthetic();
+  const std::string p = temp_path("cal.json");
+  ASSERT_TRUE(save_calibration(p, c).ok);
+  const std::string first = slurp(p);
+  c.center_col_px += 1.0;
+  ASSERT_TRUE(save_calibration(p, c).ok);
+  EXPECT_EQ(slurp(p + ".prev"), first);
+  const std::string second = slurp(p);
+  // Make the temporary file impossible to create: the save must fail and leave the file as it was.
+  fs::create_directories(p + ".tmp");
+  c.center_col_px += 1.0;
+  const FileStatus st = save_calibration(p, c);
+  EXPECT_FALSE(st.ok);
+  EXPECT_NE(st.reason.find(".tmp"), std::string::npos) << st.reason;
+  EXPECT_EQ(slurp(p), second);
+  PanoCalibration back;
+  EXPECT_TRUE(load_calibration(p, back).ok);
+}
+
+TEST(PanoTables, InverseTableMatchesTheModelsWithinItsQuantization) {
+  const PanoCalibration c = synthetic();
+  auto table = std::make_unique<InversePanoTable>();
+  table->build(c);
+  int n = 0;
+  double worst_e = 0, worst_t = 0;
+  for (int r = 0; r < c.height_px; ++r) {
+    for (int col = 0; col < c.width_px; ++col) {
+      double a = 0, t = 0, qa = 0, qt = 0;
+      const Mirror m = c.pixel_to_ray(col, r, a, t);
+      const Mirror q = table->lookup(col, r, qa, qt);
+      ASSERT_EQ(m, q);
+      if (m == Mirror::none) continue;
+      ++n;
+      worst_e = std::max(worst_e, std::abs(qa - a));
+      worst_t = std::max(worst_t, std::abs(std::remainder(qt - t, 2 * M_PI)));
+    }
+  }
+  EXPECT_GT(n, 40000);
+  EXPECT_LE(worst_e, 0.5 * kElevUnitRad + 1e-12);
+  EXPECT_LE(worst_t, 0.5 * kAzimUnitRad + 1e-9);
+}
+
+TEST(PanoTables, PanoMappingTableNodesAreTheModelsImagePoints) {
+  const PanoCalibration c = synthetic();
+  auto t = std::make_unique<PanoMappingTable>();
+  t->build(c, Mirror::a);
+  for (int j = 0; j < PanoMappingTable::kElevSteps; j += 17) {
+    for (int i = 0; i < PanoMappingTable::kAzimSteps; i += 31) {
+      const double a = t->alpha0_rad + t->dalpha_rad * j, th = 2 * M_PI * i / PanoMappingTable::kAzimSteps;
+      double col = 0, row = 0, ec = 0, er = 0;
+      ASSERT_TRUE(t->lookup(a, th, col, row));
+      ASSERT_TRUE(c.ray_to_pixel(Mirror::a, std::min(a, c.model_a.alpha_hi_rad), th, ec, er));
+      EXPECT_NEAR(col, ec, 1.0 / 16 + 1e-9);
+      EXPECT_NEAR(row, er, 1.0 / 16 + 1e-9);
+    }
+  }
+  double col = 0, row = 0;
+  EXPECT_FALSE(t->lookup(c.model_a.alpha_hi_rad + 0.05, 0, col, row));
+}
+
+}  // namespace
+}  // namespace gd::vision
