@@ -11,6 +11,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::vector<std::pair<CLI::App*, gd::firmware::CommandFn>> commands;
   gd::firmware::CommandFn run_fn = gd::firmware::add_run_command(app);
+  CLI::App* pano = nullptr;
+  gd::firmware::CommandFn pano_fn = gd::firmware::add_pano_calibrate_command(app);
+  pano = app.get_subcommand("pano-calibrate");
   gd::firmware::add_board_tools(app, commands);
   try {
     app.parse(argc, argv);
@@ -19,6 +22,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (app.got_subcommand("run")) return run_fn();
+    if (pano->parsed()) return pano_fn();
     for (auto& [sub, fn] : commands)
       if (sub->parsed()) return fn();
   } catch (const std::exception& e) {

@@ -1,3 +1,5 @@
 find_package(benchmark REQUIRED)
 add_executable(bench_render bench_render.cpp)
 target_link_libraries(bench_render PRIVATE gd_sim benchmark::benchmark gd_warnings)
+add_executable(bench_pano_lookup bench_pano_lookup.cpp)
+target_link_libraries(bench_pano_lookup PRIVATE gd_vision benchmark::benchmark gd_warnings)
