@@ -3,10 +3,10 @@
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
-#include <map>
 #include <string>
 
 #include "omni_optics.hpp"
+#include "ratio_reporter.hpp"
 #include "renderer.hpp"
 #include "world.hpp"
 
@@ -42,22 +42,13 @@ void BM_Render1600_Naive(benchmark::State& st) { render(st, false); }
 BENCHMARK(BM_Render1600_Culled)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_Render1600_Naive)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
-class RatioReporter : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& r : runs) ms_[r.benchmark_name()] = r.GetAdjustedRealTime();
-    ConsoleReporter::ReportRuns(runs);
-  }
-  std::map<std::string, double> ms_;
-};
-
 }  // namespace
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
-  RatioReporter rep;
+  gd::bench::RatioReporter rep;
   benchmark::RunSpecifiedBenchmarks(&rep);
-  const double culled = rep.ms_["BM_Render1600_Culled/min_time:2.000"], naive = rep.ms_["BM_Render1600_Naive/min_time:2.000"];
+  const double culled = rep.time("BM_Render1600_Culled/min_time:2.000"), naive = rep.time("BM_Render1600_Naive/min_time:2.000");
   if (culled > 0) {
     std::printf("\nrender 1600x1200 default scene, one core: %.1f ms per frame = %.2f x the 150 ms budget\n", culled, culled / 150.0);
     if (naive > 0) std::printf("naive tracer (every primitive per ray): %.1f ms; cone culling is %.2f x faster\n", naive, naive / culled);

@@ -8,6 +8,7 @@
 #include <memory>
 #include <sstream>
 
+#include "../synthetic_calibration.hpp"
 #include "vision/calibration_file.hpp"
 #include "vision/pano_tables.hpp"
 
@@ -16,28 +17,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A calibration from synthetic, smooth, decreasing radial functions (the fit is what the real one does).
 PanoCalibration synthetic() {
-  PanoCalibration c;
-  c.width_px = 400;
-  c.height_px = 300;
-  c.center_col_px = 199.7;
-  c.center_row_px = 149.2;
-  c.rim_a_px = 147.7;
-  c.rim_b_px = 66.8;
-  std::vector<RadialPoint> pa, pb;
-  for (int i = 0; i <= 20; ++i) {
-    const double a = (5 + 1.9 * i) * M_PI / 180;
-    pa.push_back({147 - 80 * (a - 0.087) / 0.66 + 3 * std::sin(3 * a), a, i});
-    const double b = (-18 + 4.5 * i) * M_PI / 180;
-    pb.push_back({66 - 65 * (b + 0.314) / 1.57 + 2 * std::cos(2 * b), b, 100 + i});
-  }
-  const RadialFit fa = fit_radial(pa), fb = fit_radial(pb);
-  EXPECT_TRUE(fa.ok && fb.ok);
-  c.model_a = fa.model;
-  c.model_b = fb.model;
-  c.rms_a_px = fa.rms_px;
-  c.rms_b_px = fb.rms_px;
+  const PanoCalibration c = test::synthetic_calibration();
+  EXPECT_TRUE(c.valid());
   return c;
 }
 

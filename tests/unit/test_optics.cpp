@@ -13,6 +13,22 @@ double line_distance(const Vec3& o, const Vec3& d, const Vec3& p) {
   return (v - d * v.dot(d)).norm();
 }
 
+// Elevation range (deg) each mirror's traced rays cover, sampling every `step`-th pixel.
+void elevation_ranges(const OmniOptics& o, int step, double lo[2], double hi[2]) {
+  lo[0] = lo[1] = 90;
+  hi[0] = hi[1] = -90;
+  for (int r = 0; r < o.spec().height_px; r += step) {
+    for (int c = 0; c < o.spec().width_px; c += step) {
+      const PixelRay pr = o.trace_pixel(c, r);
+      if (pr.mirror != MirrorId::a && pr.mirror != MirrorId::b) continue;
+      const int m = pr.mirror == MirrorId::a ? 0 : 1;
+      const double alpha = std::asin(pr.dir.z) * 180 / M_PI;
+      lo[m] = std::min(lo[m], alpha);
+      hi[m] = std::max(hi[m], alpha);
+    }
+  }
+}
+
 TEST(Optics, FociAndBaselineFollowFromTable21) {
   const OmniCameraSpec s;
   EXPECT_NEAR(s.mirror_a.c_m(), 0.15, 2e-4);  // far focus 30 cm from the lens
@@ -68,17 +84,8 @@ TEST(Optics, MirrorsSeeOverlappingElevationsAsDerived) {
   // Elevation alpha of a viewing direction from a focus: angle above the plane normal to the axis,
   // positive toward the lens (thesis eq 2.4 convention). docs/optics.md derives A: [4.7, 43.6] deg.
   const OmniOptics o(OmniCameraSpec{});
-  double lo[2] = {90, 90}, hi[2] = {-90, -90};
-  for (int r = 0; r < 1200; r += 2) {
-    for (int c = 0; c < 1600; c += 2) {
-      const PixelRay pr = o.trace_pixel(c, r);
-      if (pr.mirror != MirrorId::a && pr.mirror != MirrorId::b) continue;
-      const int m = pr.mirror == MirrorId::a ? 0 : 1;
-      const double alpha = std::asin(pr.dir.z) * 180 / M_PI;
-      lo[m] = std::min(lo[m], alpha);
-      hi[m] = std::max(hi[m], alpha);
-    }
-  }
+  double lo[2], hi[2];
+  elevation_ranges(o, 2, lo, hi);
   EXPECT_NEAR(lo[0], 4.7, 0.6);
   EXPECT_NEAR(hi[0], 43.6, 0.6);
   EXPECT_NEAR(lo[1], -19.0, 0.8);
@@ -93,17 +100,8 @@ TEST(Optics, SwappedAAndBConventionLeavesNoCommonView) {
   std::swap(s.mirror_a.a_m, s.mirror_a.b_m);
   std::swap(s.mirror_b.a_m, s.mirror_b.b_m);
   const OmniOptics o(s);
-  double lo[2] = {90, 90}, hi[2] = {-90, -90};
-  for (int r = 0; r < 1200; r += 4) {
-    for (int c = 0; c < 1600; c += 4) {
-      const PixelRay pr = o.trace_pixel(c, r);
-      if (pr.mirror != MirrorId::a && pr.mirror != MirrorId::b) continue;
-      const int m = pr.mirror == MirrorId::a ? 0 : 1;
-      const double alpha = std::asin(pr.dir.z) * 180 / M_PI;
-      lo[m] = std::min(lo[m], alpha);
-      hi[m] = std::max(hi[m], alpha);
-    }
-  }
+  double lo[2], hi[2];
+  elevation_ranges(o, 4, lo, hi);
   EXPECT_TRUE(hi[0] < lo[1] || hi[1] < lo[0]) << "A [" << lo[0] << "," << hi[0] << "] B [" << lo[1] << "," << hi[1] << "]";
 }
 
