@@ -77,6 +77,33 @@ TEST_F(Exposure, ResponseHasALinearMiddleAndAShoulder) {
   EXPECT_LT(means.back() - means[means.size() - 2], 5);  // saturated: no more gain
 }
 
+TEST_F(Exposure, ACloudDimsSunlitGroundByTheLightModelsFactorAtMostTwo) {
+  // default scene: a cloud from 40 s, ramping for 3 s, holding 6 s at sun_factor 0.45.
+  const auto& l = scene_.light;
+  const double sun = l.sun_irradiance * std::sin(l.sun_elevation_deg * M_PI / 180);
+  const double predicted = (sun + l.sky_irradiance) / (l.clouds[0].sun_factor * sun + l.sky_irradiance);
+  GroundTruth gt;
+  std::vector<std::uint8_t> clear(400 * 300 * 3, 0), cloudy(400 * 300 * 3, 0);
+  world_.set_time(0);
+  renderer_.render(world_, Pose2{2, 0, 0.1}, 4.0f, 1, clear, &gt);
+  world_.set_time(45);
+  renderer_.render(world_, Pose2{2, 0, 0.1}, 4.0f, 2, cloudy);
+  world_.set_time(0);
+  double sc = 0, sd = 0;
+  int n = 0;
+  for (std::size_t k = 0; k < gt.object.size(); ++k) {
+    if (gt.object[k] != kObjSidewalk || gt.mirror[k] != 1) continue;
+    if (world_.in_shadow(gt.point_gcs[k] + Vec3f{0, 0, 2e-3f})) continue;  // sunlit ground only
+    sc += clear[3 * k + 1];
+    sd += cloudy[3 * k + 1];
+    ++n;
+  }
+  ASSERT_GT(n, 2000);
+  EXPECT_NEAR(sc / sd, predicted, 0.05 * predicted);
+  EXPECT_LE(sc / sd, 2.0);
+  EXPECT_GT(sc / sd, 1.3);  // a real change, over the 3 s ramp
+}
+
 TEST(SimCameraLatency, NewExposureAppearsAfterTheConfiguredFrames) {
   const Scene scene = load_scene(resolve_scene_path("default"));
   World world(scene);

@@ -56,4 +56,31 @@ TEST(SimRun, DefaultPlanFinishesWithoutCollisionAndTheFirmwareOdometryIsTheRobot
   EXPECT_GT(std::hypot(truth.back()[1] - truth.back()[4], truth.back()[2] - truth.back()[5]), 0.01);
 }
 
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+TEST(SimRun, TheSameSeedGivesTheSameRunAndAnotherSeedDoesNot) {
+  namespace fs = std::filesystem;
+  const fs::path base = fs::temp_directory_path() / "gd_sil_seed";
+  fs::remove_all(base);
+  auto run = [&](const std::string& name, int seed) {
+    const fs::path out = base / name;
+    const std::string cmd = std::string(GUIDEDOG_BINARY_DIR) + "/firmware/guidedog run --width 160 --max-time 30 --seed " +
+                            std::to_string(seed) + " --out " + out.string() + " > /dev/null 2>&1";
+    std::system(cmd.c_str());  // exit 3 at the time limit is expected here
+    return out;
+  };
+  const fs::path a = run("a", 5), b = run("b", 5), c = run("c", 6);
+  ASSERT_FALSE(slurp(a / "truth.csv").empty());
+  ASSERT_FALSE(slurp(a / "omni_hydrant1.png").empty());
+  EXPECT_EQ(slurp(a / "truth.csv"), slurp(b / "truth.csv"));
+  EXPECT_EQ(slurp(a / "track.csv"), slurp(b / "track.csv"));
+  EXPECT_EQ(slurp(a / "omni_hydrant1.png"), slurp(b / "omni_hydrant1.png"));
+  EXPECT_NE(slurp(a / "truth.csv"), slurp(c / "truth.csv"));
+}
+
 }  // namespace
