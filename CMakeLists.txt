@@ -34,10 +34,11 @@ if(GUIDEDOG_TSAN)
 endif()
 
 find_package(PkgConfig REQUIRED)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 find_package(yaml-cpp REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json REQUIRED)
 
 add_subdirectory(hal)
 add_subdirectory(vision)

@@ -1,7 +1,7 @@
 # guidedog: the one firmware binary; its tools are subcommands. Board tools come with the linked board.
-add_executable(guidedog main.cpp cmd_run.cpp cmd_pano_calibrate.cpp drive_plan.cpp)
+add_executable(guidedog main.cpp cmd_run.cpp cmd_pano_calibrate.cpp cmd_calibrate.cpp drive_plan.cpp)
 target_compile_definitions(guidedog PRIVATE GUIDEDOG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(guidedog PRIVATE gd_board gd_pioneer gd_vision gd_mission CLI11::CLI11 yaml-cpp ${OpenCV_LIBS} gd_warnings)
+target_link_libraries(guidedog PRIVATE gd_board gd_pioneer gd_vision gd_mission CLI11::CLI11 yaml-cpp nlohmann_json::nlohmann_json ${OpenCV_LIBS} gd_warnings)
 target_include_directories(guidedog SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 if(GUIDEDOG_BOARD STREQUAL "sim")
   target_sources(guidedog PRIVATE sim_tools.cpp)

@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
   CLI::App* pano = nullptr;
   gd::firmware::CommandFn pano_fn = gd::firmware::add_pano_calibrate_command(app);
   pano = app.get_subcommand("pano-calibrate");
+  gd::firmware::CommandFn calibrate_fn = gd::firmware::add_calibrate_command(app);
+  CLI::App* calibrate = app.get_subcommand("calibrate");
   gd::firmware::add_board_tools(app, commands);
   try {
     app.parse(argc, argv);
@@ -23,6 +25,7 @@ int main(int argc, char** argv) {
   try {
     if (app.got_subcommand("run")) return run_fn();
     if (pano->parsed()) return pano_fn();
+    if (calibrate->parsed()) return calibrate_fn();
     for (auto& [sub, fn] : commands)
       if (sub->parsed()) return fn();
   } catch (const std::exception& e) {

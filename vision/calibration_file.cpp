@@ -1,6 +1,8 @@
 // Calibration file I/O: nlohmann JSON (sorted keys, so the checksum is over a canonical text), FNV-1a 64.
 #include "calibration_file.hpp"
 
+#include "atomic_file.hpp"
+
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -38,17 +40,6 @@ json model_json(const RadialModel& m, double rms, const std::vector<int>& outlie
   return j;
 }
 
-bool write_all(int fd, const std::string& s) {
-  std::size_t done = 0;
-  while (done < s.size()) {
-    const ssize_t n = ::write(fd, s.data() + done, s.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return false;
-    done += static_cast<std::size_t>(n);
-  }
-  return true;
-}
-
 // Throws std::runtime_error naming the field.
 const json& field(const json& j, const char* key, json::value_t type) {
   if (!j.is_object() || !j.contains(key)) throw std::runtime_error(std::string("missing field '") + key + "'");
@@ -84,7 +75,6 @@ void read_model(const json& j, RadialModel& m, double& rms, std::vector<int>& ou
 }  // namespace
 
 FileStatus save_calibration(const std::string& path, const PanoCalibration& cal) {
-  namespace fs = std::filesystem;
   json j;
   j["format"] = kCalibrationFormat;
   j["version"] = kCalibrationFileVersion;
@@ -96,31 +86,8 @@ FileStatus save_calibration(const std::string& path, const PanoCalibration& cal)
   j["mirror_a"] = model_json(cal.model_a, cal.rms_a_px, cal.outliers_a);
   j["mirror_b"] = model_json(cal.model_b, cal.rms_b_px, cal.outliers_b);
   j["checksum"] = fnv1a64(j.dump());
-  const std::string text = j.dump(2) + "\n";
-  const std::string tmp = path + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) return {false, tmp + ": cannot create: " + std::strerror(errno)};
-  const bool written = write_all(fd, text) && ::fsync(fd) == 0;
-  const int err = errno;
-  ::close(fd);
-  if (!written) {
-    ::unlink(tmp.c_str());
-    return {false, tmp + ": write failed: " + std::strerror(err)};
-  }
-  std::error_code ec;
-  if (fs::exists(path, ec)) {
-    const std::string prev = path + ".prev";
-    fs::remove(prev, ec);
-    if (::link(path.c_str(), prev.c_str()) != 0) fs::copy_file(path, prev, fs::copy_options::overwrite_existing, ec);
-  }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int e = errno;
-    ::unlink(tmp.c_str());
-    return {false, path + ": rename failed: " + std::strerror(e)};
-  }
-  const std::string dir = fs::path(path).parent_path().empty() ? "." : fs::path(path).parent_path().string();
-  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dfd >= 0) { ::fsync(dfd); ::close(dfd); }
+  const std::string err = write_file_atomically(path, j.dump(2) + "\n");
+  if (!err.empty()) return {false, err};
   return {true, ""};
 }
 

@@ -154,14 +154,18 @@ bool linear_calibration(std::span<const BoardView> views, double xc, double yc, 
   return std::isfinite(rms);
 }
 
-// Parameter vector: [xc, yc, c, d, e, b0, b2..bN, (rvec, t) per view]; b_k = a_k scale^k.
+// Parameter vector: [xc, yc, c, s, unused, b0, b2..bN, (rvec, t) per view]; d = e = s; b_k = a_k scale^k.
 constexpr int kIntr = 5;
 int n_poly(int degree) { return degree; }
 
 void unpack(const Eigen::VectorXd& p, int degree, double scale, OcamModel& m, std::vector<BoardPose>& poses) {
   m.center_row_px = p(0);
   m.center_col_px = p(1);
-  m.c = p(2); m.d = p(3); m.e = p(4);
+  // The model is symmetric about the axis, so an image rotation is absorbed by rotating every pose: the
+  // antisymmetric part of [c d; e 1] is a gauge freedom. Fix it at zero: d = e = p(3) + p(4) (p(4) held at 0).
+  m.c = p(2);
+  m.d = p(3);
+  m.e = p(3);
   m.a.fill(0);
   int k = kIntr;
   for (int q = 0; q <= degree; ++q) {
@@ -256,6 +260,7 @@ OcamCalibration calibrate_ocam(std::span<const BoardView> views, int w, int h, i
     // Jacobian: intrinsic columns touch every residual, each view's pose columns only its own rows.
     Eigen::MatrixXd J = Eigen::MatrixXd::Zero(nr, np);
     for (int k = 0; k < np; ++k) {
+      if (k == 4) continue;  // the fixed gauge parameter (see unpack)
       const double hstep = 1e-6 * std::max(1.0, std::abs(p(k)));
       Eigen::VectorXd q = p;
       q(k) += hstep;
