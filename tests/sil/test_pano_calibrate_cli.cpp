@@ -7,6 +7,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "omni_optics.hpp"
+#include "scene.hpp"
+
 namespace {
 
 std::string slurp(const std::string& p) {
@@ -37,6 +40,49 @@ TEST(PanoCalibrateCli, CalibratesFromTheSiteAndARefusedRunKeepsTheFile) {
   const int rc = std::system((bin + " pano-calibrate --image " + street + " --survey " + scenes + "calibration.yaml --out " + cal + " 2> " + err).c_str());
   EXPECT_NE(rc, 0);
   EXPECT_NE(slurp(err).find("refused"), std::string::npos) << slurp(err);
+  EXPECT_EQ(slurp(cal), saved);
+}
+
+TEST(PanoCalibrateCli, APointsFileCalibratesAndAMalformedOneIsRefused) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "gd_sil_pano_points";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string bin = std::string(GUIDEDOG_BINARY_DIR) + "/firmware/guidedog";
+  const std::string site = (dir / "site.png").string(), cal = (dir / "cal.json").string();
+  ASSERT_EQ(std::system((bin + " render --scene calibration --out " + site + " > /dev/null").c_str()), 0);
+  // A trainer's points file: where each surveyed marker appears in each mirror (as a trainer would click
+  // it; here the exact projection) with its surveyed position in the vehicle frame.
+  const gd::sim::Scene scene = gd::sim::load_scene(gd::sim::resolve_scene_path("calibration"));
+  const gd::sim::OmniOptics optics{gd::sim::OmniCameraSpec{}};
+  auto write_points = [&](const fs::path& path, bool break_one) {
+    std::ofstream pts(path);
+    pts << "guidedog_points: 1\n";
+    for (gd::sim::MirrorId m : {gd::sim::MirrorId::a, gd::sim::MirrorId::b}) {
+      pts << (m == gd::sim::MirrorId::a ? "mirror_a:\n" : "mirror_b:\n");
+      for (std::size_t i = 0; i < scene.markers.size(); ++i) {
+        const auto& mk = scene.markers[i];
+        double col = 0, row = 0;
+        if (!optics.project(m, optics.v_to_m({mk.x_m, mk.y_m, mk.z_m}), col, row)) continue;
+        if (break_one && m == gd::sim::MirrorId::b && i == 3) {
+          pts << "  - {id: " << i << ", image: [" << col << ", " << row << "]}\n";  // the world position forgotten
+          continue;
+        }
+        pts << "  - {id: " << i << ", image: [" << col << ", " << row << "], world: [" << mk.x_m << ", " << mk.y_m << ", " << mk.z_m << "]}\n";
+      }
+    }
+  };
+  write_points(dir / "points.yaml", false);
+  write_points(dir / "bad_points.yaml", true);
+  const std::string out = (dir / "out.json").string();
+  ASSERT_EQ(std::system((bin + " pano-calibrate --image " + site + " --survey " + (dir / "points.yaml").string() + " --out " + cal + " > " + out).c_str()), 0);
+  EXPECT_NE(slurp(out).find("\"outliers\": []"), std::string::npos) << slurp(out);
+  const std::string saved = slurp(cal);
+  const std::string err = (dir / "err.txt").string();
+  // Malformed: a Mirror B point without its world position is refused with its line.
+  EXPECT_NE(std::system((bin + " pano-calibrate --image " + site + " --survey " + (dir / "bad_points.yaml").string() + " --out " + cal + " 2> " + err).c_str()), 0);
+  EXPECT_NE(slurp(err).find("bad_points.yaml:"), std::string::npos) << slurp(err);
+  EXPECT_NE(slurp(err).find("each point needs world"), std::string::npos) << slurp(err);
   EXPECT_EQ(slurp(cal), saved);
 }
 
