@@ -25,14 +25,6 @@ struct Options {
   int degree = 4;
 };
 
-std::string checksum(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : s) { h ^= c; h *= 1099511628211ULL; }
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "fnv1a64:%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
-
 int run(const Options& o) {
   namespace fs = std::filesystem;
   std::smatch mt;
@@ -99,7 +91,7 @@ int run(const Options& o) {
     nlohmann::json file = j;
     file["format"] = "guidedog-ocam-calibration";
     file["version"] = 1;
-    file["checksum"] = checksum(file.dump());
+    file["checksum"] = vision::fnv1a64_checksum(file.dump());
     const std::string err = vision::write_file_atomically(o.out, file.dump(2) + "\n");
     if (!err.empty()) {
       std::fprintf(stderr, "guidedog calibrate: %s\n", err.c_str());

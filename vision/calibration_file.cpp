@@ -19,14 +19,6 @@ namespace {
 
 using nlohmann::json;
 
-std::string fnv1a64(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : s) { h ^= c; h *= 1099511628211ULL; }
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "fnv1a64:%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
-
 json model_json(const RadialModel& m, double rms, const std::vector<int>& outliers) {
   json j;
   j["degree"] = m.degree;
@@ -85,7 +77,7 @@ FileStatus save_calibration(const std::string& path, const PanoCalibration& cal)
                 {"baseline_m", cal.mount.baseline_m}};
   j["mirror_a"] = model_json(cal.model_a, cal.rms_a_px, cal.outliers_a);
   j["mirror_b"] = model_json(cal.model_b, cal.rms_b_px, cal.outliers_b);
-  j["checksum"] = fnv1a64(j.dump());
+  j["checksum"] = fnv1a64_checksum(j.dump());
   const std::string err = write_file_atomically(path, j.dump(2) + "\n");
   if (!err.empty()) return {false, err};
   return {true, ""};
@@ -113,7 +105,7 @@ FileStatus load_calibration(const std::string& path, PanoCalibration& out) {
     const std::string sum = field(j, "checksum", json::value_t::string).get<std::string>();
     json body = j;
     body.erase("checksum");
-    if (fnv1a64(body.dump()) != sum) return {false, path + ": checksum mismatch: the file is corrupt"};
+    if (fnv1a64_checksum(body.dump()) != sum) return {false, path + ": checksum mismatch: the file is corrupt"};
     PanoCalibration c;
     const json& im = field(j, "image", json::value_t::object);
     c.width_px = static_cast<int>(num(im, "width_px"));

@@ -2,6 +2,8 @@
 // earlier calibration file as it was.
 #include <gtest/gtest.h>
 
+#include "../test_files.hpp"
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -12,12 +14,7 @@
 
 namespace {
 
-std::string slurp(const std::string& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using gd::test::slurp;
 
 const std::string& bin() {
   static const std::string b = std::string(GUIDEDOG_BINARY_DIR) + "/firmware/guidedog";

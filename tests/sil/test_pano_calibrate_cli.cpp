@@ -2,6 +2,8 @@
 // calibration leaves the saved file as it was.
 #include <gtest/gtest.h>
 
+#include "../test_files.hpp"
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -12,12 +14,7 @@
 
 namespace {
 
-std::string slurp(const std::string& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using gd::test::slurp;
 
 TEST(PanoCalibrateCli, CalibratesFromTheSiteAndARefusedRunKeepsTheFile) {
   namespace fs = std::filesystem;

@@ -2,6 +2,8 @@
 // with the simulator's ground truth.
 #include <gtest/gtest.h>
 
+#include "../test_files.hpp"
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -56,12 +58,7 @@ TEST(SimRun, DefaultPlanFinishesWithoutCollisionAndTheFirmwareOdometryIsTheRobot
   EXPECT_GT(std::hypot(truth.back()[1] - truth.back()[4], truth.back()[2] - truth.back()[5]), 0.01);
 }
 
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using gd::test::slurp;
 
 TEST(SimRun, TheSameSeedGivesTheSameRunAndAnotherSeedDoesNot) {
   namespace fs = std::filesystem;

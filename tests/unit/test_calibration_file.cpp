@@ -2,6 +2,8 @@
 // calibration and the saved file survive), and the quantized tables against the models.
 #include <gtest/gtest.h>
 
+#include "../test_files.hpp"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -31,12 +33,7 @@ std::string temp_path(const std::string& name) {
   return (dir / name).string();
 }
 
-std::string slurp(const std::string& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using test::slurp;
 
 TEST(CalibrationFile, RoundTripsExactly) {
   const PanoCalibration c = synthetic();
