@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <regex>
+#include <charconv>
 #include <stdexcept>
 
 #include "commands.hpp"
@@ -27,10 +27,15 @@ struct Options {
 
 int run(const Options& o) {
   namespace fs = std::filesystem;
-  std::smatch mt;
-  const std::regex board_re("^([0-9]+)x([0-9]+)$");
-  if (!std::regex_match(o.board, mt, board_re)) throw std::runtime_error("--board must be COLSxROWS inner corners, e.g. 6x7");
-  const int cols = std::stoi(mt[1]), rows = std::stoi(mt[2]);
+  int cols = 0, rows = 0;
+  {
+    const std::size_t x = o.board.find('x');
+    const char* b = o.board.data();
+    const auto r1 = std::from_chars(b, b + (x == std::string::npos ? 0 : x), cols);
+    const auto r2 = std::from_chars(b + x + 1, b + o.board.size(), rows);
+    if (x == std::string::npos || r1.ec != std::errc() || r1.ptr != b + x || r2.ec != std::errc() || r2.ptr != b + o.board.size())
+      throw std::runtime_error("--board must be COLSxROWS inner corners, e.g. 6x7");
+  }
   if (cols < 2 || rows < 2 || cols * rows < 6) throw std::runtime_error("--board needs at least 2x3 inner corners");
   if (!(o.square_mm > 0)) throw std::runtime_error("--square-mm must be positive");
   if (!fs::is_directory(o.images)) throw std::runtime_error(o.images + ": not a folder of images");
