@@ -15,6 +15,8 @@
 #include "drive_plan.hpp"
 #include "hal/board.hpp"
 #include "hal/pioneer/arcos_base_link.hpp"
+#include "vision/calibration_file.hpp"
+#include "vision/pano_tables.hpp"
 
 namespace gd::firmware {
 namespace {
@@ -25,6 +27,7 @@ struct RunOptions {
   std::string out_dir = "out/run";
   double tick_hz = 20;
   double max_time_s = 600;
+  std::string calibration;  // pano calibration file; the vision tables are built from it at start-up
 };
 
 bool save_frame(const hal::FrameView& f, const std::string& path) {
@@ -37,10 +40,28 @@ bool save_frame(const hal::FrameView& f, const std::string& path) {
 int run(const RunOptions& o) {
   namespace fs = std::filesystem;
   const DrivePlan plan = load_drive_plan(o.plan);
+  // Start-up: the calibration and the per-pixel table, once, before the loop (9.6 MB, never reallocated).
+  std::unique_ptr<vision::InversePanoTable> pano_table;
+  if (!o.calibration.empty()) {
+    vision::PanoCalibration cal;
+    const vision::FileStatus st = vision::load_calibration_or_previous(o.calibration, cal);
+    if (!st.ok) throw std::runtime_error("no usable calibration: " + st.reason);
+    if (!st.reason.empty()) std::fprintf(stderr, "guidedog: %s\n", st.reason.c_str());
+    if (cal.width_px > vision::kMaxImageWidth || cal.height_px > vision::kMaxImageHeight)
+      throw std::runtime_error(o.calibration + ": calibrated for " + std::to_string(cal.width_px) + "x" + std::to_string(cal.height_px) +
+                               ", larger than the tables hold");
+    pano_table = std::make_unique<vision::InversePanoTable>();
+    pano_table->build(cal);
+    std::printf("guidedog run: calibration %s (%dx%d, centre %.2f, %.2f), per-pixel table built\n", o.calibration.c_str(), cal.width_px,
+                cal.height_px, cal.center_col_px, cal.center_row_px);
+  }
   std::unique_ptr<hal::Board> board = hal::Board::create(o.board);
   fs::create_directories(o.out_dir);
   hal::Clock& clock = board->clock();
   hal::Camera& camera = board->camera();
+  if (pano_table && (pano_table->width_px != camera.width_px() || pano_table->height_px != camera.height_px()))
+    throw std::runtime_error(o.calibration + ": calibrated for " + std::to_string(pano_table->width_px) + "x" + std::to_string(pano_table->height_px) +
+                             " but the camera gives " + std::to_string(camera.width_px()) + "x" + std::to_string(camera.height_px()));
   hal::ArcosBaseLink link(board->base_serial());
   if (camera.start() != hal::Status::ok) throw std::runtime_error("camera failed to start");
 
@@ -126,6 +147,7 @@ CommandFn add_run_command(CLI::App& app) {
   sub->add_option("--exposure-latency", opt->board.exposure_latency_frames, "sim: frames until a new exposure shows")->capture_default_str();
   sub->add_option("--seed", opt->board.seed, "sim: random seed (0 = the scene's)")->capture_default_str();
   sub->add_option("--max-time", opt->max_time_s, "stop after this many seconds")->capture_default_str();
+  sub->add_option("--calibration", opt->calibration, "pano calibration file to load at start-up (falls back to FILE.prev)");
   sub->add_flag("--realtime", opt->board.realtime, "sim: run on the wall clock instead of the stepped clock");
   return [opt]() { return run(*opt); };
 }

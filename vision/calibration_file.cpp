@@ -132,4 +132,12 @@ FileStatus load_calibration(const std::string& path, PanoCalibration& out) {
   return {true, ""};
 }
 
+FileStatus load_calibration_or_previous(const std::string& path, PanoCalibration& out) {
+  const FileStatus first = load_calibration(path, out);
+  if (first.ok) return first;
+  const FileStatus prev = load_calibration(path + ".prev", out);
+  if (prev.ok) return {true, first.reason + "; using the previous calibration " + path + ".prev"};
+  return {false, first.reason + "; and " + prev.reason};
+}
+
 }  // namespace gd::vision

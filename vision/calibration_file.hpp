@@ -20,5 +20,8 @@ struct FileStatus {
 FileStatus save_calibration(const std::string& path, const PanoCalibration& cal);
 // Fills `out` only when the whole file is valid; otherwise `out` is untouched.
 FileStatus load_calibration(const std::string& path, PanoCalibration& out);
+// At start-up: `path`, or if it is refused, the previous version `path.prev` that the last save kept.
+// `reason` says what was refused and what is in use; ok is false only when neither file is valid.
+FileStatus load_calibration_or_previous(const std::string& path, PanoCalibration& out);
 
 }  // namespace gd::vision

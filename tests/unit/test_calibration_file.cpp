@@ -105,6 +105,27 @@ TEST(CalibrationFile, SavingKeepsThePreviousFileAndAFailedSaveChangesNothing) {
   EXPECT_TRUE(load_calibration(p, back).ok);
 }
 
+TEST(CalibrationFile, AtStartUpACorruptFileFallsBackToThePreviousOne) {
+  PanoCalibration c = synthetic();
+  const std::string p = temp_path("cal.json");
+  ASSERT_TRUE(save_calibration(p, c).ok);
+  c.center_col_px += 2.0;
+  ASSERT_TRUE(save_calibration(p, c).ok);  // the first one is now cal.json.prev
+  std::string text = slurp(p);
+  text.resize(text.size() / 3);  // power cut while copying by hand: truncated
+  std::ofstream(p) << text;
+  PanoCalibration out;
+  const FileStatus st = load_calibration_or_previous(p, out);
+  ASSERT_TRUE(st.ok) << st.reason;
+  EXPECT_NE(st.reason.find("using the previous calibration"), std::string::npos) << st.reason;
+  EXPECT_EQ(out.center_col_px, c.center_col_px - 2.0);
+  std::ofstream(p + ".prev") << "{}";
+  PanoCalibration none;
+  const FileStatus both = load_calibration_or_previous(p, none);
+  EXPECT_FALSE(both.ok);
+  EXPECT_NE(both.reason.find(".prev"), std::string::npos) << both.reason;
+}
+
 TEST(PanoTables, InverseTableMatchesTheModelsWithinItsQuantization) {
   const PanoCalibration c = synthetic();
   auto table = std::make_unique<InversePanoTable>();
