@@ -1,0 +1,79 @@
+// Exposure: the response is proportional to exposure in its middle range (the sensor's Fig 4.7), so from a
+// single unsaturated measurement the proportional guess is close; bracketing covers the clipped ends.
+#include "exposure_control.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gd::vision {
+
+WindowIntensity window_intensity(const RgbView& img, const PixelWindow& w) {
+  double sum = 0;
+  long n = 0, sat = 0;
+  for (int r = w.row0; r < w.row1; ++r) {
+    const std::uint8_t* p = img.at(w.col0, r);
+    for (int c = w.col0; c < w.col1; ++c, p += 3) {
+      sum += 0.299 * p[0] + 0.587 * p[1] + 0.114 * p[2];
+      sat += (p[0] >= 250 || p[1] >= 250 || p[2] >= 250);
+      ++n;
+    }
+  }
+  WindowIntensity out;
+  if (n > 0) {
+    out.mean_y = sum / static_cast<double>(n);
+    out.saturated_frac = static_cast<double>(sat) / static_cast<double>(n);
+  }
+  return out;
+}
+
+ExposureController::ExposureController(float min_ms, float max_ms, double target, double tol, int max_steps)
+    : min_ms_(min_ms), max_ms_(max_ms), target_(target), tol_(tol), max_steps_(max_steps) {}
+
+void ExposureController::start(float current_ms) {
+  expected_ms_ = current_ms;
+  steps_ = 0;
+  have_lo_ = have_hi_ = hi_saturated_ = false;
+}
+
+ExposureController::Step ExposureController::update(float frame_ms, const WindowIntensity& w) {
+  Step s;
+  if (std::abs(frame_ms - expected_ms_) > 1e-4f * std::max(1.0f, expected_ms_)) return s;  // old exposure still showing
+  const double y = w.mean_y;
+  const bool saturated = w.saturated_frac > 0.05;
+  if (!saturated && std::abs(y - target_) <= tol_) {
+    s.state = State::settled;
+    return s;
+  }
+  if (y < target_ && !saturated) {
+    if (!have_lo_ || frame_ms > lo_e_) { lo_e_ = frame_ms; lo_y_ = y; have_lo_ = true; }
+  } else {
+    if (!have_hi_ || frame_ms < hi_e_) { hi_e_ = frame_ms; hi_y_ = y; hi_saturated_ = saturated; have_hi_ = true; }
+  }
+  double next = frame_ms;
+  if (have_lo_ && have_hi_ && !hi_saturated_) {
+    next = lo_e_ + (target_ - lo_y_) * (hi_e_ - lo_e_) / (hi_y_ - lo_y_);  // linear interpolation in the bracket
+  } else if (have_lo_) {
+    next = lo_y_ > 2.0 ? lo_e_ * target_ / lo_y_ : lo_e_ * 8.0;           // proportional, or widen the bracket
+    if (have_hi_) next = std::min(next, 0.5 * (lo_e_ + hi_e_));           // stay inside it (the top is clipped)
+  } else {
+    next = hi_saturated_ ? hi_e_ / 4.0 : hi_e_ * target_ / hi_y_;
+  }
+  next = std::clamp(next, static_cast<double>(min_ms_), static_cast<double>(max_ms_));
+  if (std::abs(next - frame_ms) < 1e-6) {
+    s.state = State::gave_up;
+    s.reason = y < target_ ? "too dark: the longest exposure does not reach the learned intensity"
+                           : "too bright: the shortest exposure does not come down to the learned intensity";
+    return s;
+  }
+  if (++steps_ > max_steps_) {
+    s.state = State::gave_up;
+    s.reason = "no convergence within the allowed steps: the light is changing faster than the camera";
+    return s;
+  }
+  expected_ms_ = static_cast<float>(next);
+  s.state = State::adjusting;
+  s.request_ms = expected_ms_;
+  return s;
+}
+
+}  // namespace gd::vision

@@ -1,0 +1,43 @@
+// Environment intensity (thesis Alg 3.2, eqs 3.7-3.8) and dynamic exposure adjustment (Alg 4.2): bracket the
+// learned intensity, then interpolate, acting only on frames taken with the exposure last asked for (the
+// camera shows a new exposure some frames later).
+#pragma once
+#include "ground_matching.hpp"
+#include "image_view.hpp"
+
+namespace gd::vision {
+
+struct WindowIntensity {
+  double mean_y = 0;          // eq 3.7 luma, averaged over the window (eq 3.8)
+  double saturated_frac = 0;  // pixels with a channel at 250 or more
+};
+WindowIntensity window_intensity(const RgbView& img, const PixelWindow& win);
+
+class ExposureController {
+ public:
+  enum class State : std::uint8_t { waiting, adjusting, settled, gave_up };
+  struct Step {
+    State state = State::waiting;
+    float request_ms = 0;   // exposure to ask the camera for (adjusting)
+    const char* reason = "";
+  };
+
+  // target: the learned environment intensity; tolerance: Thr_Y.
+  ExposureController(float min_ms, float max_ms, double target_y, double tolerance_y, int max_steps = 12);
+  // Starts an adjustment from the exposure the camera has now.
+  void start(float current_ms);
+  // One captured frame: the exposure it was really taken with (FrameView::exposure_ms) and its intensity.
+  Step update(float frame_exposure_ms, const WindowIntensity& w);
+  int steps() const { return steps_; }
+
+ private:
+  float min_ms_, max_ms_;
+  double target_, tol_;
+  int max_steps_, steps_ = 0;
+  float expected_ms_ = 0;
+  bool have_lo_ = false, have_hi_ = false;
+  double lo_e_ = 0, lo_y_ = 0, hi_e_ = 0, hi_y_ = 0;  // exposures known to give too little / too much
+  bool hi_saturated_ = false;
+};
+
+}  // namespace gd::vision
