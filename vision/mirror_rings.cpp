@@ -114,14 +114,12 @@ MirrorRings find_mirror_rings(const RgbView& img, const RingSearch& cfg) {
   for (int k = 0; k < cfg.rays; ++k) {
     const double th = 2 * M_PI * k / cfg.rays, dc = std::cos(th), dr = std::sin(th);
     double best = 0, best_r = -1;
-    double prev = luma_at(img, cx + r0 * dc, cy + r0 * dr);
     std::vector<double> prof;
     for (double r = r0; r <= r1; r += 0.5) prof.push_back(luma_at(img, cx + r * dc, cy + r * dr));
     for (std::size_t i = 2; i + 2 < prof.size(); ++i) {
       const double g = std::abs(prof[i + 2] + prof[i + 1] - prof[i - 1] - prof[i - 2]);
       if (g > best) { best = g; best_r = r0 + 0.5 * static_cast<double>(i); }
     }
-    (void)prev;
     if (best < 8 || best_r < 0) continue;
     bx.push_back(cx + best_r * dc);
     by.push_back(cy + best_r * dr);

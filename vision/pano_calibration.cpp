@@ -106,14 +106,11 @@ CalibrationResult calibrate_from_leds(const RgbView& img, std::span<const KnownP
     std::sort(sv.begin(), sv.end(), [](const S& p, const S& q) { return p.alpha > q.alpha; });
     for (const S& s : sv) {
       B* best = nullptr;
-      int near = 0;
       for (B& b : bl) {
         if (b.used || std::abs(wrap_pi(b.theta - s.theta)) > tol) continue;
-        ++near;
         if (!best || b.r < best->r) best = &b;  // survey sorted by elevation: take the innermost free blob
       }
       if (!best) continue;
-      (void)near;
       best->used = true;
       KnownPoint k = *s.k;
       k.col_px = best->b->col_px;

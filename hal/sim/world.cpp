@@ -442,14 +442,12 @@ Rgb World::ground_albedo(float x, float y, std::uint16_t& object_id) const {
   }
   // Nearest sidewalk segment gives the local frame (along, lateral) for the slab texture.
   float best = kInf, along = 0, lat = 0;
-  const Seg* seg = &segs_[0];
   for (const Seg& sg : segs_) {
     const float px = x - sg.ax, py = y - sg.ay;
     const float a = std::clamp(px * sg.ux + py * sg.uy, 0.0f, sg.len);
     const float qx = px - a * sg.ux, qy = py - a * sg.uy, d2 = qx * qx + qy * qy;
-    if (d2 < best) { best = d2; along = px * sg.ux + py * sg.uy; lat = sg.ux * py - sg.uy * px; seg = &sg; }
+    if (d2 < best) { best = d2; along = px * sg.ux + py * sg.uy; lat = sg.ux * py - sg.uy * px; }
   }
-  (void)seg;
   const float half_w = static_cast<float>(0.5 * scene_.sidewalk.width_m);
   const float side_lat = lat * static_cast<float>(scene_.sidewalk.curb_side);
   const float fine = hash_signed(hash2(static_cast<int>(std::floor(x * 40)), static_cast<int>(std::floor(y * 40)), 3));

@@ -36,16 +36,7 @@ TEST(GroundMatching, LearnedFromTheCalibrationLineAgreesWithTheGeometry) {
   geo->reset(win);
   learned->reset(win);
   vision::build_geometric(cal.cal, *geo);
-  // Mirror B's part of the image that the window's ground maps to: render only the two regions.
-  double bc0 = 1e9, br0 = 1e9, bc1 = -1e9, br1 = -1e9;
-  for (int r = win.row0; r < win.row1; ++r)
-    for (int c = win.col0; c < win.col1; ++c) {
-      double bc = 0, br = 0;
-      if (!geo->lookup(c, r, bc, br)) continue;
-      bc0 = std::min(bc0, bc); br0 = std::min(br0, br); bc1 = std::max(bc1, bc); br1 = std::max(br1, br);
-    }
   const sim::Roi roi_a{win.col0, win.row0, win.col1, win.row1};
-  (void)bc0; (void)br0; (void)bc1; (void)br1;
   // All of Mirror B: Alg 6.4 scans B's whole radius at each azimuth, so no stale pixels may remain there.
   const int cb = static_cast<int>(cal.cal.center_col_px), rb = static_cast<int>(cal.cal.center_row_px), bb = static_cast<int>(cal.cal.rim_b_px) + 2;
   const sim::Roi roi_b{cb - bb, rb - bb, cb + bb + 1, rb + bb + 1};
