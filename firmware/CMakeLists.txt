@@ -4,7 +4,7 @@ target_compile_definitions(guidedog PRIVATE GUIDEDOG_SOURCE_DIR="${PROJECT_SOURC
 target_link_libraries(guidedog PRIVATE gd_board gd_pioneer gd_vision gd_mission CLI11::CLI11 yaml-cpp nlohmann_json::nlohmann_json ${OpenCV_LIBS} gd_warnings)
 target_include_directories(guidedog SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 if(GUIDEDOG_BOARD STREQUAL "sim")
-  target_sources(guidedog PRIVATE sim_tools.cpp)
+  target_sources(guidedog PRIVATE sim_tools.cpp eval_perception.cpp)
   target_link_libraries(guidedog PRIVATE gd_sim)
 endif()
 install(TARGETS guidedog RUNTIME DESTINATION bin)

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "eval_perception.hpp"
 #include "omni_optics.hpp"
 #include "renderer.hpp"
 #include "scene.hpp"
@@ -66,6 +67,19 @@ int render(const RenderOptions& o) {
 }  // namespace
 
 void add_board_tools(CLI::App& app, std::vector<std::pair<CLI::App*, CommandFn>>& out) {
+  {
+    auto opt = std::make_shared<EvalPerceptionOptions>();
+    CLI::App* ev = app.add_subcommand("eval", "sim: evaluate the firmware against the simulator's ground truth");
+    ev->require_subcommand(1);
+    CLI::App* sub = ev->add_subcommand("perception", "every detector on rendered frames at many poses and lights; prints one JSON object");
+    sub->add_option("--scene", opt->scene, "scene whose sidewalk, curb and landmark appearance to use")->capture_default_str();
+    sub->add_option("--frames", opt->frames, "frames per detector with the object (as many again without)")->capture_default_str();
+    sub->add_option("--seed", opt->seed, "random seed of poses and lights")->capture_default_str();
+    sub->add_option("--calibration", opt->calibration, "pano calibration file (default: calibrate from the calibration site first)");
+    sub->add_option("--only", opt->only, "one detector")->check(CLI::IsMember({"light_pole", "hydrant", "curb", "obstacle"}));
+    sub->add_flag("--verbose", opt->verbose, "one line per frame on stderr");
+    out.emplace_back(sub, [opt]() { return eval_perception(*opt); });
+  }
   {
     auto opt = std::make_shared<RenderOptions>();
     CLI::App* sub = app.add_subcommand("render", "sim: write the omni-image of a scene at a pose (PNG)");

@@ -26,8 +26,8 @@ WindowIntensity window_intensity(const RgbView& img, const PixelWindow& w) {
   return out;
 }
 
-ExposureController::ExposureController(float min_ms, float max_ms, double target, double tol, int max_steps)
-    : min_ms_(min_ms), max_ms_(max_ms), target_(target), tol_(tol), max_steps_(max_steps) {}
+ExposureController::ExposureController(float min_ms, float max_ms, double target, double tol, int max_steps, double max_saturated)
+    : min_ms_(min_ms), max_ms_(max_ms), target_(target), tol_(tol), max_steps_(max_steps), max_saturated_(max_saturated) {}
 
 void ExposureController::start(float current_ms) {
   expected_ms_ = current_ms;
@@ -39,7 +39,7 @@ ExposureController::Step ExposureController::update(float frame_ms, const Window
   Step s;
   if (std::abs(frame_ms - expected_ms_) > 1e-4f * std::max(1.0f, expected_ms_)) return s;  // old exposure still showing
   const double y = w.mean_y;
-  const bool saturated = w.saturated_frac > 0.05;
+  const bool saturated = w.saturated_frac > max_saturated_;
   if (!saturated && std::abs(y - target_) <= tol_) {
     s.state = State::settled;
     return s;
@@ -47,16 +47,17 @@ ExposureController::Step ExposureController::update(float frame_ms, const Window
   if (y < target_ && !saturated) {
     if (!have_lo_ || frame_ms > lo_e_) { lo_e_ = frame_ms; lo_y_ = y; have_lo_ = true; }
   } else {
-    if (!have_hi_ || frame_ms < hi_e_) { hi_e_ = frame_ms; hi_y_ = y; hi_saturated_ = saturated; have_hi_ = true; }
+    if (!have_hi_ || frame_ms < hi_e_) { hi_e_ = frame_ms; hi_y_ = y; hi_saturated_ = saturated; hi_sat_frac_ = w.saturated_frac; have_hi_ = true; }
   }
   double next = frame_ms;
   if (have_lo_ && have_hi_ && !hi_saturated_) {
     next = lo_e_ + (target_ - lo_y_) * (hi_e_ - lo_e_) / (hi_y_ - lo_y_);  // linear interpolation in the bracket
   } else if (have_lo_) {
     next = lo_y_ > 2.0 ? lo_e_ * target_ / lo_y_ : lo_e_ * 8.0;           // proportional, or widen the bracket
-    if (have_hi_) next = std::min(next, 0.5 * (lo_e_ + hi_e_));           // stay inside it (the top is clipped)
+    if (have_hi_) next = std::min(next, lo_e_ + 0.9 * (hi_e_ - lo_e_));  // stay inside it (the top is clipped)
   } else {
-    next = hi_saturated_ ? hi_e_ / 4.0 : hi_e_ * target_ / hi_y_;
+    // Clipped: the mean says little, the clipped share says how far off it is (all clipped: 16x too long).
+    next = hi_saturated_ ? hi_e_ / (2.0 + 14.0 * hi_sat_frac_) : hi_e_ * target_ / hi_y_;
   }
   next = std::clamp(next, static_cast<double>(min_ms_), static_cast<double>(max_ms_));
   if (std::abs(next - frame_ms) < 1e-6) {

@@ -23,7 +23,9 @@ class ExposureController {
   };
 
   // target: the learned environment intensity; tolerance: Thr_Y.
-  ExposureController(float min_ms, float max_ms, double target_y, double tolerance_y, int max_steps = 12);
+  // max_saturated: above this fraction of clipped pixels the mean no longer follows the exposure and the
+  // frame counts as too bright whatever its mean (a window with some sky or a sunlit rim stays below it).
+  ExposureController(float min_ms, float max_ms, double target_y, double tolerance_y, int max_steps = 12, double max_saturated = 0.2);
   // Starts an adjustment from the exposure the camera has now.
   void start(float current_ms);
   // One captured frame: the exposure it was really taken with (FrameView::exposure_ms) and its intensity.
@@ -34,10 +36,12 @@ class ExposureController {
   float min_ms_, max_ms_;
   double target_, tol_;
   int max_steps_, steps_ = 0;
+  double max_saturated_;
   float expected_ms_ = 0;
   bool have_lo_ = false, have_hi_ = false;
   double lo_e_ = 0, lo_y_ = 0, hi_e_ = 0, hi_y_ = 0;  // exposures known to give too little / too much
   bool hi_saturated_ = false;
+  double hi_sat_frac_ = 0;
 };
 
 }  // namespace gd::vision

@@ -1,0 +1,20 @@
+// `guidedog eval perception`: every detector on rendered frames of the simulated dog against its ground truth.
+#pragma once
+#include <cstdint>
+#include <string>
+
+namespace gd::firmware {
+
+struct EvalPerceptionOptions {
+  std::string scene = "default";  // appearance of sidewalk, curb, landmarks (the layout is the evaluation's own)
+  int frames = 200;               // per detector (and as many without the object, for false positives)
+  std::uint64_t seed = 1;
+  std::string calibration;        // pano calibration file; default: calibrate from the calibration site first
+  std::string only;               // one detector: light_pole, hydrant, curb, obstacle
+  bool verbose = false;           // one line per frame on stderr
+};
+
+// Prints one JSON object on stdout; returns the exit code.
+int eval_perception(const EvalPerceptionOptions& o);
+
+}  // namespace gd::firmware

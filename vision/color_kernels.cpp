@@ -1,0 +1,144 @@
+// HSI conversions and the fused colour threshold kernels.
+#include "color_kernels.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cassert>
+#include <cmath>
+
+namespace gd::vision {
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+// 65536 / sum for sum in 1..765: S x 255 = 255 - (765 min / sum) without a division.
+constexpr std::array<std::uint32_t, 766> make_recip() {
+  std::array<std::uint32_t, 766> t{};
+  for (int s = 1; s < 766; ++s) t[s] = static_cast<std::uint32_t>((765u * 65536u + s / 2) / s);
+  return t;
+}
+constexpr std::array<std::uint32_t, 766> kRecip765 = make_recip();
+}  // namespace
+
+void rgb_to_hsi(int r, int g, int b, double& h_deg, double& s, double& i) {
+  const int sum = r + g + b;
+  i = sum / 765.0;
+  s = sum > 0 ? 1.0 - 3.0 * std::min({r, g, b}) / sum : 0.0;
+  const double a = 2.0 * r - g - b, bb = std::sqrt(3.0) * (g - b);
+  h_deg = (a == 0 && bb == 0) ? 0.0 : std::atan2(bb, a) * 180.0 / kPi;
+  if (h_deg < 0) h_deg += 360.0;
+}
+
+HueSatTest::HueSatTest(const HueSatRange& r) : any_hue(r.any_hue) {
+  double span = std::fmod(r.h_max_deg - r.h_min_deg + 720.0, 360.0);
+  if (r.h_max_deg - r.h_min_deg >= 360.0) any_hue = true;
+  wide = span > 180.0;
+  const double h0 = r.h_min_deg * kPi / 180, h1 = r.h_max_deg * kPi / 180;
+  // p = (a, sqrt(3) bb); cross(u, p) = cos h sqrt(3) bb - sin h a.
+  c0 = static_cast<std::int32_t>(std::lround(1024 * std::sqrt(3.0) * std::cos(h0)));
+  s0 = static_cast<std::int32_t>(std::lround(1024 * std::sin(h0)));
+  c1 = static_cast<std::int32_t>(std::lround(1024 * std::sqrt(3.0) * std::cos(h1)));
+  s1 = static_cast<std::int32_t>(std::lround(1024 * std::sin(h1)));
+  k_lo = static_cast<std::int32_t>(std::lround(1024 * (1.0 - std::clamp<double>(r.s_min, 0, 1))));
+  k_hi = static_cast<std::int32_t>(std::lround(1024 * (1.0 - std::clamp<double>(r.s_max, 0, 1))));
+}
+
+void hue_sat_threshold(const RgbView& img, const PixelWindow& win, const HueSatTest& t, std::span<std::uint8_t> mask, int stride) {
+  assert(win.width() <= stride && static_cast<std::size_t>(win.height()) * stride <= mask.size());
+  const int w = win.width();
+  const std::int32_t c0 = t.c0, s0 = t.s0, c1 = t.c1, s1 = t.s1, klo = t.k_lo, khi = t.k_hi;
+  const bool any = t.any_hue, wide = t.wide;
+  for (int r = win.row0; r < win.row1; ++r) {
+    const std::uint8_t* p = img.at(win.col0, r);
+    std::uint8_t* out = mask.data() + static_cast<std::size_t>(r - win.row0) * stride;
+    // Branch-free body: the compiler vectorizes the stride-3 loads.
+    for (int c = 0; c < w; ++c) {
+      const std::int32_t R = p[3 * c], G = p[3 * c + 1], B = p[3 * c + 2];
+      const std::int32_t a = 2 * R - G - B, bb = G - B, sum = R + G + B;
+      const std::int32_t m = std::min(R, std::min(G, B));
+      const std::int32_t x0 = c0 * bb - s0 * a, x1 = s1 * a - c1 * bb;
+      const bool in_narrow = (x0 >= 0) & (x1 >= 0);
+      const bool in_wide = (x0 >= 0) | (x1 >= 0);
+      const bool hue = any | (wide ? in_wide : in_narrow);
+      const bool sat = (sum > 0) & (3072 * m <= klo * sum) & (3072 * m >= khi * sum);
+      out[c] = static_cast<std::uint8_t>(hue & sat);
+    }
+  }
+}
+
+void hue_gated_saturation(const RgbView& img, const PixelWindow& win, const HueSatTest& t, std::span<std::uint8_t> out, int stride) {
+  assert(win.width() <= stride && static_cast<std::size_t>(win.height()) * stride <= out.size());
+  const int w = win.width();
+  for (int r = win.row0; r < win.row1; ++r) {
+    const std::uint8_t* p = img.at(win.col0, r);
+    std::uint8_t* o = out.data() + static_cast<std::size_t>(r - win.row0) * stride;
+    for (int c = 0; c < w; ++c) {
+      const int R = p[3 * c], G = p[3 * c + 1], B = p[3 * c + 2];
+      const int sum = R + G + B, m = std::min(R, std::min(G, B));
+      const std::uint32_t s8 = 255u - ((static_cast<std::uint32_t>(m) * kRecip765[sum]) >> 16);
+      const bool ok = t.hue_ok(R, G, B) && sum > 0;
+      o[c] = ok ? static_cast<std::uint8_t>(std::max<std::uint32_t>(1u, s8)) : std::uint8_t{0};
+    }
+  }
+}
+
+void threshold_bytes(std::span<const std::uint8_t> in, int width, int height, int stride, std::uint8_t lo, std::uint8_t hi,
+                     std::span<std::uint8_t> mask) {
+  assert(static_cast<std::size_t>(height) * stride <= in.size() && static_cast<std::size_t>(height) * stride <= mask.size());
+  for (int r = 0; r < height; ++r) {
+    const std::uint8_t* a = in.data() + static_cast<std::size_t>(r) * stride;
+    std::uint8_t* m = mask.data() + static_cast<std::size_t>(r) * stride;
+    for (int c = 0; c < width; ++c) m[c] = static_cast<std::uint8_t>((a[c] >= lo) & (a[c] <= hi) & (a[c] != 0));
+  }
+}
+
+void intensity(const RgbView& img, const PixelWindow& win, std::span<std::uint8_t> out, int stride) {
+  assert(win.width() <= stride && static_cast<std::size_t>(win.height()) * stride <= out.size());
+  const int w = win.width();
+  for (int r = win.row0; r < win.row1; ++r) {
+    const std::uint8_t* p = img.at(win.col0, r);
+    std::uint8_t* o = out.data() + static_cast<std::size_t>(r - win.row0) * stride;
+    // (x * 21846) >> 16 == x / 3 for x in 0..765.
+    for (int c = 0; c < w; ++c) o[c] = static_cast<std::uint8_t>(((p[3 * c] + p[3 * c + 1] + p[3 * c + 2]) * 21846) >> 16);
+  }
+}
+
+bool learn_hue_sat(std::span<const std::uint8_t> rgb, HueSatRange& out, double margin_deg, double margin_s, double min_colourful_s) {
+  const std::size_t n = rgb.size() / 3;
+  if (n < 20) return false;
+  // Work on a bounded sample so that learning stays allocation-free: every k-th pixel, at most 4096.
+  constexpr std::size_t kMax = 4096;
+  std::array<double, kMax> hs{}, ss{};
+  const std::size_t step = (n + kMax - 1) / kMax;
+  std::size_t m = 0;
+  double sx = 0, sy = 0;
+  for (std::size_t k = 0; k < n && m < kMax; k += step, ++m) {
+    double h = 0, s = 0, i = 0;
+    rgb_to_hsi(rgb[3 * k], rgb[3 * k + 1], rgb[3 * k + 2], h, s, i);
+    hs[m] = h;
+    ss[m] = s;
+    sx += std::cos(h * kPi / 180);
+    sy += std::sin(h * kPi / 180);
+  }
+  std::sort(ss.begin(), ss.begin() + static_cast<long>(m));
+  const double s_lo = ss[m / 100], s_hi = ss[m - 1 - m / 100], s_med = ss[m / 2];
+  out.s_min = static_cast<float>(std::max(0.0, s_lo - margin_s));
+  out.s_max = static_cast<float>(std::min(1.0, s_hi + margin_s));
+  out.any_hue = s_med < min_colourful_s;
+  if (!out.any_hue) {
+    // Hue deviations from the circular mean; the 1st and 99th percentiles bound the wedge.
+    const double mean = std::atan2(sy, sx) * 180 / kPi;
+    for (std::size_t k = 0; k < m; ++k) hs[k] = std::remainder(hs[k] - mean, 360.0);
+    std::sort(hs.begin(), hs.begin() + static_cast<long>(m));
+    const double d_lo = hs[m / 100] - margin_deg, d_hi = hs[m - 1 - m / 100] + margin_deg;
+    if (d_hi - d_lo >= 300) {
+      out.any_hue = true;
+    } else {
+      out.h_min_deg = static_cast<float>(std::fmod(mean + d_lo + 720.0, 360.0));
+      out.h_max_deg = static_cast<float>(std::fmod(mean + d_hi + 720.0, 360.0));
+    }
+  }
+  if (out.any_hue) { out.h_min_deg = 0; out.h_max_deg = 360; }
+  return true;
+}
+
+}  // namespace gd::vision

@@ -1,0 +1,170 @@
+// Curb detection on the ground grid.
+#include "curb_detector.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+
+#include "omni_geometry.hpp"
+
+namespace gd::vision {
+
+void CurbGrid::build(const PanoCalibration& cal, const CurbWindowSpec& s) {
+  spec_ = s;
+  width_ = cal.width_px;
+  height_ = cal.height_px;
+  rows_ = std::min(kRows, static_cast<int>(std::floor((s.x1_m - s.x0_m) / s.dx_m)) + 1);
+  cols_ = std::min(kCols, static_cast<int>(std::floor((s.lat1_m - s.lat0_m) / s.dlat_m)) + 1);
+  for (int r = 0; r < rows_; ++r)
+    for (int c = 0; c < cols_; ++c) {
+      const double x = s.x0_m + r * s.dx_m, y = s.side * (s.lat0_m + c * s.dlat_m);
+      const Eigen::Vector3d q = vehicle_to_mirror(cal.mount, {x, y, 0.0});
+      double col = 0, row = 0;
+      std::int32_t v = -1;
+      if (cal.ray_to_pixel(Mirror::a, std::atan2(q.z(), std::hypot(q.x(), q.y())), std::atan2(q.y(), q.x()), col, row)) {
+        const int ic = static_cast<int>(std::lround(col)), ir = static_cast<int>(std::lround(row));
+        if (ic >= 1 && ir >= 1 && ic + 1 < width_ && ir + 1 < height_) v = ir * width_ + ic;
+      }
+      pix_[static_cast<std::size_t>(r) * kCols + c] = v;
+    }
+}
+
+namespace {
+constexpr std::uint32_t recip(int s) { return s > 0 ? static_cast<std::uint32_t>((255u * 65536u) / static_cast<unsigned>(s)) : 0u; }
+
+// Deterministic robust line fit (pairs from the two ends, then least squares on the inliers).
+bool fit_line(const float* x, const float* y, int n, double tol, double& a, double& b, double& rms, int& inliers, double& span) {
+  if (n < 2) return false;
+  int best = -1;
+  double ba = 0, bb = 0;
+  const int q = std::max(1, n / 3);
+  for (int i = 0; i < q; i += std::max(1, q / 8))
+    for (int j = n - 1; j >= n - q; j -= std::max(1, q / 8)) {
+      if (x[j] - x[i] < 1e-3f) continue;
+      const double sa = (y[j] - y[i]) / (x[j] - x[i]), sb = y[i] - sa * x[i];
+      int cnt = 0;
+      for (int k = 0; k < n; ++k) cnt += std::abs(y[k] - (sa * x[k] + sb)) < tol;
+      if (cnt > best) { best = cnt; ba = sa; bb = sb; }
+    }
+  if (best < 2) return false;
+  // Two rounds of least squares on the inliers of the current line.
+  for (int round = 0; round < 2; ++round) {
+    double sx = 0, sy = 0, sxx = 0, sxy = 0, lo = 1e9, hi = -1e9;
+    int m = 0;
+    for (int k = 0; k < n; ++k) {
+      if (std::abs(y[k] - (ba * x[k] + bb)) >= tol) continue;
+      sx += x[k]; sy += y[k]; sxx += double(x[k]) * x[k]; sxy += double(x[k]) * y[k];
+      lo = std::min<double>(lo, x[k]); hi = std::max<double>(hi, x[k]);
+      ++m;
+    }
+    const double det = m * sxx - sx * sx;
+    if (m < 2 || det <= 1e-12) return false;
+    ba = (m * sxy - sx * sy) / det;
+    bb = (sy - ba * sx) / m;
+    span = hi - lo;
+    inliers = m;
+  }
+  double e = 0;
+  int m = 0;
+  for (int k = 0; k < n; ++k) {
+    const double r = y[k] - (ba * x[k] + bb);
+    if (std::abs(r) < tol) { e += r * r; ++m; }
+  }
+  rms = m ? std::sqrt(e / m) : 1e9;
+  a = ba;
+  b = bb;
+  return true;
+}
+}  // namespace
+
+CurbResult detect_curb(const RgbView& img, const CurbGrid& g, const CurbParams& p, CurbScratch& s) {
+  CurbResult res;
+  if (g.rows() == 0 || img.width_px != g.width_px() || img.height_px != g.height_px()) { res.status = DetectionStatus::fail(Reason::not_in_window); return res; }
+  const HueSatTest test(p.color);
+  const int rows = g.rows(), cols = g.cols();
+  // Per sample: the saturation of the 3x3 mean colour where the hue passes (1..255), else 0.
+  int seen = 0;
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c) {
+      const std::int32_t i = g.pixel(r, c);
+      std::uint8_t v = 0;
+      if (i >= 0) {
+        ++seen;
+        const int col = i % img.width_px, row = i / img.width_px;
+        // 3x3 mean colour; 5x5 for a gray curb, whose saturation differs from the sidewalk's by little more
+        // than the noise of one pixel.
+        int R = 0, G = 0, B = 0;
+        const int rad = (p.color.any_hue && col >= 2 && row >= 2 && col + 2 < img.width_px && row + 2 < img.height_px) ? 2 : 1;
+        for (int dr = -rad; dr <= rad; ++dr) {
+          const std::uint8_t* q = img.at(col - rad, row + dr);
+          for (int dc = 0; dc <= 2 * rad; ++dc) { R += q[3 * dc]; G += q[3 * dc + 1]; B += q[3 * dc + 2]; }
+        }
+        if (rad == 2) { R = R * 9 / 25; G = G * 9 / 25; B = B * 9 / 25; }
+        const int sum = R + G + B, m = std::min(R, std::min(G, B));
+        if (sum > 0 && test.hue_ok(R, G, B)) {
+          const int s8 = 255 - static_cast<int>((static_cast<std::uint64_t>(3 * m) * recip(sum)) >> 16);
+          v = static_cast<std::uint8_t>(std::clamp(s8, 1, 255));
+        }
+      }
+      s.s8[static_cast<std::size_t>(r) * CurbGrid::kCols + c] = v;
+    }
+  if (seen < p.min_points * p.run) { res.status = DetectionStatus::fail(Reason::not_in_window); return res; }
+  // The separating bound: a colourful curb is more saturated than the sidewalk (vary S_min, Alg 6.2); a
+  // gray one is less (vary S_max).
+  const bool vary_max = p.color.any_hue;
+  const float learned = vary_max ? p.color.s_max : p.color.s_min;
+  bool any = false;
+  double best_rms = 1e9;
+  Reason why = Reason::too_few_points;
+  const int steps = std::max(1, p.steps);
+  for (int k = 0; k < steps; ++k) {
+    const float f = steps == 1 ? 1.0f : (1.0f - p.s_spread) + 2.0f * p.s_spread * static_cast<float>(k) / static_cast<float>(steps - 1);
+    const float bound = std::clamp(learned * f, 0.0f, 1.0f);
+    const int lo = vary_max ? 1 : std::max(1, static_cast<int>(std::lround(bound * 255)));
+    const int hi = vary_max ? std::max(1, static_cast<int>(std::lround(bound * 255))) : static_cast<int>(std::lround(p.color.s_max * 255));
+    int n = 0;
+    for (int r = 0; r < rows; ++r) {
+      const std::uint8_t* row = s.s8.data() + static_cast<std::size_t>(r) * CurbGrid::kCols;
+      int runlen = 0;
+      for (int c = 0; c < cols; ++c) {
+        if (g.pixel(r, c) < 0) { runlen = 0; continue; }
+        const bool in = row[c] >= lo && row[c] <= hi;
+        runlen = in ? runlen + 1 : 0;
+        if (runlen == p.run) {
+          const int c0 = c - p.run + 1;
+          if (c0 == 0) break;  // curb colour from the first sample on: the dog's side is not sidewalk here
+          s.px[n] = static_cast<float>(g.spec().x0_m + r * g.spec().dx_m);
+          s.py[n] = static_cast<float>(g.spec().lat0_m + (c0 - 0.5) * g.spec().dlat_m);
+          ++n;
+          break;
+        }
+      }
+    }
+    if (n < p.min_points) continue;
+    double a = 0, b = 0, rms = 0, span = 0;
+    int inl = 0;
+    if (!fit_line(s.px.data(), s.py.data(), n, p.inlier_m, a, b, rms, inl, span)) continue;
+    if (inl < p.min_points || span < p.min_span_m || inl < n / 3) { why = Reason::ambiguous; continue; }
+    // Rank by fitting error, penalized by the share of rows that are not inliers.
+    const double score = rms + 0.02 * (1.0 - static_cast<double>(inl) / rows);
+    if (score < best_rms) {
+      best_rms = score;
+      any = true;
+      res.slope = a;
+      res.offset_m = b;
+      res.rms_m = rms;
+      res.points = n;
+      res.inliers = inl;
+      res.s_bound = bound;
+    }
+  }
+  if (!any) { res.status = DetectionStatus::fail(why); return res; }
+  // Back to the vehicle frame: y = side * (a x + b).
+  res.heading_rad = std::atan(g.spec().side * res.slope);
+  res.distance_m = std::abs(res.offset_m) / std::sqrt(1 + res.slope * res.slope);
+  const float conf = static_cast<float>(std::clamp(static_cast<double>(res.inliers) / rows, 0.0, 1.0) * std::clamp(1.0 - res.rms_m / p.inlier_m, 0.1, 1.0));
+  res.status = DetectionStatus::success(conf);
+  return res;
+}
+
+}  // namespace gd::vision

@@ -1,0 +1,71 @@
+// Curb detection (thesis Alg 6.1, 6.2): the curb's colour in a ground grid beside the dog, the inner
+// boundary point of each grid row, a robust line fit through their ground positions (eqs 6.1, 6.6), and
+// the saturation threshold chosen by the smallest fitting error.
+#pragma once
+#include <array>
+#include <cstdint>
+
+#include "color_kernels.hpp"
+#include "image_view.hpp"
+#include "pano_calibration.hpp"
+#include "perception_types.hpp"
+
+namespace gd::vision {
+
+// The curb task's window, on the ground in the vehicle frame: rows ahead (x), lateral samples outward
+// from the dog toward the curb side.
+struct CurbWindowSpec {
+  double x0_m = 0.9, x1_m = 2.5, dx_m = 0.02;
+  double lat0_m = 0.15, lat1_m = 1.9, dlat_m = 0.01;
+  int side = +1;  // +1: the curb is on the left (y > 0), -1: on the right
+};
+
+// Ground grid -> Mirror A pixel, built once per window from the calibration (the per-task table). The
+// boundary scan walks each row from the dog outward, like the thesis's row-by-row scan, but on the
+// ground so that one step is one centimetre everywhere.
+class CurbGrid {
+ public:
+  static constexpr int kRows = 128, kCols = 256;
+  void build(const PanoCalibration& cal, const CurbWindowSpec& spec);
+  const CurbWindowSpec& spec() const { return spec_; }
+  int rows() const { return rows_; }
+  int cols() const { return cols_; }
+  std::int32_t pixel(int r, int c) const { return pix_[static_cast<std::size_t>(r) * kCols + c]; }  // col + row * width, -1: unseen
+  int width_px() const { return width_; }
+  int height_px() const { return height_; }
+
+ private:
+  CurbWindowSpec spec_;
+  int rows_ = 0, cols_ = 0, width_ = 0, height_ = 0;
+  std::array<std::int32_t, kRows * kCols> pix_{};
+};
+
+struct CurbParams {
+  HueSatRange color{340, 25, 0.35f, 1.0f, false};  // learned from a sample while teaching
+  int steps = 5;                 // dynamic threshold: this many values of the separating S bound
+  float s_spread = 0.5f;         // tried between (1 - s_spread) and (1 + s_spread) times the learned bound
+  int run = 3;                   // consecutive curb samples that make a boundary
+  double inlier_m = 0.02;        // robust fit: residual that counts as an inlier
+  double min_span_m = 0.5;       // inliers must cover this much of the window's length
+  int min_points = 12;
+};
+
+struct CurbResult {
+  DetectionStatus status;
+  double heading_rad = 0;   // the curb line's direction from the vehicle's x axis (eq 6.6's slope angle)
+  double distance_m = 0;    // perpendicular distance from the vehicle centre to the inner curb line
+  double slope = 0, offset_m = 0;  // lateral (outward) = slope * x + offset
+  double rms_m = 0;
+  int points = 0, inliers = 0;
+  float s_bound = 0;        // the separating saturation bound chosen
+};
+
+// Scratch: per-sample saturation bytes of one frame.
+struct CurbScratch {
+  std::array<std::uint8_t, CurbGrid::kRows * CurbGrid::kCols> s8{};
+  std::array<float, CurbGrid::kRows> px{}, py{};
+};
+
+CurbResult detect_curb(const RgbView& img, const CurbGrid& grid, const CurbParams& p, CurbScratch& scratch);
+
+}  // namespace gd::vision

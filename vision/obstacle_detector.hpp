@@ -1,0 +1,61 @@
+// Obstacle detection and localization (thesis Alg 6.5): a pixel of the obstacle window in Mirror A and its
+// ground-matching pixel in Mirror B see the same ground point if nothing stands there; where their
+// intensities differ, something does. Morphology removes specks, the obstacle's hue is learned from the
+// detected points and grows the whole obstacle, and its bottom boundary gives its ground position.
+//
+// Flat things (shadows, painted markings, a flush sewer cover) look the same from both mirrors and are not
+// obstacles. A low fixed obstacle (a sewer cover's 5 cm handles) gives too small a parallax to be seen:
+// it is learned into the map by the trainer (thesis §3.6.2) and avoided from there.
+#pragma once
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+
+#include "env_window.hpp"
+#include "ground_matching.hpp"
+#include "image_view.hpp"
+#include "perception_types.hpp"
+#include "ray_table.hpp"
+
+namespace gd::vision {
+
+// The ground matching table compiled for the per-frame kernel: each window pixel's Mirror B pixel as
+// an image index and bilinear weights (x256). Built once at start-up.
+struct GroundRect {
+  double near_m = 0.8, far_m = 3.0, half_width_m = 0.8;  // vehicle frame, ahead of the vehicle centre
+};
+class GroundMatchLut {
+ public:
+  void build(const GroundMatchTable& table, const VehicleRayTable& rays, const GroundRect& rect);
+  const PixelWindow& window() const { return win_; }
+  struct Entry { std::int32_t index = -1; std::uint8_t fx = 0, fy = 0; };
+  const Entry& at(int c, int r) const { return e_[static_cast<std::size_t>(r) * kWinMaxWidth + c]; }
+  int entries() const { return n_; }
+
+ private:
+  PixelWindow win_;
+  int n_ = 0;
+  std::array<Entry, kWinMaxPixels> e_{};
+};
+
+struct ObstacleParams {
+  int diff_min = 20;          // intensity difference (0..255) that is not noise
+  float diff_rel = 0.17f;     // ... or this fraction of the brighter of the two
+  int min_area = 100;         // pixels of the seed component after morphology
+  double hue_tol_deg = 25;    // hue growth around the learned obstacle hue
+  double min_growth_s = 0.10; // below this mean saturation the obstacle's hue is not used (gray)
+  double min_range_m = 0.3;
+};
+
+struct ObstacleResult {
+  DetectionStatus status;
+  Eigen::Vector2d nearest_v{0, 0};  // the obstacle's bottom point nearest to the dog, vehicle frame
+  double range_m = 0;               // from the vehicle centre
+  double hue_deg = 0, sat = 0;      // learned from the detected points
+  int seed_area = 0, area = 0;      // pixels from the intensity difference, and after the hue growth
+};
+
+ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, const GroundMatchLut& lut, const ObstacleParams& p,
+                               PerceptionBuffers& buf);
+
+}  // namespace gd::vision
