@@ -181,7 +181,7 @@ struct Evaluator {
   VisionSide vs;
   SimSide ss;
   std::mt19937_64 rng;
-  double target_y = 110, tol_y = 8;
+  double target_y = 100, tol_y = 8;  // the learned environment intensity and Thr_Y of every task window
   int exposure_max = 0, exposure_runs = 0, exposure_failures = 0;
   float last_exposure = 8.0f;
   std::uniform_real_distribution<double> u{0, 1};

@@ -44,6 +44,12 @@ ExposureController::Step ExposureController::update(float frame_ms, const Window
     s.state = State::settled;
     return s;
   }
+  if (saturated && y < target_ - tol_) {
+    // More exposure clips more of the window before its mean reaches the target: no exposure will do.
+    s.state = State::gave_up;
+    s.reason = "clipping: the window saturates before it reaches the learned intensity";
+    return s;
+  }
   if (y < target_ && !saturated) {
     if (!have_lo_ || frame_ms > lo_e_) { lo_e_ = frame_ms; lo_y_ = y; have_lo_ = true; }
   } else {
@@ -53,7 +59,10 @@ ExposureController::Step ExposureController::update(float frame_ms, const Window
   if (have_lo_ && have_hi_ && !hi_saturated_) {
     next = lo_e_ + (target_ - lo_y_) * (hi_e_ - lo_e_) / (hi_y_ - lo_y_);  // linear interpolation in the bracket
   } else if (have_lo_) {
-    next = lo_y_ > 2.0 ? lo_e_ * target_ / lo_y_ : lo_e_ * 8.0;           // proportional, or widen the bracket
+    // Proportional once the mean is above the sensor's last levels; in the dark, widen fast.
+    // The response bends down toward the knee, so from below aim half a tolerance high: still inside it
+    // where the response is linear, and one step fewer where it is not.
+    next = lo_y_ > 1.5 ? lo_e_ * std::min(100.0, (target_ + 0.5 * tol_) / lo_y_) : lo_e_ * 16.0;
     if (have_hi_) next = std::min(next, lo_e_ + 0.9 * (hi_e_ - lo_e_));  // stay inside it (the top is clipped)
   } else {
     // Clipped: the mean says little, the clipped share says how far off it is (all clipped: 16x too long).

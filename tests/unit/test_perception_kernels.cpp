@@ -1,0 +1,224 @@
+// The perception kernels against OpenCV 4.6 and the thesis's formulas: HSI (eq 5.22), the fused H/S
+// threshold, 3x3 morphology, labelling with statistics, Canny, and colour learning.
+#include <gtest/gtest.h>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "vision/binary_ops.hpp"
+#include "vision/color_kernels.hpp"
+#include "vision/edges.hpp"
+
+namespace gd {
+namespace {
+
+// Eq 5.22 exactly as printed (arccos form), for the comparison.
+double thesis_hue_deg(int r, int g, int b) {
+  const double num = 0.5 * ((r - g) + (r - b)), den = std::sqrt(double(r - g) * (r - g) + double(r - b) * (g - b));
+  if (den == 0) return 0;
+  const double th = std::acos(std::clamp(num / den, -1.0, 1.0)) * 180 / M_PI;
+  return b <= g ? th : 360 - th;
+}
+
+TEST(PerceptionKernels, HsiMatchesEquation522) {
+  std::mt19937 rng(5);
+  for (int k = 0; k < 20000; ++k) {
+    const int r = rng() % 256, g = rng() % 256, b = rng() % 256;
+    double h = 0, s = 0, i = 0;
+    vision::rgb_to_hsi(r, g, b, h, s, i);
+    if (!(r == g && g == b)) {
+      EXPECT_NEAR(std::remainder(h - thesis_hue_deg(r, g, b), 360.0), 0.0, 1e-6) << r << " " << g << " " << b;
+    }
+    EXPECT_NEAR(s, r + g + b ? 1.0 - 3.0 * std::min({r, g, b}) / (r + g + b) : 0.0, 1e-12);
+    EXPECT_NEAR(i, (r + g + b) / 765.0, 1e-12);
+  }
+}
+
+// The integer wedge and saturation tests agree with thresholds on eq 5.22's floating-point H and S, except
+// within a hair of a boundary (the x1024 coefficients).
+TEST(PerceptionKernels, FusedThresholdEqualsFloatingPointThresholds) {
+  std::mt19937 rng(7);
+  const int w = 320, h = 200;
+  std::vector<std::uint8_t> rgb(w * h * 3);
+  for (auto& v : rgb) v = static_cast<std::uint8_t>(rng() % 256);
+  for (const vision::HueSatRange& rg : {vision::HueSatRange{340, 25, 0.4f, 0.95f, false}, vision::HueSatRange{30, 70, 0.5f, 1.0f, false},
+                                        vision::HueSatRange{100, 330, 0.1f, 0.6f, false}, vision::HueSatRange{0, 360, 0.0f, 0.05f, true}}) {
+    const vision::HueSatTest t(rg);
+    std::vector<std::uint8_t> mask(w * h, 9);
+    vision::hue_sat_threshold({rgb.data(), w, h, w * 3}, {0, 0, w, h}, t, mask, w);
+    int disagree = 0, near_edge = 0;
+    for (int i = 0; i < w * h; ++i) {
+      double hh = 0, s = 0, in = 0;
+      vision::rgb_to_hsi(rgb[3 * i], rgb[3 * i + 1], rgb[3 * i + 2], hh, s, in);
+      const double span = std::fmod(rg.h_max_deg - rg.h_min_deg + 720.0, 360.0), off = std::fmod(hh - rg.h_min_deg + 720.0, 360.0);
+      const bool hue = rg.any_hue || off <= span;
+      const bool want = hue && s >= rg.s_min && s <= rg.s_max && in > 0;
+      const bool edge = std::abs(s - rg.s_min) < 2e-3 || std::abs(s - rg.s_max) < 2e-3 || (!rg.any_hue && (off < 0.2 || std::abs(off - span) < 0.2 || off > 359.8));
+      ASSERT_LE(mask[i], 1);
+      if ((mask[i] != 0) != want) {
+        ++disagree;
+        near_edge += edge;
+      }
+    }
+    EXPECT_EQ(disagree, near_edge) << "disagreements away from a threshold";
+    EXPECT_LT(disagree, w * h / 500);
+  }
+}
+
+TEST(PerceptionKernels, HueGatedSaturationThresholdsLikeTheFusedKernel) {
+  std::mt19937 rng(9);
+  const int w = 200, h = 100;
+  std::vector<std::uint8_t> rgb(w * h * 3);
+  for (auto& v : rgb) v = static_cast<std::uint8_t>(rng() % 256);
+  const vision::HueSatRange rg{340, 25, 0.5f, 1.0f, false};
+  std::vector<std::uint8_t> sat(w * h), m1(w * h), m2(w * h);
+  vision::hue_gated_saturation({rgb.data(), w, h, w * 3}, {0, 0, w, h}, vision::HueSatTest(rg), sat, w);
+  vision::threshold_bytes(sat, w, h, w, static_cast<std::uint8_t>(std::lround(0.5 * 255)), 255, m1);
+  vision::hue_sat_threshold({rgb.data(), w, h, w * 3}, {0, 0, w, h}, vision::HueSatTest(rg), m2, w);
+  int diff = 0;
+  for (int i = 0; i < w * h; ++i) diff += m1[i] != m2[i];
+  EXPECT_LT(diff, w * h / 200);  // one S step (1/255) of rounding at the boundary
+}
+
+cv::Mat random_blobs(int w, int h, unsigned seed, double fill) {
+  std::mt19937 rng(seed);
+  cv::Mat m(h, w, CV_8U, cv::Scalar(0));
+  for (int k = 0; k < 60; ++k)
+    cv::circle(m, {static_cast<int>(rng() % w), static_cast<int>(rng() % h)}, 2 + static_cast<int>(rng() % 20), cv::Scalar(1), -1);
+  for (int i = 0; i < w * h * fill; ++i) m.data[rng() % (w * h)] ^= 1;  // specks and holes
+  return m;
+}
+
+TEST(PerceptionKernels, MorphologyEqualsOpenCv) {
+  for (unsigned seed : {1u, 2u, 3u}) {
+    const cv::Mat in = random_blobs(257, 131, seed, 0.02);
+    std::vector<std::uint8_t> a(in.data, in.data + in.total()), out(in.total()), tmp(in.total());
+    cv::Mat ref;
+    vision::erode3x3(a, out, tmp, in.cols, in.rows, in.cols);
+    cv::erode(in, ref, cv::Mat::ones(3, 3, CV_8U));
+    EXPECT_EQ(0, std::memcmp(out.data(), ref.data, in.total())) << "erode seed " << seed;
+    vision::dilate3x3(a, out, tmp, in.cols, in.rows, in.cols);
+    cv::dilate(in, ref, cv::Mat::ones(3, 3, CV_8U));
+    EXPECT_EQ(0, std::memcmp(out.data(), ref.data, in.total())) << "dilate seed " << seed;
+  }
+}
+
+TEST(PerceptionKernels, LabellingEqualsConnectedComponentsWithStats) {
+  auto labeler = std::make_unique<vision::ComponentLabeler>();
+  for (unsigned seed : {4u, 5u, 6u}) {
+    const cv::Mat in = random_blobs(300, 200, seed, 0.03);
+    std::vector<std::uint8_t> a(in.data, in.data + in.total());
+    std::vector<std::uint16_t> labels(in.total());
+    ASSERT_EQ(labeler->label(a, in.cols, in.rows, in.cols, labels), vision::ComponentLabeler::Status::ok);
+    cv::Mat lab, stats, cent;
+    const int n = cv::connectedComponentsWithStats(in, lab, stats, cent, 8, CV_32S);
+    ASSERT_EQ(labeler->count(), n - 1);
+    // Same partition: each of our labels maps to one OpenCV label and back.
+    std::vector<int> to_cv(n, -1);
+    for (int i = 0; i < static_cast<int>(in.total()); ++i) {
+      const int ours = labels[i], theirs = lab.at<int>(i / in.cols, i % in.cols);
+      ASSERT_EQ(ours == 0, theirs == 0);
+      if (!ours) continue;
+      if (to_cv[ours] < 0) to_cv[ours] = theirs;
+      ASSERT_EQ(to_cv[ours], theirs);
+    }
+    for (int l = 1; l < n; ++l) {
+      const vision::ComponentStats& s = labeler->stats(l);
+      const int c = to_cv[l];
+      EXPECT_EQ(s.area, stats.at<int>(c, cv::CC_STAT_AREA));
+      EXPECT_EQ(s.col0, stats.at<int>(c, cv::CC_STAT_LEFT));
+      EXPECT_EQ(s.row0, stats.at<int>(c, cv::CC_STAT_TOP));
+      EXPECT_EQ(s.col1 - s.col0 + 1, stats.at<int>(c, cv::CC_STAT_WIDTH));
+      EXPECT_EQ(s.row1 - s.row0 + 1, stats.at<int>(c, cv::CC_STAT_HEIGHT));
+      EXPECT_NEAR(s.mean_col(), cent.at<double>(c, 0), 1e-9);
+      EXPECT_NEAR(s.mean_row(), cent.at<double>(c, 1), 1e-9);
+    }
+  }
+}
+
+TEST(PerceptionKernels, LabellingReportsCapacityInsteadOfOverflowing) {
+  auto labeler = std::make_unique<vision::ComponentLabeler>();
+  // A checkerboard of isolated pixels (no 8-neighbours): 640x480 / 4 components > kMaxComponents.
+  const int w = 640, h = 480;
+  std::vector<std::uint8_t> m(w * h, 0);
+  for (int r = 0; r < h; r += 2)
+    for (int c = 0; c < w; c += 2) m[r * w + c] = 1;
+  std::vector<std::uint16_t> labels(w * h);
+  EXPECT_EQ(labeler->label(m, w, h, w, labels), vision::ComponentLabeler::Status::too_many_labels);
+}
+
+TEST(PerceptionKernels, CannyAgreesWithOpenCv) {
+  cv::Mat img(240, 320, CV_8U, cv::Scalar(90));
+  cv::circle(img, {160, 120}, 70, cv::Scalar(170), -1);
+  cv::rectangle(img, {20, 20}, {90, 200}, cv::Scalar(40), -1);
+  cv::Mat noise(img.size(), CV_8U);
+  cv::randn(noise, 0, 3);
+  img += noise;
+  cv::Mat ref;
+  cv::Canny(img, ref, 40, 100, 3, false);
+  const int n = img.cols * img.rows;
+  std::vector<std::int16_t> gx(n), gy(n);
+  std::vector<std::uint16_t> mag(n);
+  std::vector<std::uint8_t> edges(n);
+  std::vector<std::uint32_t> stack(n);
+  const int count = vision::canny({img.data, static_cast<std::size_t>(n)}, img.cols, img.rows, img.cols, 40, 100, {gx, gy, mag, edges, stack});
+  // Edge pixels of each within one pixel of the other's.
+  auto near = [&](const std::uint8_t* a, int c, int r) {
+    for (int dr = -1; dr <= 1; ++dr)
+      for (int dc = -1; dc <= 1; ++dc) {
+        const int rr = r + dr, cc = c + dc;
+        if (rr >= 0 && cc >= 0 && rr < img.rows && cc < img.cols && a[rr * img.cols + cc]) return true;
+      }
+    return false;
+  };
+  int ours = 0, ours_near = 0, theirs = 0, theirs_near = 0;
+  for (int r = 1; r < img.rows - 1; ++r)
+    for (int c = 1; c < img.cols - 1; ++c) {
+      const int i = r * img.cols + c;
+      if (edges[i]) { ++ours; ours_near += near(ref.data, c, r); }
+      if (ref.data[i]) { ++theirs; theirs_near += near(edges.data(), c, r); }
+    }
+  EXPECT_EQ(count, ours);
+  ASSERT_GT(theirs, 500);
+  EXPECT_GT(static_cast<double>(ours_near) / ours, 0.97);
+  EXPECT_GT(static_cast<double>(theirs_near) / theirs, 0.97);
+}
+
+TEST(PerceptionKernels, LearnedRangeCoversTheSampleAndExcludesOtherColours) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0, 3);
+  auto sample = [&](double r, double g, double b, int n) {
+    std::vector<std::uint8_t> v;
+    for (int k = 0; k < n; ++k)
+      for (double x : {r, g, b}) v.push_back(static_cast<std::uint8_t>(std::clamp(x + noise(rng), 0.0, 255.0)));
+    return v;
+  };
+  vision::HueSatRange red;
+  ASSERT_TRUE(vision::learn_hue_sat(sample(180, 25, 20, 500), red));
+  EXPECT_FALSE(red.any_hue);
+  const vision::HueSatTest t(red);
+  int in = 0, yellow = 0, gray = 0;
+  for (int k = 0; k < 200; ++k) {
+    const auto a = sample(180, 25, 20, 1), y = sample(190, 160, 20, 1), g = sample(140, 135, 128, 1);
+    in += t.hue_ok(a[0], a[1], a[2]) && t.sat_ok(a[0], a[1], a[2]);
+    yellow += t.hue_ok(y[0], y[1], y[2]) && t.sat_ok(y[0], y[1], y[2]);
+    gray += t.hue_ok(g[0], g[1], g[2]) && t.sat_ok(g[0], g[1], g[2]);
+  }
+  EXPECT_GE(in, 196);
+  EXPECT_EQ(yellow, 0);
+  EXPECT_EQ(gray, 0);
+  vision::HueSatRange grayish;
+  ASSERT_TRUE(vision::learn_hue_sat(sample(120, 120, 118, 500), grayish, 12.0, 0.01));
+  EXPECT_TRUE(grayish.any_hue);  // no stable hue below the colourful saturation
+  EXPECT_FALSE(vision::learn_hue_sat(sample(1, 2, 3, 5), grayish));
+}
+
+}  // namespace
+}  // namespace gd
