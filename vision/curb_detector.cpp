@@ -37,9 +37,11 @@ bool fit_line(const float* x, const float* y, int n, double tol, double& a, doub
   if (n < 2) return false;
   int best = -1;
   double ba = 0, bb = 0;
-  const int q = std::max(1, n / 3);
-  for (int i = 0; i < q; i += std::max(1, q / 8))
-    for (int j = n - 1; j >= n - q; j -= std::max(1, q / 8)) {
+  // Pairs at least a quarter of the points apart, from anywhere: an occluding hydrant or a patch of
+  // curb-coloured litter takes out a stretch of rows, not the ends.
+  const int gap = std::max(1, n / 4), step = std::max(1, n / 24);
+  for (int i = 0; i + gap < n; i += step)
+    for (int j = i + gap; j < n; j += step) {
       if (x[j] - x[i] < 1e-3f) continue;
       const double sa = (y[j] - y[i]) / (x[j] - x[i]), sb = y[i] - sa * x[i];
       int cnt = 0;

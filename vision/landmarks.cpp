@@ -52,11 +52,18 @@ Boundaries pole_boundaries(const RgbView& img, const VehicleRayTable& rays, Mirr
   double psi0 = 0, psi1 = 0;
   if (!window_bearings(rays, m, w, psi0, psi1)) { out.reason = Reason::not_in_window; return out; }
   const int stride = PerceptionBuffers::kStride;
-  intensity(img, w, buf.gray, stride);
-  if (canny(buf.gray, w.width(), w.height(), stride, p.canny_low, p.canny_high, buf.edge_buffers()) < 2 * p.min_votes) return out;
+  // Edges of intensity, then of saturation: a gray pole in front of grass of the same brightness still
+  // differs from it in saturation. Both vote into one histogram.
   BearingHistogram& h = buf.hist;
   const double bin = p.bin_deg * kPi / 180;
+  intensity(img, w, buf.gray, stride);
+  int edges = canny(buf.gray, w.width(), w.height(), stride, p.canny_low, p.canny_high, buf.edge_buffers());
   vote_vertical_lines(rays, m, w, buf.mask, buf.gx, buf.gy, stride, psi0, psi1, bin, h);
+  const HueSatTest any_colour(HueSatRange{0, 360, 0.0f, 1.0f, true});
+  hue_gated_saturation(img, w, any_colour, buf.gray, stride);
+  edges += canny(buf.gray, w.width(), w.height(), stride, p.canny_low, p.canny_high, buf.edge_buffers());
+  vote_vertical_lines(rays, m, w, buf.mask, buf.gx, buf.gy, stride, psi0, psi1, bin, h, 0.9, true);
+  if (edges < 2 * p.min_votes) return out;
   // Peaks of the smoothed total votes, each refined by the centroid of +-3 bins.
   std::array<Peak, 48> peaks{};
   int np = 0;

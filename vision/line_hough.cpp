@@ -19,12 +19,14 @@ int dpsi(int a, int b) {
 
 int vote_vertical_lines(const VehicleRayTable& rays, Mirror mirror, const PixelWindow& win, std::span<const std::uint8_t> edges,
                         std::span<const std::int16_t> gx, std::span<const std::int16_t> gy, int stride, double psi0,
-                        double psi1, double bin_rad, BearingHistogram& h, double min_cos) {
-  h.psi0_rad = psi0;
-  h.bin_rad = bin_rad;
-  h.bins = std::min(BearingHistogram::kBins, static_cast<int>(std::ceil((psi1 - psi0) / bin_rad)));
-  std::fill(h.pos.begin(), h.pos.begin() + h.bins, 0);
-  std::fill(h.neg.begin(), h.neg.begin() + h.bins, 0);
+                        double psi1, double bin_rad, BearingHistogram& h, double min_cos, bool accumulate) {
+  if (!accumulate) {
+    h.psi0_rad = psi0;
+    h.bin_rad = bin_rad;
+    h.bins = std::min(BearingHistogram::kBins, static_cast<int>(std::ceil((psi1 - psi0) / bin_rad)));
+    std::fill(h.pos.begin(), h.pos.begin() + h.bins, 0);
+    std::fill(h.neg.begin(), h.neg.begin() + h.bins, 0);
+  }
   const std::uint8_t want = static_cast<std::uint8_t>(mirror);
   const double min_cos2 = min_cos * min_cos;
   int votes = 0;

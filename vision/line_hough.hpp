@@ -24,10 +24,10 @@ struct BearingHistogram {
 
 // Votes every edge pixel of `win` (edges, gx, gy at `stride`, window-relative) whose gradient is across
 // the vertical line through it (within acos(min_cos) of the gradient of psi), into psi0..psi1 at bin_rad.
-// Returns the number of votes.
+// Returns the number of votes. accumulate: add to the histogram's votes (same range) instead of clearing it.
 int vote_vertical_lines(const VehicleRayTable& rays, Mirror mirror, const PixelWindow& win, std::span<const std::uint8_t> edges,
                         std::span<const std::int16_t> gx, std::span<const std::int16_t> gy, int stride, double psi0_rad,
-                        double psi1_rad, double bin_rad, BearingHistogram& h, double min_cos = 0.9);
+                        double psi1_rad, double bin_rad, BearingHistogram& h, double min_cos = 0.9, bool accumulate = false);
 
 // Alg 5.1: the plane (through the mirror's focus) with the most edge rays. The normal is
 // (cos b cos p, cos b sin p, sin b) in the vehicle frame, p in [0, 180) deg, b in [-90, 90] deg.
