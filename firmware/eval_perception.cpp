@@ -388,6 +388,7 @@ struct Evaluator {
       vision::HydrantParams wide = hp;
       wide.omega_min_deg = -90; wide.omega_max_deg = 90; wide.eta_min = 0; wide.eta_max = 1e9;
       int ok = 0;
+      std::vector<double> heights;
       for (int k = 0; k < 16; ++k) {
         const double d = 1.0 + 2.0 * k / 15.0, b = (30 + 120 * u(rng)) * kPi / 180 * (k % 2 ? 1 : -1);
         sim::Scene s2 = s;
@@ -400,12 +401,17 @@ struct Evaluator {
         ++ok;
         om_lo = std::min(om_lo, r.omega_deg); om_hi = std::max(om_hi, r.omega_deg);
         eta_lo = std::min(eta_lo, r.eta); eta_hi = std::max(eta_hi, r.eta);
+        heights.push_back(r.height_m);
       }
       if (ok < 4) throw std::runtime_error("hydrant teaching: too few detections to learn the contour");
       hp.omega_min_deg = om_lo - 10; hp.omega_max_deg = om_hi + 10;
       hp.eta_min = eta_lo * 0.7; hp.eta_max = eta_hi * 1.4;
+      const double h_med = median(heights);
+      hp.height_min_m = 0.75 * h_med;
+      hp.height_max_m = 1.25 * h_med;
       learned = {{"h_min_deg", hp.color.h_min_deg}, {"h_max_deg", hp.color.h_max_deg}, {"s_min", hp.color.s_min}, {"s_max", hp.color.s_max},
-                 {"s0", hp.s0}, {"s1", hp.s1}, {"omega_deg", {hp.omega_min_deg, hp.omega_max_deg}}, {"eta", {hp.eta_min, hp.eta_max}}};
+                 {"s0", hp.s0}, {"s1", hp.s1}, {"omega_deg", {hp.omega_min_deg, hp.omega_max_deg}}, {"eta", {hp.eta_min, hp.eta_max}},
+                 {"height_m", {hp.height_min_m, hp.height_max_m}}};
     }
     for (int k = 0; k < 2 * opt.frames; ++k) {
       const bool with = k % 2 == 0;
@@ -439,8 +445,9 @@ struct Evaluator {
         st.false_pos += r.status.found;
       }
       if (opt.verbose)
-        std::fprintf(stderr, "hydrant %d with=%d d=%.2f found=%d reason=%s err=%.3f omega=%.1f eta=%.2f s=%.2f\n", k, with, lm_v.norm(),
-                     r.status.found, vision::to_string(r.status.reason), with ? (r.center_v - lm_v).norm() : 0.0, r.omega_deg, r.eta, r.s_min_used);
+        std::fprintf(stderr, "hydrant %d with=%d d=%.2f found=%d reason=%s err=%.3f omega=%.1f eta=%.2f s=%.2f height=%.2f\n", k, with,
+                     lm_v.norm(), r.status.found, vision::to_string(r.status.reason), with ? (r.center_v - lm_v).norm() : 0.0, r.omega_deg, r.eta,
+                     r.s_min_used, r.height_m);
     }
     return st;
   }

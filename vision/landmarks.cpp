@@ -233,6 +233,7 @@ struct Blob {
   double omega_deg = 0, eta = 0;
   double psi_mean = 0;     // mean bearing of the blob's pixels
   int min_eps_index = -1;  // image index of the steepest-down pixel (the nearest base point)
+  int max_eps_index = -1;  // ... and of the highest one (the top of the cap)
 };
 
 // One mirror: hue-gated saturation once, then S_min from `s_list` until the largest component's contour fits.
@@ -264,7 +265,7 @@ Blob hydrant_blob(const RgbView& img, const VehicleRayTable& rays, Mirror m, con
     }
     // Accepted: mean bearing and the steepest-down pixel over the component.
     double ref = 0, sum = 0;
-    int n = 0, min_eps = 1 << 30;
+    int n = 0, min_eps = 1 << 30, max_eps = -(1 << 30);
     for (int r = st.row0; r <= st.row1; ++r)
       for (int c = st.col0; c <= st.col1; ++c) {
         if (buf.labels[static_cast<std::size_t>(r) * stride + c] != best) continue;
@@ -274,6 +275,7 @@ Blob hydrant_blob(const RgbView& img, const VehicleRayTable& rays, Mirror m, con
         sum += std::remainder(psi - ref, 2 * kPi);
         ++n;
         if (rays.eps_q[i] < min_eps) { min_eps = rays.eps_q[i]; out.min_eps_index = i; }
+        if (rays.eps_q[i] > max_eps) { max_eps = rays.eps_q[i]; out.max_eps_index = i; }
       }
     out.psi_mean = ref + sum / n;
     out.area = st.area;
@@ -317,6 +319,13 @@ HydrantResult detect_hydrant(const RgbView& img, const VehicleRayTable& rays, co
   const Eigen::Vector2d fa = rays.focus_v[1].head<2>(), fb = rays.focus_v[2].head<2>();
   const double range = (g - fa).norm() + p.radius_m;
   res.center_v = fa + range * Eigen::Vector2d(std::cos(a.psi_mean), std::sin(a.psi_mean));
+  // Its height: the top pixel's ray over the axis. A red patch on the ground (a red curb, paint) that
+  // passes the colour and contour tests is flat: its "top" is its far end, well below a hydrant's cap.
+  res.height_m = rays.focus_v[1].z() + range * std::tan(rays.eps_rad(a.max_eps_index));
+  if (res.height_m < p.height_min_m || res.height_m > p.height_max_m) {
+    res.status = DetectionStatus::fail(Reason::contour_out_of_range);
+    return res;
+  }
   // Alg 5.5: the planes through each focus and its blob's centre bearing.
   const Eigen::Vector2d na(-std::sin(a.psi_mean), std::cos(a.psi_mean)), nb(-std::sin(b.psi_mean), std::cos(b.psi_mean));
   Eigen::Matrix2d M;

@@ -41,6 +41,7 @@ struct HydrantParams {
   double omega_min_deg = -25, omega_max_deg = 25, eta_min = 1.2, eta_max = 12;
   int min_area_a = 150, min_area_b = 20;
   double radius_m = 0.125;             // body radius: the axis is this far behind the nearest base point
+  double height_min_m = 0.0, height_max_m = 10.0;  // learned: the blob's top above the ground
   double max_disagreement_m = 0.6;     // two-plane axis vs base-contact axis
 };
 struct HydrantResult {
@@ -50,6 +51,7 @@ struct HydrantResult {
   bool planes_ok = false;
   float s_min_used = 0;
   double omega_deg = 0, eta = 0;          // Mirror A's contour
+  double height_m = 0;                    // top of the blob over the axis
   int area_a = 0, area_b = 0;
 };
 
