@@ -477,17 +477,43 @@ struct Evaluator {
         float e = 8;
         expose(world, pose, roi, gwin, e);
         if (!sample_colour(world, pose, e, sim::ObjectClass::curb, gwin, cp.color, true)) throw std::runtime_error("curb colour sample too small");
+        // And its brightness over the sidewalk's, from the same frame (the trainer's two samples).
+        double sum_c = 0, sum_s = 0;
+        long n_c = 0, n_s = 0;
+        for (int r = gwin.row0; r < gwin.row1; ++r)
+          for (int c = gwin.col0; c < gwin.col1; ++c) {
+            const int i = r * 1600 + c;
+            if (ss.gt.mirror[i] != 1 || ss.gt.object[i] >= world.objects().size()) continue;
+            const sim::ObjectClass cls = world.objects()[ss.gt.object[i]].cls;
+            const double in = ss.rgb[3 * i] + ss.rgb[3 * i + 1] + ss.rgb[3 * i + 2];
+            if (cls == sim::ObjectClass::curb) { sum_c += in; ++n_c; }
+            if (cls == sim::ObjectClass::sidewalk) { sum_s += in; ++n_s; }
+          }
+        // Only for a gray curb (no hue to tell it from the road); the ratio moves with the sun on the
+        // curb's face, hence the wide range.
+        if (cp.color.any_hue && n_c > 0 && n_s > 0 && sum_s > 0) {
+          const double ratio = (sum_c / n_c) / (sum_s / n_s);
+          cp.intensity_ratio_min = static_cast<float>(0.7 * ratio);
+          cp.intensity_ratio_max = static_cast<float>(1.6 * ratio);
+        }
       }
       std::vector<double> herr, derr;
-      int vis = 0, det = 0;
+      int vis = 0, det = 0, c_gap = 0, c_gap_false = 0;
       const int n = std::max(1, opt.frames / 3 + (opt.frames % 3 ? 1 : 0));
       for (int k = 0; k < n + n / 4; ++k) {
         const bool gap = k >= n;  // the last quarter: the curb has a gap over the whole window
         Lighting light;
         sim::Scene s = base_scene(like, rng, light);
         s.curb.color = col.rgb;
-        const double dist = 0.3 + 1.2 * u(rng);           // vehicle centre to the inner curb line
-        const double head = (u(rng) - 0.5) * 20 * kPi / 180;  // +-10 deg to the curb
+        // Vehicle centre to the inner curb line 0.3-1.5 m, heading +-10 deg to it, the line inside the
+        // window's lateral range over its whole length (else the curb is not "visible" to this task).
+        double dist = 0, head = 0;
+        for (int tries = 0; tries < 1000; ++tries) {
+          dist = 0.3 + 1.2 * u(rng);
+          head = (u(rng) - 0.5) * 20 * kPi / 180;
+          const double lat_near = (dist - spec.x0_m * std::sin(head)) / std::cos(head), lat_far = (dist - spec.x1_m * std::sin(head)) / std::cos(head);
+          if (std::min(lat_near, lat_far) > spec.lat0_m + 0.05 && std::max(lat_near, lat_far) < spec.lat1_m - 0.05) break;
+        }
         const sim::Pose2 pose{-5 + 10 * u(rng), edge_y - dist, head};
         if (gap) s.curb.gaps_s_m.push_back({pose.x_m + 40 - 1.0, pose.x_m + 40 + 4.5});
         if (u(rng) < 0.5) add_shadow_casters(s, light, to_global(pose, {1.6, 0.8}), rng);
@@ -496,12 +522,15 @@ struct Evaluator {
         expose(world, pose, roi, gwin, e);
         render(world, pose, e, roi);
         const vision::CurbResult r = vision::detect_curb(view(), *vs.grid, cp, *vs.curb_scratch);
+        dump((std::string("curb_") + col.name).c_str(), k, roi);
         // Truth: the line y_G = edge_y in the vehicle frame.
         const double true_heading = -pose.heading_rad;
         const double true_dist = edge_y - pose.y_m;
         if (gap) {
           ++gap_frames;
           gap_false += r.status.found;
+          ++c_gap;
+          c_gap_false += r.status.found;
         } else {
           ++vis;
           if (r.status.found) {
@@ -519,8 +548,11 @@ struct Evaluator {
                       {"detection_rate", vis ? static_cast<double>(det) / vis : NAN},
                       {"heading_error_median_deg", num(median(herr))},
                       {"distance_error_median_m", num(median(derr))},
+                      {"gap_frames", c_gap},
+                      {"gap_false_detection_rate", c_gap ? static_cast<double>(c_gap_false) / c_gap : NAN},
                       {"learned", {{"h_min_deg", cp.color.h_min_deg}, {"h_max_deg", cp.color.h_max_deg}, {"any_hue", cp.color.any_hue},
-                                   {"s_min", cp.color.s_min}, {"s_max", cp.color.s_max}}}};
+                                   {"s_min", cp.color.s_min}, {"s_max", cp.color.s_max},
+                                   {"intensity_ratio", {cp.intensity_ratio_min, cp.intensity_ratio_max}}}}};
       all_vis += vis;
       all_det += det;
       all_h.insert(all_h.end(), herr.begin(), herr.end());

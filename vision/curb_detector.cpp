@@ -89,7 +89,7 @@ CurbResult detect_curb(const RgbView& img, const CurbGrid& g, const CurbParams& 
   for (int r = 0; r < rows; ++r)
     for (int c = 0; c < cols; ++c) {
       const std::int32_t i = g.pixel(r, c);
-      std::uint8_t v = 0;
+      std::uint8_t v = 0, iv = 0;
       if (i >= 0) {
         ++seen;
         const int col = i % img.width_px, row = i / img.width_px;
@@ -102,13 +102,16 @@ CurbResult detect_curb(const RgbView& img, const CurbGrid& g, const CurbParams& 
           for (int dc = 0; dc <= 2 * rad; ++dc) { R += q[3 * dc]; G += q[3 * dc + 1]; B += q[3 * dc + 2]; }
         }
         if (rad == 2) { R = R * 9 / 25; G = G * 9 / 25; B = B * 9 / 25; }
-        const int sum = R + G + B, m = std::min(R, std::min(G, B));
-        if (sum > 0 && test.hue_ok(R, G, B)) {
+        const int sum = R + G + B, m = std::min(R, std::min(G, B)), mx = std::max(R, std::max(G, B));
+        iv = static_cast<std::uint8_t>(std::min(255, sum / 27));
+        // A clipped sample has lost its colour (an overexposed sidewalk reads as gray): no evidence.
+        if (sum > 0 && mx < 9 * 245 && test.hue_ok(R, G, B)) {
           const int s8 = 255 - static_cast<int>((static_cast<std::uint64_t>(3 * m) * recip(sum)) >> 16);
           v = static_cast<std::uint8_t>(std::clamp(s8, 1, 255));
         }
       }
       s.s8[static_cast<std::size_t>(r) * CurbGrid::kCols + c] = v;
+      s.i8[static_cast<std::size_t>(r) * CurbGrid::kCols + c] = iv;
     }
   if (seen < p.min_points * p.run) { res.status = DetectionStatus::fail(Reason::not_in_window); return res; }
   // The separating bound: a colourful curb is more saturated than the sidewalk (vary S_min, Alg 6.2); a
@@ -127,6 +130,7 @@ CurbResult detect_curb(const RgbView& img, const CurbGrid& g, const CurbParams& 
     int n = 0;
     for (int r = 0; r < rows; ++r) {
       const std::uint8_t* row = s.s8.data() + static_cast<std::size_t>(r) * CurbGrid::kCols;
+      const std::uint8_t* irow = s.i8.data() + static_cast<std::size_t>(r) * CurbGrid::kCols;
       int runlen = 0;
       for (int c = 0; c < cols; ++c) {
         if (g.pixel(r, c) < 0) { runlen = 0; continue; }
@@ -135,6 +139,14 @@ CurbResult detect_curb(const RgbView& img, const CurbGrid& g, const CurbParams& 
         if (runlen == p.run) {
           const int c0 = c - p.run + 1;
           if (c0 == 0) break;  // curb colour from the first sample on: the dog's side is not sidewalk here
+          if (p.intensity_ratio_max < 1e8f) {
+            // Brightness over the sidewalk just inside; not a curb (the road through a gap): scan on.
+            int side = 0, curb = 0, ns = 0;
+            for (int q = std::max(0, c0 - 4); q < c0 - 1; ++q) { side += irow[q]; ++ns; }
+            for (int q = c0; q <= c; ++q) curb += irow[q];
+            const float ratio = ns && side > 0 ? (static_cast<float>(curb) / static_cast<float>(p.run)) / (static_cast<float>(side) / static_cast<float>(ns)) : 0.0f;
+            if (ratio < p.intensity_ratio_min || ratio > p.intensity_ratio_max) { runlen = 0; continue; }
+          }
           s.px[n] = static_cast<float>(g.spec().x0_m + r * g.spec().dx_m);
           s.py[n] = static_cast<float>(g.spec().lat0_m + (c0 - 0.5) * g.spec().dlat_m);
           ++n;

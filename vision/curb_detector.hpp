@@ -16,7 +16,7 @@ namespace gd::vision {
 // from the dog toward the curb side.
 struct CurbWindowSpec {
   double x0_m = 0.9, x1_m = 2.5, dx_m = 0.02;
-  double lat0_m = 0.15, lat1_m = 1.9, dlat_m = 0.01;
+  double lat0_m = 0.05, lat1_m = 1.9, dlat_m = 0.01;
   int side = +1;  // +1: the curb is on the left (y > 0), -1: on the right
 };
 
@@ -48,6 +48,9 @@ struct CurbParams {
   double inlier_m = 0.02;        // robust fit: residual that counts as an inlier
   double min_span_m = 0.5;       // inliers must cover this much of the window's length
   int min_points = 12;
+  // Learned brightness of the curb over the sidewalk's beside it (same light, so shade does not change
+  // it). Separates a gray curb from the dark road seen through a gap. 0..1e9: not used.
+  float intensity_ratio_min = 0.0f, intensity_ratio_max = 1e9f;
 };
 
 struct CurbResult {
@@ -63,6 +66,7 @@ struct CurbResult {
 // Scratch: per-sample saturation bytes of one frame.
 struct CurbScratch {
   std::array<std::uint8_t, CurbGrid::kRows * CurbGrid::kCols> s8{};
+  std::array<std::uint8_t, CurbGrid::kRows * CurbGrid::kCols> i8{};  // mean intensity of the sample
   std::array<float, CurbGrid::kRows> px{}, py{};
 };
 
