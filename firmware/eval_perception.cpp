@@ -571,7 +571,7 @@ struct Evaluator {
     // The obstacle window of thesis §6.2: 0.8-3 m ahead, 1.6 m wide; the ground matching table built
     // from the calibration once.
     const vision::GroundRect rect{0.8, 3.0, 0.8};
-    const vision::PixelWindow ow = vision::obstacle_window(vs.cal, rect.near_m, rect.far_m, rect.half_width_m);
+    const vision::PixelWindow ow = vision::obstacle_window(vs.cal, rect.near_m, rect.far_ext_m, rect.half_width_m * rect.far_ext_m / rect.far_m);
     vs.gm->reset(ow);
     vision::build_geometric(vs.cal, *vs.gm);
     vs.lut->build(*vs.gm, *vs.rays, rect);

@@ -13,6 +13,7 @@ namespace gd::vision {
 
 void GroundMatchLut::build(const GroundMatchTable& t, const VehicleRayTable& rays, const GroundRect& rect) {
   const int w = rays.width_px, h = rays.height_px;
+  rect_ = rect;
   win_ = clip_window(t.window(), w, h);
   n_ = 0;
   for (int r = 0; r < kWinMaxHeight; ++r)
@@ -25,9 +26,12 @@ void GroundMatchLut::build(const GroundMatchTable& t, const VehicleRayTable& ray
       Eigen::Vector2d g;
       const int ia = rays.index(win_.col0 + c, win_.row0 + r);
       if (rays.mirror[ia] != static_cast<std::uint8_t>(Mirror::a) || !rays.ground_point(ia, g)) continue;
-      if (g.x() < rect.near_m || g.x() > rect.far_m || std::abs(g.y()) > rect.half_width_m) continue;
+      // Beyond the far edge the corridor goes on as a wedge from the dog: a tall obstacle's upper part
+      // lies on rays that meet the ground far behind it.
+      const double half = g.x() <= rect.far_m ? rect.half_width_m : rect.half_width_m * g.x() / rect.far_m;
+      if (g.x() < rect.near_m || g.x() > rect.far_ext_m || std::abs(g.y()) > half) continue;
       const int ic = static_cast<int>(std::floor(bc)), ir = static_cast<int>(std::floor(br));
-      if (ic < 0 || ir < 0 || ic + 1 >= w || ir + 1 >= h) continue;
+      if (ic < 1 || ir < 1 || ic + 2 >= w || ir + 2 >= h) continue;  // room for the 4x4 neighbourhood
       Entry& e = e_[static_cast<std::size_t>(r) * kWinMaxWidth + c];
       e.index = ir * w + ic;
       e.fx = static_cast<std::uint8_t>(std::clamp(static_cast<int>(std::lround((bc - ic) * 255)), 0, 255));
@@ -57,17 +61,28 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
       m[c] = 0;
       const GroundMatchLut::Entry& e = lut.at(c, r);
       if (e.index < 0 || r == 0 || c == 0 || r + 1 == wh || c + 1 == ww) continue;
-      int sa = 0;
+      // Sampling-insensitive difference (in the manner of Birchfield and Tomasi): the ranges of A's 3x3
+      // and of B's 3x3 around the match must not overlap. A thin shadow or seam that B's coarser pixels
+      // blur keeps overlapping ranges; an obstacle against the ground does not.
+      int a_lo = 255, a_hi = 0;
       for (int dr = -1; dr <= 1; ++dr) {
         const std::uint8_t* g = buf.gray.data() + static_cast<std::size_t>(r + dr) * stride + c;
-        sa += g[-1] + g[0] + g[1];
+        for (int dc = -1; dc <= 1; ++dc) { a_lo = std::min<int>(a_lo, g[dc]); a_hi = std::max<int>(a_hi, g[dc]); }
       }
-      const int ia = (sa * 7282) >> 16;  // /9
+      int b_lo = 765, b_hi = 0;
       const std::uint8_t* q = img.data + static_cast<std::size_t>(e.index) * 3;
-      const int fx = e.fx, fy = e.fy;
-      const int top = sum3(q) * (255 - fx) + sum3(q + 3) * fx, bot = sum3(q + row_b) * (255 - fx) + sum3(q + row_b + 3) * fx;
-      const int ib = (top * (255 - fy) + bot * fy) / 195075;  // 255 * 255 weights, 3 channels
-      const int d = std::abs(ia - ib), thr = std::max(p.diff_min, static_cast<int>(p.diff_rel * static_cast<float>(std::max(ia, ib))));
+      for (int dr = -1; dr <= 2; ++dr) {
+        const std::uint8_t* qr = q + static_cast<std::ptrdiff_t>(dr) * static_cast<std::ptrdiff_t>(row_b);
+        for (int dc = -1; dc <= 2; ++dc) {
+          const int v = sum3(qr + 3 * dc);
+          b_lo = std::min(b_lo, v);
+          b_hi = std::max(b_hi, v);
+        }
+      }
+      b_lo /= 3;
+      b_hi /= 3;
+      const int d = std::max({0, a_lo - b_hi, b_lo - a_hi});
+      const int thr = std::max(p.diff_min, static_cast<int>(p.diff_rel * static_cast<float>(std::max(a_hi, b_hi))));
       m[c] = d > thr;
     }
   }
@@ -133,11 +148,17 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
     for (int c = 0; c < ww; ++c) {
       if (!buf.labels[static_cast<std::size_t>(r) * stride + c]) continue;
       const int i = rays.index(w.col0 + c, w.row0 + r);
-      if (rays.mirror[i] != static_cast<std::uint8_t>(Mirror::a)) continue;
-      if (rays.eps_q[i] < best_eps) { best_eps = rays.eps_q[i]; best_i = i; }
+      if (rays.mirror[i] != static_cast<std::uint8_t>(Mirror::a) || rays.eps_q[i] >= best_eps) continue;
+      // The bottom must stand in the corridor itself (near..far, +-half width), not in its wedge beyond.
+      Eigen::Vector2d q;
+      const GroundRect& gr = lut.rect();
+      if (!rays.ground_point(i, q) || q.x() < gr.near_m || q.x() > gr.far_m || std::abs(q.y()) > gr.half_width_m) continue;
+      best_eps = rays.eps_q[i];
+      best_i = i;
     }
   Eigen::Vector2d g;
-  if (best_i < 0 || !rays.ground_point(best_i, g)) { res.status = DetectionStatus::fail(Reason::geometry); return res; }
+  if (best_i < 0) { res.status = DetectionStatus::fail(Reason::not_in_window); return res; }  // only beyond the corridor
+  if (!rays.ground_point(best_i, g)) { res.status = DetectionStatus::fail(Reason::geometry); return res; }
   res.nearest_v = g;
   res.range_m = g.norm();
   if (res.range_m < p.min_range_m) { res.status = DetectionStatus::fail(Reason::geometry); return res; }

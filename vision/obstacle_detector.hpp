@@ -23,6 +23,7 @@ namespace gd::vision {
 // an image index and bilinear weights (x256). Built once at start-up.
 struct GroundRect {
   double near_m = 0.8, far_m = 3.0, half_width_m = 0.8;  // vehicle frame, ahead of the vehicle centre
+  double far_ext_m = 5.0;  // beyond far_m, pixels up to here still take part (tall obstacles' tops)
 };
 class GroundMatchLut {
  public:
@@ -30,18 +31,20 @@ class GroundMatchLut {
   const PixelWindow& window() const { return win_; }
   struct Entry { std::int32_t index = -1; std::uint8_t fx = 0, fy = 0; };
   const Entry& at(int c, int r) const { return e_[static_cast<std::size_t>(r) * kWinMaxWidth + c]; }
+  const GroundRect& rect() const { return rect_; }
   int entries() const { return n_; }
 
  private:
   PixelWindow win_;
+  GroundRect rect_;
   int n_ = 0;
   std::array<Entry, kWinMaxPixels> e_{};
 };
 
 struct ObstacleParams {
-  int diff_min = 20;          // intensity difference (0..255) that is not noise
-  float diff_rel = 0.17f;     // ... or this fraction of the brighter of the two
-  int min_area = 100;         // pixels of the seed component after morphology
+  int diff_min = 8;          // intensity difference (0..255) that is not noise
+  float diff_rel = 0.06f;     // ... or this fraction of the brighter of the two
+  int min_area = 60;         // pixels of the seed component after morphology
   double hue_tol_deg = 25;    // hue growth around the learned obstacle hue
   double min_growth_s = 0.10; // below this mean saturation the obstacle's hue is not used (gray)
   double min_range_m = 0.3;

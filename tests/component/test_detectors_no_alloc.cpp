@@ -67,7 +67,7 @@ TEST(DetectorsNoAlloc, EveryDetectorOnARenderedFrame) {
   inv->build(cal);
   rays->build(*inv, cal);
   const vision::GroundRect rect;
-  gm->reset(vision::obstacle_window(cal, rect.near_m, rect.far_m, rect.half_width_m));
+  gm->reset(vision::obstacle_window(cal, rect.near_m, rect.far_ext_m, rect.half_width_m * rect.far_ext_m / rect.far_m));
   vision::build_geometric(cal, *gm);
   lut->build(*gm, *rays, rect);
   grid->build(cal, vision::CurbWindowSpec{});
