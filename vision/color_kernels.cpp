@@ -42,26 +42,44 @@ HueSatTest::HueSatTest(const HueSatRange& r) : any_hue(r.any_hue) {
   k_hi = static_cast<std::int32_t>(std::lround(1024 * (1.0 - std::clamp<double>(r.s_max, 0, 1))));
 }
 
+namespace {
+// One row, the hue mode fixed at compile time so that the body is straight-line integer code the
+// compiler vectorizes. On x86-64 the baseline (SSE2) has no 32-bit multiply or min, so an AVX2 clone is
+// built beside it and chosen at load time; aarch64's NEON has both in its baseline.
+#if defined(__x86_64__)
+#define GD_VEC_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define GD_VEC_CLONES
+#endif
+template <int kMode>  // 0: any hue, 1: narrow wedge, 2: wide wedge
+GD_VEC_CLONES void threshold_row(const std::uint8_t* __restrict p, std::uint8_t* __restrict out, int w, std::int32_t c0, std::int32_t s0,
+                                 std::int32_t c1, std::int32_t s1, std::int32_t klo, std::int32_t khi) {
+  for (int c = 0; c < w; ++c) {
+    const std::int32_t R = p[3 * c], G = p[3 * c + 1], B = p[3 * c + 2];
+    const std::int32_t sum = R + G + B;
+    const std::int32_t m = std::min(R, std::min(G, B));
+    std::int32_t ok = (sum > 0) & (3072 * m <= klo * sum) & (3072 * m >= khi * sum);
+    if constexpr (kMode != 0) {
+      const std::int32_t a = 2 * R - G - B, bb = G - B;
+      const std::int32_t x0 = c0 * bb - s0 * a, x1 = s1 * a - c1 * bb;
+      if constexpr (kMode == 1) ok &= (x0 >= 0) & (x1 >= 0);
+      else ok &= (x0 >= 0) | (x1 >= 0);
+    }
+    out[c] = static_cast<std::uint8_t>(ok);
+  }
+}
+}  // namespace
+
 void hue_sat_threshold(const RgbView& img, const PixelWindow& win, const HueSatTest& t, std::span<std::uint8_t> mask, int stride) {
   assert(win.width() <= stride && static_cast<std::size_t>(win.height()) * stride <= mask.size());
   const int w = win.width();
-  const std::int32_t c0 = t.c0, s0 = t.s0, c1 = t.c1, s1 = t.s1, klo = t.k_lo, khi = t.k_hi;
-  const bool any = t.any_hue, wide = t.wide;
+  const int mode = t.any_hue ? 0 : (t.wide ? 2 : 1);
   for (int r = win.row0; r < win.row1; ++r) {
     const std::uint8_t* p = img.at(win.col0, r);
     std::uint8_t* out = mask.data() + static_cast<std::size_t>(r - win.row0) * stride;
-    // Branch-free body: the compiler vectorizes the stride-3 loads.
-    for (int c = 0; c < w; ++c) {
-      const std::int32_t R = p[3 * c], G = p[3 * c + 1], B = p[3 * c + 2];
-      const std::int32_t a = 2 * R - G - B, bb = G - B, sum = R + G + B;
-      const std::int32_t m = std::min(R, std::min(G, B));
-      const std::int32_t x0 = c0 * bb - s0 * a, x1 = s1 * a - c1 * bb;
-      const bool in_narrow = (x0 >= 0) & (x1 >= 0);
-      const bool in_wide = (x0 >= 0) | (x1 >= 0);
-      const bool hue = any | (wide ? in_wide : in_narrow);
-      const bool sat = (sum > 0) & (3072 * m <= klo * sum) & (3072 * m >= khi * sum);
-      out[c] = static_cast<std::uint8_t>(hue & sat);
-    }
+    if (mode == 0) threshold_row<0>(p, out, w, t.c0, t.s0, t.c1, t.s1, t.k_lo, t.k_hi);
+    else if (mode == 1) threshold_row<1>(p, out, w, t.c0, t.s0, t.c1, t.s1, t.k_lo, t.k_hi);
+    else threshold_row<2>(p, out, w, t.c0, t.s0, t.c1, t.s1, t.k_lo, t.k_hi);
   }
 }
 

@@ -14,6 +14,7 @@ namespace gd::vision {
 void GroundMatchLut::build(const GroundMatchTable& t, const VehicleRayTable& rays, const GroundRect& rect) {
   const int w = rays.width_px, h = rays.height_px;
   rect_ = rect;
+  int b0c = w, b0r = h, b1c = 0, b1r = 0;
   win_ = clip_window(t.window(), w, h);
   n_ = 0;
   for (int r = 0; r < kWinMaxHeight; ++r)
@@ -34,15 +35,16 @@ void GroundMatchLut::build(const GroundMatchTable& t, const VehicleRayTable& ray
       if (ic < 1 || ir < 1 || ic + 2 >= w || ir + 2 >= h) continue;  // room for the 4x4 neighbourhood
       Entry& e = e_[static_cast<std::size_t>(r) * kWinMaxWidth + c];
       e.index = ir * w + ic;
+      b0c = std::min(b0c, ic - 1); b0r = std::min(b0r, ir - 1); b1c = std::max(b1c, ic + 3); b1r = std::max(b1r, ir + 3);
       e.fx = static_cast<std::uint8_t>(std::clamp(static_cast<int>(std::lround((bc - ic) * 255)), 0, 255));
       e.fy = static_cast<std::uint8_t>(std::clamp(static_cast<int>(std::lround((br - ir) * 255)), 0, 255));
       ++n_;
     }
+  win_b_ = n_ ? clip_window(PixelWindow{b0c, b0r, b1c, b1r}, w, h) : PixelWindow{};
 }
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
-int sum3(const std::uint8_t* p) { return p[0] + p[1] + p[2]; }
 }  // namespace
 
 ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, const GroundMatchLut& lut, const ObstacleParams& p,
@@ -54,7 +56,28 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
   // Mirror A's intensity, 3x3 box-filtered to Mirror B's coarser sampling (B's pixels cover about three
   // of A's on the ground), against B's bilinear intensity at the matching point.
   intensity(img, w, buf.gray, stride);
-  const std::size_t row_b = static_cast<std::size_t>(img.stride_bytes);
+  // Mirror B's part: intensity, then the min and max of each 4x4 neighbourhood (the bilinear support of
+  // a match and one pixel around it), once per frame instead of once per matching pixel.
+  const PixelWindow& wb = lut.window_b();
+  if (wb.width() < 4 || wb.height() < 4 || wb.width() > kWinMaxWidth || wb.height() > kWinMaxHeight) {
+    res.status = DetectionStatus::fail(Reason::not_in_window);
+    return res;
+  }
+  intensity(img, wb, buf.sat, stride);
+  const int bw = wb.width(), bh = wb.height();
+  for (int r = 0; r + 3 < bh; ++r) {
+    for (int c = 0; c + 3 < bw; ++c) {
+      int lo = 255, hi = 0;
+      for (int dr = 0; dr < 4; ++dr) {
+        const std::uint8_t* q = buf.sat.data() + static_cast<std::size_t>(r + dr) * stride + c;
+        lo = std::min({lo, static_cast<int>(q[0]), static_cast<int>(q[1]), static_cast<int>(q[2]), static_cast<int>(q[3])});
+        hi = std::max({hi, static_cast<int>(q[0]), static_cast<int>(q[1]), static_cast<int>(q[2]), static_cast<int>(q[3])});
+      }
+      buf.tmp1[static_cast<std::size_t>(r) * stride + c] = static_cast<std::uint8_t>(lo);
+      buf.tmp2[static_cast<std::size_t>(r) * stride + c] = static_cast<std::uint8_t>(hi);
+    }
+  }
+  const int img_w = img.width_px;
   for (int r = 0; r < wh; ++r) {
     std::uint8_t* m = buf.mask.data() + static_cast<std::size_t>(r) * stride;
     for (int c = 0; c < ww; ++c) {
@@ -62,25 +85,16 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
       const GroundMatchLut::Entry& e = lut.at(c, r);
       if (e.index < 0 || r == 0 || c == 0 || r + 1 == wh || c + 1 == ww) continue;
       // Sampling-insensitive difference (in the manner of Birchfield and Tomasi): the ranges of A's 3x3
-      // and of B's 3x3 around the match must not overlap. A thin shadow or seam that B's coarser pixels
+      // and of B's 4x4 around the match must not overlap. A thin shadow or seam that B's coarser pixels
       // blur keeps overlapping ranges; an obstacle against the ground does not.
       int a_lo = 255, a_hi = 0;
       for (int dr = -1; dr <= 1; ++dr) {
         const std::uint8_t* g = buf.gray.data() + static_cast<std::size_t>(r + dr) * stride + c;
         for (int dc = -1; dc <= 1; ++dc) { a_lo = std::min<int>(a_lo, g[dc]); a_hi = std::max<int>(a_hi, g[dc]); }
       }
-      int b_lo = 765, b_hi = 0;
-      const std::uint8_t* q = img.data + static_cast<std::size_t>(e.index) * 3;
-      for (int dr = -1; dr <= 2; ++dr) {
-        const std::uint8_t* qr = q + static_cast<std::ptrdiff_t>(dr) * static_cast<std::ptrdiff_t>(row_b);
-        for (int dc = -1; dc <= 2; ++dc) {
-          const int v = sum3(qr + 3 * dc);
-          b_lo = std::min(b_lo, v);
-          b_hi = std::max(b_hi, v);
-        }
-      }
-      b_lo /= 3;
-      b_hi /= 3;
+      const int bc = e.index % img_w - 1 - wb.col0, br = e.index / img_w - 1 - wb.row0;
+      const std::size_t k = static_cast<std::size_t>(br) * stride + bc;
+      const int b_lo = buf.tmp1[k], b_hi = buf.tmp2[k];
       const int d = std::max({0, a_lo - b_hi, b_lo - a_hi});
       const int thr = std::max(p.diff_min, static_cast<int>(p.diff_rel * static_cast<float>(std::max(a_hi, b_hi))));
       m[c] = d > thr;
@@ -88,29 +102,31 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
   }
   open3x3(buf.mask, buf.tmp1, buf.tmp2, ww, wh, stride);
   if (buf.labeler.label(buf.mask, ww, wh, stride, buf.labels) != ComponentLabeler::Status::ok) { res.status = DetectionStatus::fail(Reason::capacity); return res; }
-  // Seeds: every component big enough; the learned hue comes from all of them.
-  double sa = 0, sb = 0, ss = 0;
+  // Seeds: every component big enough; the obstacle's hue and saturation are those of the seeds' mean
+  // colour (integer sums here, one conversion after).
+  long sr = 0, sg = 0, sb = 0;
   int seeds = 0;
   for (int r = 0; r < wh; ++r) {
     std::uint16_t* l = buf.labels.data() + static_cast<std::size_t>(r) * stride;
+    const std::uint8_t* q = img.at(w.col0, w.row0 + r);
     for (int c = 0; c < ww; ++c) {
       if (!l[c]) continue;
       if (buf.labeler.stats(l[c]).area < p.min_area) { l[c] = 0; continue; }
       l[c] = 1;
-      const std::uint8_t* q = img.at(w.col0 + c, w.row0 + r);
-      double h = 0, s = 0, i = 0;
-      rgb_to_hsi(q[0], q[1], q[2], h, s, i);
-      sa += s * std::cos(h * kPi / 180);
-      sb += s * std::sin(h * kPi / 180);
-      ss += s;
+      sr += q[3 * c];
+      sg += q[3 * c + 1];
+      sb += q[3 * c + 2];
       ++seeds;
     }
   }
   res.seed_area = seeds;
   if (seeds == 0) { res.status = DetectionStatus::fail(Reason::too_few_points); return res; }
-  res.hue_deg = std::atan2(sb, sa) * 180 / kPi;
-  if (res.hue_deg < 0) res.hue_deg += 360;
-  res.sat = ss / seeds;
+  {
+    double h = 0, sat = 0, in = 0;
+    rgb_to_hsi(static_cast<int>(sr / seeds), static_cast<int>(sg / seeds), static_cast<int>(sb / seeds), h, sat, in);
+    res.hue_deg = h;
+    res.sat = sat;
+  }
   // Hue growth from the seeds through 4-connected pixels of the obstacle's colour.
   int area = seeds;
   if (res.sat >= p.min_growth_s) {

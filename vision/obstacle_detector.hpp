@@ -20,7 +20,8 @@
 namespace gd::vision {
 
 // The ground matching table compiled for the per-frame kernel: each window pixel's Mirror B pixel as
-// an image index and bilinear weights (x256). Built once at start-up.
+// an image index and bilinear weights (x256), and the box of Mirror B's pixels that the window uses.
+// Built once at start-up.
 struct GroundRect {
   double near_m = 0.8, far_m = 3.0, half_width_m = 0.8;  // vehicle frame, ahead of the vehicle centre
   double far_ext_m = 5.0;  // beyond far_m, pixels up to here still take part (tall obstacles' tops)
@@ -32,10 +33,11 @@ class GroundMatchLut {
   struct Entry { std::int32_t index = -1; std::uint8_t fx = 0, fy = 0; };
   const Entry& at(int c, int r) const { return e_[static_cast<std::size_t>(r) * kWinMaxWidth + c]; }
   const GroundRect& rect() const { return rect_; }
+  const PixelWindow& window_b() const { return win_b_; }
   int entries() const { return n_; }
 
  private:
-  PixelWindow win_;
+  PixelWindow win_, win_b_;
   GroundRect rect_;
   int n_ = 0;
   std::array<Entry, kWinMaxPixels> e_{};
