@@ -40,7 +40,8 @@ ExposureController::Step ExposureController::update(float frame_ms, const Window
   if (std::abs(frame_ms - expected_ms_) > 1e-4f * std::max(1.0f, expected_ms_)) return s;  // old exposure still showing
   const double y = w.mean_y;
   const bool saturated = w.saturated_frac > max_saturated_;
-  if (!saturated && std::abs(y - target_) <= tol_) {
+  // Within Thr_Y is settled even with some clipping: the learned intensity is what the task asked for.
+  if (std::abs(y - target_) <= tol_) {
     s.state = State::settled;
     return s;
   }
@@ -62,7 +63,9 @@ ExposureController::Step ExposureController::update(float frame_ms, const Window
     // Proportional once the mean is above the sensor's last levels; in the dark, widen fast.
     // The response bends down toward the knee, so from below aim half a tolerance high: still inside it
     // where the response is linear, and one step fewer where it is not.
-    next = lo_y_ > 1.5 ? lo_e_ * std::min(100.0, (target_ + 0.5 * tol_) / lo_y_) : lo_e_ * 16.0;
+    // A long extrapolation (more than 3x) aims three quarters of a tolerance high.
+    const double aim = target_ + (target_ > 3 * lo_y_ ? 0.75 : 0.5) * tol_;
+    next = lo_y_ >= 1.0 ? lo_e_ * std::min(100.0, aim / lo_y_) : lo_e_ * 16.0;
     if (have_hi_) next = std::min(next, lo_e_ + 0.9 * (hi_e_ - lo_e_));  // stay inside it (the top is clipped)
   } else {
     // Clipped: the mean says little, the clipped share says how far off it is (all clipped: 16x too long).
