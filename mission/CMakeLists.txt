@@ -1,3 +1,4 @@
-# Mission: the path map and the hierarchical state machine; time is an argument. Filled by issue 5.
-add_library(gd_mission INTERFACE)
-target_include_directories(gd_mission INTERFACE ${PROJECT_SOURCE_DIR})
+# Mission: the path map, route files, the handle interface and (issue 5, in progress) the state machine; time is an argument.
+add_library(gd_mission STATIC path_map.cpp route_file.cpp handle_ui.cpp)
+target_include_directories(gd_mission PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(gd_mission PUBLIC gd_hal_iface PRIVATE gd_vision nlohmann_json::nlohmann_json gd_warnings)
