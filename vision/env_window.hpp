@@ -35,7 +35,7 @@ PixelWindow clip_window(const PixelWindow& w, int width_px, int height_px);
 // Work buffers, allocated once at start-up (about 6 MB) and lent to the detectors.
 struct PerceptionBuffers {
   static constexpr int kStride = kWinMaxWidth;
-  std::array<std::uint8_t, kWinMaxPixels> gray{}, mask{}, tmp1{}, tmp2{}, sat{};
+  std::array<std::uint8_t, kWinMaxPixels> gray{}, mask{}, tmp1{}, tmp2{}, sat{}, row_min{}, row_max{};
   std::array<std::int16_t, kWinMaxPixels> gx{}, gy{};
   std::array<std::uint16_t, kWinMaxPixels> mag{}, labels{};
   std::array<std::uint32_t, kWinMaxPixels> stack{};

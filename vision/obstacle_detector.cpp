@@ -41,6 +41,12 @@ void GroundMatchLut::build(const GroundMatchTable& t, const VehicleRayTable& ray
       ++n_;
     }
   win_b_ = n_ ? clip_window(PixelWindow{b0c, b0r, b1c, b1r}, w, h) : PixelWindow{};
+  for (Entry& e : e_) {
+    if (e.index < 0) continue;
+    const int bc = e.index % w - 1 - win_b_.col0, br = e.index / w - 1 - win_b_.row0;
+    if (bc < 0 || br < 0 || bc + 4 > win_b_.width() || br + 4 > win_b_.height()) { e = {}; --n_; continue; }
+    e.b_offset = br * kWinMaxWidth + bc;
+  }
 }
 
 namespace {
@@ -77,24 +83,38 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
       buf.tmp2[static_cast<std::size_t>(r) * stride + c] = static_cast<std::uint8_t>(hi);
     }
   }
-  const int img_w = img.width_px;
+  // Mirror A's 3x3 ranges, separably: 3-wide row minima and maxima first (straight loops the compiler
+  // vectorizes), then three rows of those per pixel.
+  for (int r = 0; r < wh; ++r) {
+    const std::uint8_t* g = buf.gray.data() + static_cast<std::size_t>(r) * stride;
+    std::uint8_t* lo = buf.row_min.data() + static_cast<std::size_t>(r) * stride;
+    std::uint8_t* hi = buf.row_max.data() + static_cast<std::size_t>(r) * stride;
+    lo[0] = hi[0] = g[0];
+    lo[ww - 1] = hi[ww - 1] = g[ww - 1];
+    for (int c = 1; c + 1 < ww; ++c) {
+      lo[c] = std::min(g[c - 1], std::min(g[c], g[c + 1]));
+      hi[c] = std::max(g[c - 1], std::max(g[c], g[c + 1]));
+    }
+  }
   for (int r = 0; r < wh; ++r) {
     std::uint8_t* m = buf.mask.data() + static_cast<std::size_t>(r) * stride;
-    for (int c = 0; c < ww; ++c) {
-      m[c] = 0;
-      const GroundMatchLut::Entry& e = lut.at(c, r);
-      if (e.index < 0 || r == 0 || c == 0 || r + 1 == wh || c + 1 == ww) continue;
+    if (r == 0 || r + 1 == wh) {
+      for (int c = 0; c < ww; ++c) m[c] = 0;
+      continue;
+    }
+    const std::uint8_t* l0 = buf.row_min.data() + static_cast<std::size_t>(r - 1) * stride;
+    const std::uint8_t* h0 = buf.row_max.data() + static_cast<std::size_t>(r - 1) * stride;
+    const GroundMatchLut::Entry* er = &lut.at(0, r);
+    m[0] = m[ww - 1] = 0;
+    for (int c = 1; c + 1 < ww; ++c) {
+      const GroundMatchLut::Entry& e = er[c];
+      if (e.b_offset < 0) { m[c] = 0; continue; }
       // Sampling-insensitive difference (in the manner of Birchfield and Tomasi): the ranges of A's 3x3
       // and of B's 4x4 around the match must not overlap. A thin shadow or seam that B's coarser pixels
       // blur keeps overlapping ranges; an obstacle against the ground does not.
-      int a_lo = 255, a_hi = 0;
-      for (int dr = -1; dr <= 1; ++dr) {
-        const std::uint8_t* g = buf.gray.data() + static_cast<std::size_t>(r + dr) * stride + c;
-        for (int dc = -1; dc <= 1; ++dc) { a_lo = std::min<int>(a_lo, g[dc]); a_hi = std::max<int>(a_hi, g[dc]); }
-      }
-      const int bc = e.index % img_w - 1 - wb.col0, br = e.index / img_w - 1 - wb.row0;
-      const std::size_t k = static_cast<std::size_t>(br) * stride + bc;
-      const int b_lo = buf.tmp1[k], b_hi = buf.tmp2[k];
+      const int a_lo = std::min({l0[c], l0[c + stride], l0[c + 2 * stride]});
+      const int a_hi = std::max({h0[c], h0[c + stride], h0[c + 2 * stride]});
+      const int b_lo = buf.tmp1[static_cast<std::size_t>(e.b_offset)], b_hi = buf.tmp2[static_cast<std::size_t>(e.b_offset)];
       const int d = std::max({0, a_lo - b_hi, b_lo - a_hi});
       const int thr = std::max(p.diff_min, static_cast<int>(p.diff_rel * static_cast<float>(std::max(a_hi, b_hi))));
       m[c] = d > thr;

@@ -30,7 +30,9 @@ class GroundMatchLut {
  public:
   void build(const GroundMatchTable& table, const VehicleRayTable& rays, const GroundRect& rect);
   const PixelWindow& window() const { return win_; }
-  struct Entry { std::int32_t index = -1; std::uint8_t fx = 0, fy = 0; };
+  // index: Mirror B's image pixel; b_offset: the top-left of its 4x4 neighbourhood in window_b()'s
+  // buffer (stride kWinMaxWidth), -1 when there is no match.
+  struct Entry { std::int32_t index = -1; std::int32_t b_offset = -1; std::uint8_t fx = 0, fy = 0; };
   const Entry& at(int c, int r) const { return e_[static_cast<std::size_t>(r) * kWinMaxWidth + c]; }
   const GroundRect& rect() const { return rect_; }
   const PixelWindow& window_b() const { return win_b_; }
