@@ -78,6 +78,7 @@ void StateMachine::tick(const HealthInputs& in) {
     // Stays stopped; the user's go (a clear trigger from outside) is only taken once the fault is gone.
     if (f != Fault::none && f != Fault::stop_button) fault_ = f;
   } else if (f != Fault::none) {
+    fault_ = f;  // before the transition: safe_stop's enter reports it
     fire(Trigger::fault, in.now_ms);
     fault_ = f;
     return;

@@ -40,6 +40,37 @@ SimCameraConfig camera_config(const hal::BoardOptions& opt) {
 }
 }  // namespace
 
+std::vector<ButtonPress> parse_presses(const std::string& spec) {
+  std::vector<ButtonPress> out;
+  std::size_t i = 0;
+  while (i < spec.size()) {
+    const std::size_t j = std::min(spec.find(',', i), spec.size());
+    const std::string item = spec.substr(i, j - i);
+    i = j + 1;
+    if (item.empty()) continue;
+    const std::size_t at = item.find('@');
+    if (at == std::string::npos) throw std::runtime_error("--press " + item + ": expected BUTTON@SECONDS[:HOLD_MS]");
+    const std::string name = item.substr(0, at);
+    ButtonPress p;
+    if (name == "go") p.button = hal::Button::go;
+    else if (name == "stop") p.button = hal::Button::stop;
+    else if (name == "select") p.button = hal::Button::select;
+    else throw std::runtime_error("--press " + item + ": unknown button '" + name + "' (go, stop, select)");
+    const std::string rest = item.substr(at + 1);
+    const std::size_t colon = rest.find(':');
+    try {
+      p.at_ms = static_cast<std::int64_t>(std::stod(rest.substr(0, colon)) * 1000.0);
+      if (colon != std::string::npos) p.hold_ms = std::stoi(rest.substr(colon + 1));
+    } catch (const std::exception&) {
+      throw std::runtime_error("--press " + item + ": bad time");
+    }
+    if (p.at_ms < 0 || p.hold_ms <= 0) throw std::runtime_error("--press " + item + ": times must be positive");
+    p.bounce_ms = 10;  // a real contact bounces
+    out.push_back(p);
+  }
+  return out;
+}
+
 SimDog::SimDog(const hal::BoardOptions& opt)
     : scene_(load_checked(opt)),
       world_(scene_),
@@ -56,6 +87,7 @@ SimDog::SimDog(const hal::BoardOptions& opt)
   stepped_.set_step_hook(&SimDog::step_hook, this);
   realtime_.set_step_hook(&SimDog::step_hook, this);
   truth_.reserve(1 << 16);
+  handle_.script(parse_presses(opt.presses));
 }
 
 void SimDog::step_hook(void* self, std::int64_t now_us) { static_cast<SimDog*>(self)->step(now_us); }

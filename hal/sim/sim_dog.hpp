@@ -27,6 +27,9 @@ struct TruthSample {
 // Camera spec for an image width and mount; throws std::runtime_error on values the dog cannot have.
 OmniCameraSpec camera_spec_for_width(int width_px, double mount_height_m = 0.90, double slant_deg = 35.0);
 
+// "stop@20.5,go@31:800": button, press time in s, optional hold in ms. Throws with the item on an error.
+std::vector<ButtonPress> parse_presses(const std::string& spec);
+
 class SimDog final : public hal::Board {
  public:
   explicit SimDog(const hal::BoardOptions& opt);

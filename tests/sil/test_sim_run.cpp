@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <sys/wait.h>
 #include <vector>
 
 namespace {
@@ -78,6 +79,54 @@ TEST(SimRun, TheSameSeedGivesTheSameRunAndAnotherSeedDoesNot) {
   EXPECT_EQ(slurp(a / "track.csv"), slurp(b / "track.csv"));
   EXPECT_EQ(slurp(a / "omni_hydrant1.png"), slurp(b / "omni_hydrant1.png"));
   EXPECT_NE(slurp(a / "truth.csv"), slurp(c / "truth.csv"));
+}
+
+}  // namespace
+
+namespace {
+
+TEST(SimRun, TheLoopReportsItsTasksAndTheStateMachineArrives) {
+  namespace fs = std::filesystem;
+  const fs::path out = fs::temp_directory_path() / "gd_sil_run_loop";
+  fs::remove_all(out);
+  const std::string cmd = std::string(GUIDEDOG_BINARY_DIR) + "/firmware/guidedog run --width 160 --out " + out.string() + " > " +
+                          (out.string() + ".log") + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << "see " << out << ".log";
+  const std::string loop = slurp((out / "loop.json").string());
+  EXPECT_NE(loop.find("\"final_state\": \"arrived\""), std::string::npos) << loop;
+  EXPECT_NE(loop.find("\"fault\": \"none\""), std::string::npos) << loop;
+  for (const char* k : {"\"ticks\"", "\"overruns\"", "\"late_ticks\"", "\"worst_cycle_ms\"", "\"link\"", "\"handle\"", "\"control\""})
+    EXPECT_NE(loop.find(k), std::string::npos) << k;
+  const std::string log = slurp(out.string() + ".log");
+  // The starting cue before the first move: "starting" is printed at connect, the first move 1.3 s later.
+  EXPECT_NE(log.find("start pose confirmed, starting"), std::string::npos);
+}
+
+TEST(SimRun, TheStopButtonStopsTheDogAtOnceAndTheRunEndsInASafeStop) {
+  namespace fs = std::filesystem;
+  const fs::path out = fs::temp_directory_path() / "gd_sil_run_stop";
+  fs::remove_all(out);
+  const std::string cmd = std::string(GUIDEDOG_BINARY_DIR) + "/firmware/guidedog run --width 160 --press stop@25 --out " + out.string() +
+                          " > " + (out.string() + ".log") + " 2>&1";
+  const int rc = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(rc));
+  EXPECT_EQ(WEXITSTATUS(rc), 4) << "a fault ends the run with exit code 4";
+  EXPECT_NE(slurp((out / "loop.json").string()).find("\"fault\": \"stop button\""), std::string::npos);
+  EXPECT_NE(slurp(out.string() + ".log").find("SAFE STOP: stop button"), std::string::npos);
+  // Truth: the dog was moving at 0.8 m/s when the stop was pressed at 25 s, and came to rest at once: it
+  // travelled no more than a stopping distance after the press, and not the whole route.
+  const auto truth = read_csv(out / "truth.csv");
+  ASSERT_GT(truth.size(), 50u);
+  double x_at_press = 0;
+  for (const auto& t : truth)
+    if (t[0] <= 25.0) x_at_press = t[1];
+  EXPECT_GT(x_at_press, 5.0);
+  EXPECT_LT(truth.back()[1] - x_at_press, 0.6);
+  EXPECT_EQ(truth.back()[7], 0.0) << "collisions";
+  // At rest at the end: the last second of truth does not move.
+  const auto& last = truth.back();
+  const auto& before = truth[truth.size() - 10];
+  EXPECT_LT(std::hypot(last[1] - before[1], last[2] - before[2]), 0.01);
 }
 
 }  // namespace

@@ -22,6 +22,7 @@ struct BoardOptions {
   bool realtime = false;          // sim: wall-clock time instead of the stepped clock
   std::uint64_t seed = 0;         // sim: 0 = the scene's seed
   std::string config_path;        // linux: device configuration file
+  std::string presses;            // sim: the user's button presses, "stop@20.5,go@31:800" (s, optional hold ms)
 };
 
 // One point of the firmware's own track, for reports (odometry as the firmware believes it).
