@@ -1,5 +1,8 @@
 // Small file helpers shared by the tests.
 #pragma once
+#include <unistd.h>
+
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -12,6 +15,15 @@ inline std::string slurp(const std::string& path) {
   std::stringstream ss;
   ss << f.rdbuf();
   return ss.str();
+}
+
+// A path in the temporary folder that is this process's own: two test runs on one machine (two build
+// trees, or a developer's run beside CI) must not share a folder.
+inline std::filesystem::path temp_path(const std::string& name) {
+  std::string n = name;
+  n += '_';
+  n += std::to_string(static_cast<long>(::getpid()));
+  return std::filesystem::temp_directory_path() / n;
 }
 
 }  // namespace gd::test

@@ -24,7 +24,7 @@ const std::string& bin() {
 TEST(CalibrateCli, PrintsTheModelAndWritesTheFile) {
   if (!gd::test::have_ocam_data()) GTEST_SKIP() << "no ../shared/data/ocamcalib beside the source tree";
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / "gd_sil_calibrate";
+  const fs::path dir = gd::test::temp_path("gd_sil_calibrate");
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string out = (dir / "stdout.json").string(), cal = (dir / "ocam.json").string();

@@ -11,7 +11,7 @@
 namespace {
 
 nlohmann::json run_eval(const std::string& args) {
-  const std::string out = (std::filesystem::temp_directory_path() / "gd_sil_eval.json").string();
+  const std::string out = gd::test::temp_path("gd_sil_eval.json").string();
   const std::string cmd = std::string(GUIDEDOG_BINARY_DIR) + "/firmware/guidedog eval perception " + args + " > " + out;
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
   return nlohmann::json::parse(gd::test::slurp(out));

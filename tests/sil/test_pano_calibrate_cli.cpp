@@ -18,7 +18,7 @@ using gd::test::slurp;
 
 TEST(PanoCalibrateCli, CalibratesFromTheSiteAndARefusedRunKeepsTheFile) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / "gd_sil_pano";
+  const fs::path dir = gd::test::temp_path("gd_sil_pano");
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string bin = std::string(GUIDEDOG_BINARY_DIR) + "/firmware/guidedog";
@@ -57,7 +57,7 @@ TEST(PanoCalibrateCli, CalibratesFromTheSiteAndARefusedRunKeepsTheFile) {
 
 TEST(PanoCalibrateCli, APointsFileCalibratesAndAMalformedOneIsRefused) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / "gd_sil_pano_points";
+  const fs::path dir = gd::test::temp_path("gd_sil_pano_points");
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string bin = std::string(GUIDEDOG_BINARY_DIR) + "/firmware/guidedog";

@@ -31,7 +31,7 @@ std::vector<std::vector<double>> read_csv(const std::filesystem::path& p) {
 
 TEST(SimRun, DefaultPlanFinishesWithoutCollisionAndTheFirmwareOdometryIsTheRobots) {
   namespace fs = std::filesystem;
-  const fs::path out = fs::temp_directory_path() / "gd_sil_run";
+  const fs::path out = gd::test::temp_path("gd_sil_run");
   fs::remove_all(out);
   const std::string cmd = std::string(GUIDEDOG_BINARY_DIR) + "/firmware/guidedog run --width 320 --out " + out.string() + " > " +
                           (out.string() + ".log") + " 2>&1";
@@ -63,7 +63,7 @@ using gd::test::slurp;
 
 TEST(SimRun, TheSameSeedGivesTheSameRunAndAnotherSeedDoesNot) {
   namespace fs = std::filesystem;
-  const fs::path base = fs::temp_directory_path() / "gd_sil_seed";
+  const fs::path base = gd::test::temp_path("gd_sil_seed");
   fs::remove_all(base);
   auto run = [&](const std::string& name, int seed) {
     const fs::path out = base / name;
@@ -87,7 +87,7 @@ namespace {
 
 TEST(SimRun, TheLoopReportsItsTasksAndTheStateMachineArrives) {
   namespace fs = std::filesystem;
-  const fs::path out = fs::temp_directory_path() / "gd_sil_run_loop";
+  const fs::path out = gd::test::temp_path("gd_sil_run_loop");
   fs::remove_all(out);
   const std::string cmd = std::string(GUIDEDOG_BINARY_DIR) + "/firmware/guidedog run --width 160 --out " + out.string() + " > " +
                           (out.string() + ".log") + " 2>&1";
@@ -104,7 +104,7 @@ TEST(SimRun, TheLoopReportsItsTasksAndTheStateMachineArrives) {
 
 TEST(SimRun, TheStopButtonStopsTheDogAtOnceAndTheRunEndsInASafeStop) {
   namespace fs = std::filesystem;
-  const fs::path out = fs::temp_directory_path() / "gd_sil_run_stop";
+  const fs::path out = gd::test::temp_path("gd_sil_run_stop");
   fs::remove_all(out);
   const std::string cmd = std::string(GUIDEDOG_BINARY_DIR) + "/firmware/guidedog run --width 160 --press stop@25 --out " + out.string() +
                           " > " + (out.string() + ".log") + " 2>&1";

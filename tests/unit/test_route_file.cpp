@@ -38,7 +38,7 @@ std::unique_ptr<mission::Route> sample_route(double end_x = 20.0) {
 }
 
 fs::path fresh_dir(const char* name) {
-  const fs::path d = fs::temp_directory_path() / name;
+  const fs::path d = test::temp_path(name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
