@@ -13,7 +13,8 @@ gd_test(component_handle component test_sim_handle.cpp)
 target_link_libraries(component_handle PRIVATE gd_sim)
 # Replaces the global operator new to count allocations (works with ASan, which sees the malloc underneath).
 gd_test(component_no_alloc component test_no_alloc.cpp)
-target_link_libraries(component_no_alloc PRIVATE gd_sim)
+target_link_libraries(component_no_alloc PRIVATE gd_sim gd_mission)
+target_include_directories(component_no_alloc PRIVATE ${PROJECT_SOURCE_DIR}/firmware)
 # GCC warns about malloc/free inside replacement operators new/delete, which is what replacing them means.
 target_compile_options(component_no_alloc PRIVATE -Wno-mismatched-new-delete)
 gd_test(component_pano_calibration component test_pano_calibration.cpp)
