@@ -29,6 +29,14 @@ void ArcosBaseLink::start_handshake(std::int64_t now_us) {
 }
 
 Status ArcosBaseLink::poll(std::int64_t now_us) {
+  // A write that failed during this poll is a link fault the caller hears of (and it is counted).
+  const std::uint32_t write_faults = counters_.write_faults;
+  const Status s = poll_once(now_us);
+  if (s == Status::ok && counters_.write_faults != write_faults) return Status::fault;
+  return s;
+}
+
+Status ArcosBaseLink::poll_once(std::int64_t now_us) {
   if (shut_down_) return Status::closed;
   if (!port_.is_open()) {
     if (port_.open() != Status::ok) return Status::fault;

@@ -32,6 +32,7 @@ class ArcosBaseLink final : public BaseLink {
   const BaseLinkCounters& counters() const override { return counters_; }
 
  private:
+  Status poll_once(std::int64_t now_us);
   enum class Phase : std::uint8_t { closed, sync0, sync1, sync2, running, backoff };
   Status send(const arcos::Packet& p);
   void on_packet(const arcos::Packet& p, std::int64_t now_us);
