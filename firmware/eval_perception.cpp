@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -587,6 +588,7 @@ struct Evaluator {
     const sim::Roi roi = roi_of({ow, bw});
     vision::ObstacleParams op;
     int with = 0, det = 0, without = 0, fa = 0, shadow_frames = 0, shadow_fa = 0;
+    std::array<int, 4> bin_with{}, bin_det{};
     std::vector<double> err;
     const sim::Rgb palette[] = {{0.1f, 0.25f, 0.6f}, {0.6f, 0.3f, 0.1f}, {0.15f, 0.45f, 0.15f}, {0.7f, 0.7f, 0.65f}, {0.08f, 0.08f, 0.09f}, {0.55f, 0.1f, 0.4f}};
     for (int k = 0; k < 2 * opt.frames; ++k) {
@@ -658,6 +660,9 @@ struct Evaluator {
                      bw.row1, vs.lut->entries());
       if (has) {
         ++with;
+        const int bin = std::clamp(static_cast<int>((truth_v.x() - 0.5) / 0.5), 0, 3);  // 0.5-1, 1-1.5, 1.5-2, 2-2.5 m ahead
+        ++bin_with[bin];
+        bin_det[bin] += r.status.found;
         if (r.status.found) {
           ++det;
           const Vec2d q = r.nearest_v;
@@ -689,7 +694,11 @@ struct Evaluator {
             {"false_alarm_rate", without ? static_cast<double>(fa) / without : NAN},
             {"shadow_frames_without", shadow_frames},
             {"shadow_false_alarm_rate", shadow_frames ? static_cast<double>(shadow_fa) / shadow_frames : NAN},
-            {"error_median_m", num(median(err))}};
+            {"error_median_m", num(median(err))},
+            {"detection_rate_by_distance", {{"0.5-1.0_m", bin_with[0] ? static_cast<double>(bin_det[0]) / bin_with[0] : NAN},
+                                            {"1.0-1.5_m", bin_with[1] ? static_cast<double>(bin_det[1]) / bin_with[1] : NAN},
+                                            {"1.5-2.0_m", bin_with[2] ? static_cast<double>(bin_det[2]) / bin_with[2] : NAN},
+                                            {"2.0-2.5_m", bin_with[3] ? static_cast<double>(bin_det[3]) / bin_with[3] : NAN}}}};
   }
 };
 }  // namespace
