@@ -9,6 +9,7 @@ using CommandFn = std::function<int()>;
 
 // Each returns the function that runs the subcommand once CLI11 has parsed its options.
 CommandFn add_run_command(CLI::App& app);
+CommandFn add_teach_command(CLI::App& app);
 CommandFn add_pano_calibrate_command(CLI::App& app);
 CommandFn add_calibrate_command(CLI::App& app);
 // Tools that only the linked board provides (sim: render, check-scene).

@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::vector<std::pair<CLI::App*, gd::firmware::CommandFn>> commands;
   gd::firmware::CommandFn run_fn = gd::firmware::add_run_command(app);
+  gd::firmware::CommandFn teach_fn = gd::firmware::add_teach_command(app);
   CLI::App* pano = nullptr;
   gd::firmware::CommandFn pano_fn = gd::firmware::add_pano_calibrate_command(app);
   pano = app.get_subcommand("pano-calibrate");
@@ -24,6 +25,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (app.got_subcommand("run")) return run_fn();
+    if (app.got_subcommand("teach")) return teach_fn();
     if (pano->parsed()) return pano_fn();
     if (calibrate->parsed()) return calibrate_fn();
     for (auto& [sub, fn] : commands)

@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "eval_perception.hpp"
+#include "sim_mission.hpp"
 #include "omni_optics.hpp"
 #include "renderer.hpp"
 #include "scene.hpp"
@@ -79,6 +80,7 @@ void add_board_tools(CLI::App& app, std::vector<std::pair<CLI::App*, CommandFn>>
     sub->add_option("--only", opt->only, "one detector")->check(CLI::IsMember({"light_pole", "hydrant", "curb", "obstacle"}));
     sub->add_flag("--verbose", opt->verbose, "one line per frame on stderr");
     out.emplace_back(sub, [opt]() { return eval_perception(*opt); });
+    add_mission_tools(app, ev, out);
   }
   {
     auto opt = std::make_shared<RenderOptions>();

@@ -13,7 +13,7 @@ target_link_libraries(gd_serial PUBLIC gd_hal_iface PRIVATE gd_warnings)
 # The simulated guide dog.
 add_library(gd_sim STATIC
   sim/scene_loader.cpp sim/world.cpp sim/omni_optics.cpp sim/renderer.cpp sim/pioneer_sim.cpp
-  sim/pty_robot.cpp sim/sim_camera.cpp sim/sim_handle.cpp sim/sim_dog.cpp sim/map_report.cpp)
+  sim/pty_robot.cpp sim/sim_camera.cpp sim/sim_handle.cpp sim/sim_dog.cpp sim/map_report.cpp sim/scene_variant.cpp)
 target_include_directories(gd_sim PUBLIC ${PROJECT_SOURCE_DIR}/hal/sim)
 target_compile_definitions(gd_sim PRIVATE GUIDEDOG_SCENE_DIR="${PROJECT_SOURCE_DIR}/hal/sim/scenes")
 target_link_libraries(gd_sim PUBLIC gd_hal_iface gd_pioneer gd_serial yaml-cpp ${OpenCV_LIBS} util PRIVATE gd_warnings)

@@ -21,4 +21,37 @@ Vec2 position_from_landmark(const Vec2& c, const Vec2& l, double h) {
   return {c.x - (ch * l.x - sh * l.y), c.y - (sh * l.x + ch * l.y)};
 }
 
+Pose2 compose(const Pose2& a, const Pose2& b) {
+  const double c = std::cos(a.heading_rad), s = std::sin(a.heading_rad);
+  return {a.x_m + c * b.x_m - s * b.y_m, a.y_m + s * b.x_m + c * b.y_m, wrap_angle(a.heading_rad + b.heading_rad)};
+}
+
+Pose2 inverse(const Pose2& a) {
+  const double c = std::cos(a.heading_rad), s = std::sin(a.heading_rad);
+  return {-(c * a.x_m + s * a.y_m), s * a.x_m - c * a.y_m, wrap_angle(-a.heading_rad)};
+}
+
+Vec2 to_vehicle(const Pose2& v, const Vec2& p) {
+  const double c = std::cos(v.heading_rad), s = std::sin(v.heading_rad), dx = p.x - v.x_m, dy = p.y - v.y_m;
+  return {c * dx + s * dy, -s * dx + c * dy};
+}
+
+Vec2 to_parent(const Pose2& v, const Vec2& q) {
+  const double c = std::cos(v.heading_rad), s = std::sin(v.heading_rad);
+  return {v.x_m + c * q.x - s * q.y, v.y_m + s * q.x + c * q.y};
+}
+
+Line2 line_from_measurement(const Pose2& p, double curb_heading, double curb_distance, int side) {
+  Line2 l;
+  l.dir_rad = wrap_angle(p.heading_rad + curb_heading);
+  // The curb lies on `side` of the vehicle: its offset is the vehicle's plus the distance that way.
+  l.offset_m = -std::sin(l.dir_rad) * p.x_m + std::cos(l.dir_rad) * p.y_m + side * curb_distance;
+  return l;
+}
+
+void measure_line(const Line2& l, const Pose2& p, int side, double& curb_heading, double& curb_distance) {
+  curb_heading = wrap_angle(l.dir_rad - p.heading_rad);
+  curb_distance = side * (l.offset_m - (-std::sin(l.dir_rad) * p.x_m + std::cos(l.dir_rad) * p.y_m));
+}
+
 }  // namespace gd::mission

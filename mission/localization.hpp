@@ -21,4 +21,33 @@ Vec2 position_from_landmark(const Vec2& c_gcs, const Vec2& l_v, double heading_r
 // Wraps an angle to (-pi, pi].
 double wrap_angle(double a_rad);
 
+// Rigid 2D poses: compose(a, b) is b expressed in a's frame taken to a's parent; inverse(a) undoes a.
+Pose2 compose(const Pose2& a, const Pose2& b);
+Pose2 inverse(const Pose2& a);
+Vec2 to_vehicle(const Pose2& vehicle, const Vec2& p);  // a point of the pose's frame into the vehicle frame
+Vec2 to_parent(const Pose2& vehicle, const Vec2& v);   // a vehicle-frame point into the pose's frame
+
+// A straight curb line in a frame: direction dir_rad and offset n . q for its points q, n = (-sin, cos).
+struct Line2 {
+  double dir_rad = 0, offset_m = 0;
+};
+// The line a detector saw from pose p: its heading in the vehicle frame and the distance from the vehicle
+// centre, on side (+1 left). And back: what the detector should see of a known line from p.
+Line2 line_from_measurement(const Pose2& p, double curb_heading_rad, double curb_distance_m, int side);
+void measure_line(const Line2& l, const Pose2& p, int side, double& curb_heading_rad, double& curb_distance_m);
+
+// The pose estimate: est = correction o odometry. A fix (heading or position) changes the correction so
+// that the estimate at the odometry pose of that moment becomes the fixed one; odometry itself is never
+// touched (it is the base's).
+class PoseEstimate {
+ public:
+  Pose2 estimate(const Pose2& odometry) const { return compose(corr_, odometry); }
+  void set(const Pose2& odometry, const Pose2& est) { corr_ = compose(est, inverse(odometry)); }
+  void reset() { corr_ = {}; }
+  const Pose2& correction() const { return corr_; }
+
+ private:
+  Pose2 corr_;
+};
+
 }  // namespace gd::mission

@@ -52,7 +52,7 @@ struct Node {
   Pose2 pose;                 // types 0-4: the vehicle pose; types 5-7: position (heading unused)
   float radius_m = 0;         // 5, 6: landmark radius; 7: avoidance distance around the obstacle
   float curb_heading_rad = 0; // 1, 3: learned curb line direction relative to the vehicle
-  float curb_distance_m = 0;  // 1, 3: learned distance to the curb (the safe band's centre)
+  float curb_distance_m = 0;  // 0, 1, 3: learned distance to the curb (the safe band's centre); 0: no curb seen
   TaskParams params;
 };
 
@@ -62,7 +62,8 @@ constexpr std::size_t kMaxRouteName = 32;
 struct Route {
   std::array<char, kMaxRouteName> name{};  // NUL-terminated
   int curb_side = +1;                      // +1: the curb on the left
-  float dist1_m = 0.35f, dist2_m = 0.65f;  // the safe band to the curb (Alg 6.3)
+  float dist1_m = 0.35f, dist2_m = 0.65f;  // the safe band to the curb (Alg 6.3), vehicle centre to curb
+  float free_m = 1.0f;                     // sidewalk beyond the taught path on the side away from the curb
   FixedVector<Node, kMaxNodes> nodes;
   std::string name_str() const { return std::string(name.data()); }
   bool set_name(const std::string& n);     // false if too long or not [A-Za-z0-9_-]

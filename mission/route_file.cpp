@@ -88,6 +88,7 @@ RouteStatus save_route(const std::string& path, const Route& r) {
   j["curb_side"] = r.curb_side;
   j["dist1_m"] = r.dist1_m;
   j["dist2_m"] = r.dist2_m;
+  j["free_m"] = r.free_m;
   json nodes = json::array();
   for (const Node& n : r.nodes)
     nodes.push_back({{"type", to_string(n.type)}, {"x_m", n.pose.x_m}, {"y_m", n.pose.y_m}, {"heading_rad", n.pose.heading_rad},
@@ -129,6 +130,7 @@ RouteStatus load_route(const std::string& path, Route& out) {
     r->curb_side = static_cast<int>(num(j, "curb_side")) >= 0 ? +1 : -1;
     r->dist1_m = numf(j, "dist1_m");
     r->dist2_m = numf(j, "dist2_m");
+    r->free_m = numf(j, "free_m");
     const json& nodes = field(j, "nodes", json::value_t::array);
     if (nodes.size() > kMaxNodes) return {false, path + ": " + std::to_string(nodes.size()) + " nodes, more than the " + std::to_string(kMaxNodes) + " a route holds"};
     for (std::size_t i = 0; i < nodes.size(); ++i) {

@@ -278,6 +278,38 @@ Blob hydrant_blob(const RgbView& img, const VehicleRayTable& rays, Mirror m, con
         if (rays.eps_q[i] > max_eps) { max_eps = rays.eps_q[i]; out.max_eps_index = i; }
       }
     out.psi_mean = ref + sum / n;
+    // The top of the blob is the hydrant alone (a red curb beside it lies lower in the image at these
+    // bearings): its bearings give the axis's bearing, and the base is searched only within them, so
+    // that a same-coloured curb joined to the blob moves neither.
+    if (max_eps > min_eps) {
+      const int thr = max_eps - static_cast<int>(0.35 * (max_eps - min_eps));
+      double lo = 1e9, hi = -1e9, usum = 0;
+      int un = 0;
+      for (int r = st.row0; r <= st.row1; ++r)
+        for (int c = st.col0; c <= st.col1; ++c) {
+          if (buf.labels[static_cast<std::size_t>(r) * stride + c] != best) continue;
+          const int i = rays.index(w.col0 + c, w.row0 + r);
+          if (rays.eps_q[i] < thr) continue;
+          const double d = std::remainder(rays.psi_rad(i) - ref, 2 * kPi);
+          lo = std::min(lo, d);
+          hi = std::max(hi, d);
+          usum += d;
+          ++un;
+        }
+      if (un >= 3) {
+        out.psi_mean = ref + usum / un;
+        const double margin = 0.1 * (hi - lo);
+        int best_eps = 1 << 30;
+        for (int r = st.row0; r <= st.row1; ++r)
+          for (int c = st.col0; c <= st.col1; ++c) {
+            if (buf.labels[static_cast<std::size_t>(r) * stride + c] != best) continue;
+            const int i = rays.index(w.col0 + c, w.row0 + r);
+            const double d = std::remainder(rays.psi_rad(i) - ref, 2 * kPi);
+            if (d < lo - margin || d > hi + margin) continue;
+            if (rays.eps_q[i] < best_eps) { best_eps = rays.eps_q[i]; out.min_eps_index = i; }
+          }
+      }
+    }
     out.area = st.area;
     out.ok = true;
     out.reason = Reason::ok;
@@ -334,10 +366,14 @@ HydrantResult detect_hydrant(const RgbView& img, const VehicleRayTable& rays, co
   if (std::abs(det) > std::sin(1.0 * kPi / 180)) {
     res.planes_center_v = M.inverse() * Eigen::Vector2d(na.dot(fa), nb.dot(fb));
     res.planes_ok = true;
-    if ((res.planes_center_v - res.center_v).norm() > p.max_disagreement_m) {
-      res.status = DetectionStatus::fail(Reason::ambiguous);
-      return res;
-    }
+  }
+  // Mirror B must see the same axis: its blob's bearing against the bearing of the axis from F_b. (The
+  // foci are only a few centimetres apart across the line of sight, so the planes' intersection itself
+  // moves by metres for a degree; the bearing is the well-conditioned test.)
+  const Eigen::Vector2d to_b = res.center_v - fb;
+  if (std::abs(std::remainder(std::atan2(to_b.y(), to_b.x()) - b.psi_mean, 2 * kPi)) > p.max_bearing_disagreement_rad) {
+    res.status = DetectionStatus::fail(Reason::ambiguous);
+    return res;
   }
   const float conf = static_cast<float>(std::clamp(a.area / (4.0 * p.min_area_a), 0.2, 1.0) * (res.planes_ok ? 1.0 : 0.7));
   res.status = DetectionStatus::success(conf);

@@ -22,18 +22,18 @@ namespace {
 cv::Scalar bgr(const Rgb& c) { return {std::min(255.0, c.b * 330.0), std::min(255.0, c.g * 330.0), std::min(255.0, c.r * 330.0)}; }
 }  // namespace
 
-void write_map_report(const std::string& out_dir, const World& world, const std::vector<TruthSample>& truth,
-                      std::span<const hal::TrackPoint> track) {
-  namespace fs = std::filesystem;
-  fs::create_directories(out_dir);
+MapCanvas draw_scene(const World& world) {
+  MapCanvas m;
   const Scene& sc = world.scene();
   double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
   for (const auto& p : sc.sidewalk.centerline_gcs) { x0 = std::min(x0, p.x); y0 = std::min(y0, p.y); x1 = std::max(x1, p.x); y1 = std::max(y1, p.y); }
   x0 -= 6; y0 -= 6; x1 += 6; y1 += 6;
   const double scale = std::min(25.0, 2400.0 / std::max(x1 - x0, y1 - y0));  // px per metre
   const int W = static_cast<int>((x1 - x0) * scale), H = static_cast<int>((y1 - y0) * scale) + 60;
-  cv::Mat img(H, W, CV_8UC3, bgr(sc.verge_color));
-  auto px = [&](double x, double y) { return cv::Point(static_cast<int>((x - x0) * scale), static_cast<int>((y1 - y) * scale)); };
+  m.x0 = x0; m.y1 = y1; m.scale = scale;
+  m.img = cv::Mat(H, W, CV_8UC3, bgr(sc.verge_color));
+  cv::Mat& img = m.img;
+  auto px = [&](double x, double y) { return m.px(x, y); };
   auto quad = [&](const Vec2& a, const Vec2& b, double l0, double l1, const cv::Scalar& col) {
     const double dx = b.x - a.x, dy = b.y - a.y, len = std::hypot(dx, dy), nx = -dy / len, ny = dx / len;
     const std::vector<cv::Point> q = {px(a.x + nx * l0, a.y + ny * l0), px(b.x + nx * l0, b.y + ny * l0),
@@ -60,11 +60,24 @@ void write_map_report(const std::string& out_dir, const World& world, const std:
       cv::circle(img, px(p.cx, p.cy), std::max(2, static_cast<int>(p.r * scale)), col, cv::FILLED, cv::LINE_AA);
     }
   }
-  for (const auto& m : sc.markings) cv::line(img, px(m.a_gcs.x, m.a_gcs.y), px(m.b_gcs.x, m.b_gcs.y), bgr(m.color), std::max(1, static_cast<int>(m.width_m * scale)));
+  for (const auto& mk : sc.markings) cv::line(img, px(mk.a_gcs.x, mk.a_gcs.y), px(mk.b_gcs.x, mk.b_gcs.y), bgr(mk.color), std::max(1, static_cast<int>(mk.width_m * scale)));
   for (const auto& pd : sc.pedestrians)
     for (std::size_t i = 1; i < pd.path_gcs.size(); ++i)
       cv::line(img, px(pd.path_gcs[i - 1].x, pd.path_gcs[i - 1].y), px(pd.path_gcs[i].x, pd.path_gcs[i].y), bgr(pd.color), 1, cv::LINE_AA);
 
+  return m;
+}
+
+void write_map_report(const std::string& out_dir, const World& world, const std::vector<TruthSample>& truth,
+                      std::span<const hal::TrackPoint> track) {
+  namespace fs = std::filesystem;
+  fs::create_directories(out_dir);
+  const Scene& sc = world.scene();
+  MapCanvas m = draw_scene(world);
+  cv::Mat& img = m.img;
+  const int W = img.cols, H = img.rows;
+  const double scale = m.scale;
+  auto px = [&](double x, double y) { return m.px(x, y); };
   // Trajectories: truth (green), the robot's odometry (red), the firmware's odometry track (blue dots).
   const Pose2 start = sc.start_pose;
   auto polyline = [&](const std::vector<cv::Point>& pts, const cv::Scalar& col, int th) {

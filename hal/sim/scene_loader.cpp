@@ -123,7 +123,7 @@ std::string resolve_scene_path(const std::string& name_or_path) {
     const fs::path p = fs::path(dir) / (name_or_path + ".yaml");
     if (fs::exists(p)) return p.string();
   }
-  throw SceneError(name_or_path + ": no such scene file or shipped scene (default, calibration, stress)");
+  throw SceneError(name_or_path + ": no such scene file or shipped scene (default, calibration, stress, short)");
 }
 
 Scene load_scene(const std::string& path) {

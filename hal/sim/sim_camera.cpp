@@ -2,6 +2,7 @@
 #include "sim_camera.hpp"
 
 #include <algorithm>
+#include <chrono>
 
 namespace gd::sim {
 
@@ -43,7 +44,9 @@ hal::Status SimCamera::acquire(hal::FrameView& out, int timeout_ms) {
   }
   const std::int64_t t_us = clock_.now_us();
   world_.set_time(static_cast<double>(t_us) * 1e-6);
+  const auto r0 = std::chrono::steady_clock::now();
   renderer_.render(world_, base_.true_pose(), active_exposure_ms_, sequence_, buffers_[idx], want_gt_ ? &gt_ : nullptr);
+  render_host_us_ += std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - r0).count();
   busy_[idx] = true;
   out.rgb = buffers_[idx].data();
   out.width_px = renderer_.width_px();

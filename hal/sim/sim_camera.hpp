@@ -40,6 +40,8 @@ class SimCamera final : public hal::Camera {
   void enable_ground_truth(bool on) { want_gt_ = on; }
   const GroundTruth& ground_truth() const { return gt_; }
   std::uint32_t frames() const { return sequence_; }
+  // Host (wall) time spent rendering frames so far, microseconds.
+  std::int64_t render_host_us() const { return render_host_us_; }
 
  private:
   Renderer& renderer_;
@@ -58,6 +60,7 @@ class SimCamera final : public hal::Camera {
   std::uint32_t pending_from_frame_ = 0;
   bool pending_ = false;
   GroundTruth gt_;
+  std::int64_t render_host_us_ = 0;
 };
 
 }  // namespace gd::sim

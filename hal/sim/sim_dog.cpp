@@ -1,5 +1,6 @@
 // Wires the simulated guide dog together and records the ground truth of a run.
 #include "sim_dog.hpp"
+#include "scene_variant.hpp"
 
 #include <stdexcept>
 
@@ -28,6 +29,10 @@ OmniCameraSpec camera_spec_for_width(int width_px, double mount_height_m, double
 namespace {
 Scene load_checked(const hal::BoardOptions& opt) {
   Scene s = load_scene(resolve_scene_path(opt.scene));
+  vary_scene(s, opt.variant);
+  if (opt.no_dynamic) remove_dynamic(s);
+  if (!(opt.odometry_error_scale >= 0 && opt.odometry_error_scale <= 100)) throw std::runtime_error("--odometry-scale must be in [0, 100]");
+  scale_odometry_errors(s, opt.odometry_error_scale);
   if (opt.seed != 0) s.seed = opt.seed;
   return s;
 }

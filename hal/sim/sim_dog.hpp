@@ -39,6 +39,7 @@ class SimDog final : public hal::Board {
   hal::SerialPort& base_serial() override { return serial_; }
   hal::Handle& handle() override { return handle_; }
   void write_report(const std::string& out_dir, std::span<const hal::TrackPoint> track) override;
+  std::int64_t simulation_host_us() const override { return camera_.render_host_us(); }
 
   // Simulator-only access, for tests and reports.
   World& world() { return world_; }

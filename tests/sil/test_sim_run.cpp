@@ -33,7 +33,7 @@ TEST(SimRun, DefaultPlanFinishesWithoutCollisionAndTheFirmwareOdometryIsTheRobot
   namespace fs = std::filesystem;
   const fs::path out = gd::test::temp_path("gd_sil_run");
   fs::remove_all(out);
-  const std::string cmd = std::string(GUIDEDOG_BINARY_DIR) + "/firmware/guidedog run --width 320 --out " + out.string() + " > " +
+  const std::string cmd = std::string(GUIDEDOG_BINARY_DIR) + "/firmware/guidedog run --plan " + std::string(GUIDEDOG_SOURCE_DIR) + "/hal/sim/scenes/default.plan.yaml --width 320 --out " + out.string() + " > " +
                           (out.string() + ".log") + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << "see " << out << ".log";
   for (const char* f : {"map.png", "truth.csv", "track.csv", "omni_start.png", "omni_bend.png", "omni_end.png"})
@@ -67,7 +67,7 @@ TEST(SimRun, TheSameSeedGivesTheSameRunAndAnotherSeedDoesNot) {
   fs::remove_all(base);
   auto run = [&](const std::string& name, int seed) {
     const fs::path out = base / name;
-    const std::string cmd = std::string(GUIDEDOG_BINARY_DIR) + "/firmware/guidedog run --width 160 --max-time 30 --seed " +
+    const std::string cmd = std::string(GUIDEDOG_BINARY_DIR) + "/firmware/guidedog run --plan " + std::string(GUIDEDOG_SOURCE_DIR) + "/hal/sim/scenes/default.plan.yaml --width 160 --max-time 30 --seed " +
                             std::to_string(seed) + " --out " + out.string() + " > /dev/null 2>&1";
     std::system(cmd.c_str());  // exit 3 at the time limit is expected here
     return out;
@@ -89,7 +89,7 @@ TEST(SimRun, TheLoopReportsItsTasksAndTheStateMachineArrives) {
   namespace fs = std::filesystem;
   const fs::path out = gd::test::temp_path("gd_sil_run_loop");
   fs::remove_all(out);
-  const std::string cmd = std::string(GUIDEDOG_BINARY_DIR) + "/firmware/guidedog run --width 160 --out " + out.string() + " > " +
+  const std::string cmd = std::string(GUIDEDOG_BINARY_DIR) + "/firmware/guidedog run --plan " + std::string(GUIDEDOG_SOURCE_DIR) + "/hal/sim/scenes/default.plan.yaml --width 160 --out " + out.string() + " > " +
                           (out.string() + ".log") + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << "see " << out << ".log";
   const std::string loop = slurp((out / "loop.json").string());
@@ -106,7 +106,7 @@ TEST(SimRun, TheStopButtonStopsTheDogAtOnceAndTheRunEndsInASafeStop) {
   namespace fs = std::filesystem;
   const fs::path out = gd::test::temp_path("gd_sil_run_stop");
   fs::remove_all(out);
-  const std::string cmd = std::string(GUIDEDOG_BINARY_DIR) + "/firmware/guidedog run --width 160 --press stop@25 --out " + out.string() +
+  const std::string cmd = std::string(GUIDEDOG_BINARY_DIR) + "/firmware/guidedog run --plan " + std::string(GUIDEDOG_SOURCE_DIR) + "/hal/sim/scenes/default.plan.yaml --width 160 --press stop@25 --out " + out.string() +
                           " > " + (out.string() + ".log") + " 2>&1";
   const int rc = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(rc));

@@ -15,7 +15,7 @@ namespace {
 using mission::Pose2;
 using mission::Vec2;
 
-Vec2 to_vehicle(const Pose2& p, const Vec2& g) {
+Vec2 truth_to_vehicle(const Pose2& p, const Vec2& g) {
   const double c = std::cos(p.heading_rad), s = std::sin(p.heading_rad), dx = g.x - p.x_m, dy = g.y - p.y_m;
   return {c * dx + s * dy, -s * dx + c * dy};
 }
@@ -30,7 +30,7 @@ TEST(TeachTasks, LandmarkIsTheMeanAndThePoseTheNearestWithTheMedianHeading) {
     for (double h : {-0.2, 0.0, 0.15})      // J orientations
       for (int k = 0; k < 3; ++k) {         // K images
         const Pose2 ph{p.x_m, p.y_m, h};
-        Vec2 l = to_vehicle(ph, hydrant);
+        Vec2 l = truth_to_vehicle(ph, hydrant);
         l.x += noise(rng);
         l.y += noise(rng);
         obs.push_back({ph, l});

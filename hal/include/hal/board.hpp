@@ -23,6 +23,9 @@ struct BoardOptions {
   std::uint64_t seed = 0;         // sim: 0 = the scene's seed
   std::string config_path;        // linux: device configuration file
   std::string presses;            // sim: the user's button presses, "stop@20.5,go@31:800" (s, optional hold ms)
+  std::uint64_t variant = 0;      // sim: a seeded variation of the scene's world (0: as written)
+  bool no_dynamic = false;        // sim: without pedestrians and boxes (teaching on a clear day)
+  double odometry_error_scale = 1.0;  // sim: the scene's (or variant's) odometry errors times this
 };
 
 // One point of the firmware's own track, for reports (odometry as the firmware believes it).
@@ -41,6 +44,9 @@ class Board {
   virtual Handle& handle() = 0;
   // Called once at shutdown: the sim writes its ground truth and the drawing of the run; linux does nothing.
   virtual void write_report(const std::string& out_dir, std::span<const TrackPoint> track) = 0;
+  // Host time spent simulating the world (rendering camera frames) so far, microseconds: the loop takes it
+  // out of its task times, which are the firmware's own work. A real board spends none.
+  virtual std::int64_t simulation_host_us() const { return 0; }
 
   // Defined by the backend chosen at link time (hal/sim or hal/linux). Throws std::runtime_error with a
   // clear message when a device or file is missing or invalid.

@@ -1,0 +1,604 @@
+// The firmware's object graph and loop; see dog.hpp. Everything is created here once, before the loop;
+// the loop's tasks only read and write what exists.
+#include "dog.hpp"
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <poll.h>
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "drive_plan.hpp"
+#include "hal/pioneer/arcos_base_link.hpp"
+#include "mission/handle_ui.hpp"
+#include "mission/repeat.hpp"
+#include "mission/route_file.hpp"
+#include "mission/state_machine.hpp"
+#include "mission/teach.hpp"
+#include "perception.hpp"
+#include "task_loop.hpp"
+#include "vision/calibration_file.hpp"
+
+namespace gd::firmware {
+namespace {
+
+// Task times are the firmware's own work: the host's steady clock minus what the board spent simulating
+// the world meanwhile (rendering a frame inside the camera's acquire; zero on the real dog).
+const hal::Board* g_board = nullptr;
+std::int64_t work_us() {
+  const std::int64_t t = std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  return g_board ? t - g_board->simulation_host_us() : t;
+}
+
+bool save_frame(const hal::FrameView& f, const std::string& path) {
+  cv::Mat rgb(f.height_px, f.width_px, CV_8UC3, const_cast<std::uint8_t*>(f.rgb), static_cast<std::size_t>(f.stride_bytes));
+  cv::Mat bgr;
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  return cv::imwrite(path, bgr);
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw std::runtime_error("cannot read " + path);
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+struct TrackRow {
+  std::int64_t t_ms = 0;
+  mission::Pose2 odo, est;
+};
+
+constexpr double kDeg = 3.14159265358979323846 / 180;
+
+// Everything the loop's tasks share.
+struct Dog {
+  const DogOptions& o;
+  hal::Clock& clock;
+  hal::Camera& camera;
+  hal::Handle& handle;
+  hal::ArcosBaseLink& link;
+  Perception* vision = nullptr;
+  mission::Teacher* teacher = nullptr;
+  mission::Repeat* repeat = nullptr;
+  PlanExecutor* exec = nullptr;
+  mission::StateMachine* sm = nullptr;
+  std::vector<std::unique_ptr<mission::Route>>* routes = nullptr;
+  std::vector<std::string>* route_names = nullptr;
+  int selected = -1;
+  mission::CuePlayer cues;
+  mission::ButtonDebouncer debouncer{30, 2000};
+  bool stop_down = false, go_pressed = false, finished = false, fresh = false;
+  std::int64_t connected_ms = -1, finish_at_ms = -1, start_cue_ms = -1, last_frame_ms = 0, last_print_ms = 0;
+  mission::PerceptionResult result;
+  std::vector<TrackRow>& track;
+  std::vector<hal::TrackPoint>& board_track;
+  std::uint32_t last_msg = 0;
+  int snapshots = 0, tick = 0;
+  std::array<char, 512> console_buf{};
+  std::size_t console_n = 0;
+  bool console_eof = false;
+
+  Dog(const DogOptions& opt, hal::Clock& c, hal::Camera& cam, hal::Handle& h, hal::ArcosBaseLink& l, std::vector<TrackRow>& t,
+      std::vector<hal::TrackPoint>& bt)
+      : o(opt), clock(c), camera(cam), handle(h), link(l), track(t), board_track(bt) {
+    learn.d = nav.d = paused.d = safe.d = arrived.d = this;
+  }
+  Dog(const Dog&) = delete;
+  Dog& operator=(const Dog&) = delete;
+
+  mission::Pose2 odometry() const {
+    const hal::OdometryPose& p = link.state().odometry;
+    return {p.x_m, p.y_m, p.heading_rad};
+  }
+  void apply(const mission::MissionTick& t, std::int64_t now_ms) {
+    link.set_velocity(t.cmd.v_m_s, t.cmd.w_rad_s);
+    if (t.cue != mission::Cue::none) cues.play(t.cue, now_ms);
+  }
+  const mission::PerceptionResult* take_fresh() {
+    if (!fresh) return nullptr;
+    fresh = false;
+    return &result;
+  }
+
+  struct Learn : mission::StateBehaviour {
+    Dog* d = nullptr;
+    void enter(std::int64_t now_ms) override {
+      d->sm->set_camera_needed(true);
+      if (!d->o.quiet) std::printf("  %7.2f s  learn: teaching the route\n", now_ms * 1e-3);
+    }
+    bool update(std::int64_t now_ms, mission::Trigger& fire) override {
+      const mission::MissionTick t = d->teacher->update(now_ms, d->odometry(), d->take_fresh());
+      d->apply(t, now_ms);
+      if (d->teacher->message_seq() != d->last_msg) {
+        d->last_msg = d->teacher->message_seq();
+        std::printf("  %7.2f s  teach: %s\n", now_ms * 1e-3, d->teacher->message());
+        std::fflush(stdout);
+      }
+      if (!t.fire) return false;
+      fire = t.trigger;
+      return true;
+    }
+  } learn;
+  // Navigate, avoid and localize: the repeat's phases, one behaviour.
+  struct Navigate : mission::StateBehaviour {
+    Dog* d = nullptr;
+    void enter(std::int64_t) override { d->sm->set_camera_needed(d->repeat != nullptr); }
+    bool update(std::int64_t now_ms, mission::Trigger& fire) override {
+      if (!d->repeat) return d->scripted(now_ms, fire);
+      const mission::MissionTick t = d->repeat->update(now_ms, d->odometry(), d->take_fresh());
+      d->apply(t, now_ms);
+      if (t.fire && !d->o.quiet && t.trigger != mission::Trigger::avoided)
+        std::printf("  %7.2f s  %s (%s), estimate (%.2f, %.2f)\n", now_ms * 1e-3, mission::to_string(t.trigger), mission::to_string(d->repeat->phase()),
+                    d->repeat->estimate(d->odometry()).x_m, d->repeat->estimate(d->odometry()).y_m);
+      if (!t.fire) return false;
+      fire = t.trigger;
+      return true;
+    }
+  } nav;
+  struct Paused : mission::StateBehaviour {
+    Dog* d = nullptr;
+    void enter(std::int64_t now_ms) override {
+      d->link.stop();
+      d->cues.play(mission::Cue::acknowledged, now_ms);
+    }
+    bool update(std::int64_t, mission::Trigger&) override {
+      d->link.set_velocity(0, 0);
+      return false;
+    }
+  } paused;
+  struct SafeStop : mission::StateBehaviour {
+    Dog* d = nullptr;
+    void enter(std::int64_t now_ms) override {
+      // The user's stop is an emergency stop (the motors at once); other faults decelerate to rest.
+      if (d->sm->fault() == mission::Fault::stop_button) d->link.emergency_stop();
+      else d->link.stop();
+      d->cues.play(mission::Cue::fault, now_ms);
+      d->finish_at_ms = now_ms + 1000;
+      std::printf("  %7.2f s  SAFE STOP: %s\n", now_ms * 1e-3, mission::to_string(d->sm->fault()));
+    }
+    bool update(std::int64_t, mission::Trigger&) override {
+      d->link.set_velocity(0, 0);
+      return false;
+    }
+  } safe;
+  struct Arrived : mission::StateBehaviour {
+    Dog* d = nullptr;
+    void enter(std::int64_t now_ms) override {
+      d->link.stop();
+      d->cues.play(mission::Cue::arrived, now_ms);
+      d->finish_at_ms = now_ms + 1800;
+      std::printf("  %7.2f s  arrived\n", now_ms * 1e-3);
+    }
+  } arrived;
+
+  // The commissioning drive plan (no vision): forward, turn and snapshot steps on odometry.
+  bool scripted(std::int64_t now_ms, mission::Trigger& fire) {
+    namespace fs = std::filesystem;
+    const hal::BaseState& st = link.state();
+    const DriveCommand cmd = exec->update(now_ms * 1000, st.odometry);
+    link.set_velocity(cmd.v_m_s, cmd.w_rad_s);
+    if (cmd.snapshot) {
+      link.set_velocity(0, 0);
+      hal::FrameView f;
+      if (camera.acquire(f, 1000) == hal::Status::ok) {
+        const std::string path = (fs::path(o.out_dir) / (std::string(cmd.snapshot_name) + ".png")).string();
+        if (!save_frame(f, path)) std::fprintf(stderr, "guidedog: cannot write %s\n", path.c_str());
+        std::printf("  %7.2f s  snapshot %-12s odometry (%.2f, %.2f, %.1f deg) exposure %.1f ms\n", now_ms * 1e-3, cmd.snapshot_name,
+                    st.odometry.x_m, st.odometry.y_m, st.odometry.heading_rad / kDeg, f.exposure_ms);
+        last_frame_ms = now_ms;
+        camera.release(f);
+        ++snapshots;
+      } else {
+        std::fprintf(stderr, "guidedog: camera gave no frame for snapshot %s\n", cmd.snapshot_name);
+      }
+    }
+    if (!cmd.done) return false;
+    fire = mission::Trigger::arrived;
+    return true;
+  }
+
+  void select_route(int i, std::int64_t now_ms) {
+    if (!routes || routes->empty()) return;
+    selected = i % static_cast<int>(routes->size());
+    std::string why;
+    if (!repeat->begin(*(*routes)[static_cast<std::size_t>(selected)], why)) {
+      std::printf("  %7.2f s  route %s cannot be repeated: %s\n", now_ms * 1e-3, (*route_names)[static_cast<std::size_t>(selected)].c_str(), why.c_str());
+      cues.play(mission::Cue::fault, now_ms);
+      selected = -1;
+      return;
+    }
+    start_cue_ms = -1;
+    cues.play(mission::Cue::route_number, now_ms, std::min(9, selected + 1));
+    if (!o.quiet) std::printf("  %7.2f s  route %d selected: %s\n", now_ms * 1e-3, selected + 1, (*route_names)[static_cast<std::size_t>(selected)].c_str());
+  }
+
+  void console_poll() {
+    if (!o.console || console_eof) return;
+    pollfd p{0, POLLIN, 0};
+    if (::poll(&p, 1, 0) <= 0) return;
+    const ssize_t n = ::read(0, console_buf.data() + console_n, console_buf.size() - 1 - console_n);
+    if (n <= 0) { console_eof = true; return; }
+    console_n += static_cast<std::size_t>(n);
+    for (;;) {
+      char* nl = static_cast<char*>(std::memchr(console_buf.data(), '\n', console_n));
+      if (!nl) {
+        if (console_n >= console_buf.size() - 1) console_n = 0;  // an over-long line: dropped
+        break;
+      }
+      const std::string line(console_buf.data(), static_cast<std::size_t>(nl - console_buf.data()));
+      const std::size_t rest = console_n - static_cast<std::size_t>(nl - console_buf.data()) - 1;
+      std::memmove(console_buf.data(), nl + 1, rest);
+      console_n = rest;
+      if (line == "help") { std::printf("%s", mission::teach_help()); continue; }
+      mission::TeachCommand c;
+      std::string why;
+      if (!mission::parse_teach_line(line, c, why)) { std::printf("teach: %s\n", why.c_str()); continue; }
+      if (c.verb == mission::TeachVerb::none) continue;
+      if (!teacher->push(c)) std::printf("teach: the queue is full\n");
+    }
+    std::fflush(stdout);
+  }
+
+  static void task_link(void* c, std::int64_t now_us) { static_cast<Dog*>(c)->link.poll(now_us); }
+
+  static void task_handle(void* c, std::int64_t now_us) {
+    Dog& x = *static_cast<Dog*>(c);
+    const std::int64_t now_ms = now_us / 1000;
+    std::array<bool, hal::kButtonCount> raw{};
+    for (int i = 0; i < hal::kButtonCount; ++i) raw[i] = x.handle.button_level(static_cast<hal::Button>(i));
+    mission::FixedVector<mission::ButtonEdge, 16> edges;
+    x.debouncer.sample(now_ms, raw, edges);
+    for (const mission::ButtonEdge& e : edges) {
+      if (e.button == hal::Button::stop && e.event == mission::ButtonEvent::down) x.stop_down = true;
+      if (e.event != mission::ButtonEvent::press) continue;
+      const mission::State s = x.sm->state();
+      if (e.button == hal::Button::go) {
+        x.cues.play(mission::Cue::acknowledged, now_ms);
+        if (s == mission::State::navigate || s == mission::State::avoid || s == mission::State::localize) x.sm->fire(mission::Trigger::pause, now_ms);
+        else if (s == mission::State::paused) x.sm->fire(mission::Trigger::resume, now_ms);
+        else if (s == mission::State::safe_stop) x.sm->fire(mission::Trigger::clear, now_ms);
+        else x.go_pressed = true;
+      }
+      if (e.button == hal::Button::select && s == mission::State::idle && x.repeat) x.select_route(x.selected + 1, now_ms);
+    }
+    bool bz = false, vib = false;
+    x.cues.update(now_ms, bz, vib);
+    x.handle.set_output(hal::Output::buzzer, bz);
+    x.handle.set_output(hal::Output::vibration, vib);
+  }
+
+  static void task_vision(void* c, std::int64_t now_us) {
+    Dog& x = *static_cast<Dog*>(c);
+    if (!x.vision) return;
+    const mission::State s = x.sm->state();
+    const mission::PerceptionRequest* req = nullptr;
+    if (x.teacher && s == mission::State::learn) req = &x.teacher->request();
+    if (x.repeat && x.selected >= 0 && s != mission::State::safe_stop && s != mission::State::arrived) req = &x.repeat->request();
+    hal::FrameView f;
+    const hal::Status st = x.camera.acquire(f, 0);
+    if (st != hal::Status::ok) return;  // no frame yet; the parent watches how long (camera_stalled)
+    x.last_frame_ms = now_us / 1000;
+    if (req) {
+      float exposure_ms = 0;
+      x.vision->process(f, *req, x.result, exposure_ms);
+      x.fresh = true;
+      if (exposure_ms > 0) (void)x.camera.set_exposure(exposure_ms);
+      if (req->snapshot_name) {
+        const std::string path = (std::filesystem::path(x.o.out_dir) / (std::string(req->snapshot_name) + ".png")).string();
+        std::printf("teach: snapshot %s%s\n", path.c_str(), save_frame(f, path) ? "" : " FAILED");
+        ++x.snapshots;
+      }
+    }
+    x.camera.release(f);
+  }
+
+  static void task_control(void* c, std::int64_t now_us) {
+    Dog& x = *static_cast<Dog*>(c);
+    const std::int64_t now_ms = now_us / 1000;
+    const hal::BaseState& st = x.link.state();
+    if (x.teacher) x.console_poll();
+    mission::HealthInputs in;
+    in.now_ms = now_ms;
+    in.stop_down = x.stop_down;
+    x.stop_down = false;
+    in.link_connected = st.connected;
+    in.last_sip_ms = st.last_sip_us / 1000;
+    in.last_frame_ms = x.last_frame_ms;
+    in.battery_v = st.battery_v;
+    if (x.sm->state() == mission::State::idle) {
+      if (!st.connected) {
+        x.link.set_velocity(0, 0);
+        return;
+      }
+      x.link.set_velocity(0, 0);
+      if (x.connected_ms < 0) {
+        x.connected_ms = now_ms;
+        x.last_frame_ms = now_ms;
+        if (!x.o.quiet) std::printf("  %7.2f s  base connected (%u SIPs so far)\n", now_ms * 1e-3, st.sips);
+        if (x.repeat) x.select_route(x.selected >= 0 ? x.selected : 0, now_ms);
+        if (x.exec) x.cues.play(mission::Cue::starting, now_ms);
+      }
+      if (x.exec && now_ms - x.connected_ms >= 1300) x.sm->fire(mission::Trigger::go, now_ms);
+      if (x.teacher) {
+        if (x.teacher->saved()) { x.finished = true; return; }
+        x.sm->fire(mission::Trigger::teach, now_ms);  // `guidedog teach` is the trainer mode
+      }
+      if (x.repeat && x.selected >= 0) {
+        // Nothing moves until the start pose is confirmed; then the starting cue, and the first move after it.
+        const mission::MissionTick t = x.repeat->update(now_ms, x.odometry(), x.take_fresh());
+        if (t.cue != mission::Cue::none) x.cues.play(t.cue, now_ms);
+        if (x.repeat->start_confirmed() && x.start_cue_ms < 0) {
+          x.start_cue_ms = now_ms;
+          x.cues.play(mission::Cue::starting, now_ms);
+          if (!x.o.quiet) std::printf("  %7.2f s  start pose confirmed (curb where the route starts); starting\n", now_ms * 1e-3);
+        }
+        if (x.start_cue_ms >= 0 && now_ms - x.start_cue_ms >= 1300 && (x.o.auto_go || x.go_pressed)) {
+          x.repeat->go(now_ms);
+          x.sm->fire(mission::Trigger::go, now_ms);
+          x.go_pressed = false;
+        }
+      }
+    }
+    x.sm->tick(in);
+    if (st.connected && (x.tick++ % 2) == 0) {
+      const mission::Pose2 odo = x.odometry();
+      if (x.track.size() < x.track.capacity()) x.track.push_back({now_ms, odo, x.repeat ? x.repeat->estimate(odo) : odo});
+      if (x.board_track.size() < x.board_track.capacity()) x.board_track.push_back({now_us, st.odometry});
+    }
+    if (x.repeat && !x.o.quiet && now_ms - x.last_print_ms >= 10000 && x.sm->state() != mission::State::idle) {
+      x.last_print_ms = now_ms;
+      const mission::Pose2 e = x.repeat->estimate(x.odometry());
+      std::printf("  %7.2f s  %-9s %-16s estimate (%6.2f, %6.2f, %6.1f deg)  fixes %d  avoided %d\n", now_ms * 1e-3, mission::to_string(x.sm->state()),
+                  mission::to_string(x.repeat->phase()), e.x_m, e.y_m, e.heading_rad / kDeg, x.repeat->stats().landmark_fixes,
+                  x.repeat->stats().obstacles_avoided);
+      std::fflush(stdout);
+    }
+    // The run ends once the cue has had its time and the base is at rest (or 4 s later at most).
+    const bool at_rest = std::abs(st.left_vel_m_s) < 0.02 && std::abs(st.right_vel_m_s) < 0.02;
+    if (x.finish_at_ms >= 0 && now_ms >= x.finish_at_ms && (at_rest || !st.connected || now_ms >= x.finish_at_ms + 4000)) x.finished = true;
+  }
+};
+
+nlohmann::json pose_json(const mission::Pose2& p) { return {p.x_m, p.y_m, p.heading_rad}; }
+
+}  // namespace
+
+int run_dog(const DogOptions& o) {
+  namespace fs = std::filesystem;
+  using Mode = DogOptions::Mode;
+  // ---- start-up: files, tables, buffers; everything the loop uses is made here ----
+  std::optional<DrivePlan> plan;
+  if (o.mode == Mode::scripted) plan = load_drive_plan(o.plan);
+  mission::TeachPlan teach_plan;
+  if (o.mode == Mode::teach && !o.console) {
+    std::string why;
+    if (!mission::parse_teach_plan(read_text(o.teach_plan), teach_plan, why)) throw std::runtime_error(o.teach_plan + ": " + why);
+  }
+  std::vector<std::unique_ptr<mission::Route>> routes;
+  std::vector<std::string> route_names;
+  if (o.mode == Mode::repeat) {
+    const std::vector<std::string> names = o.route.empty() ? mission::list_routes(o.state_dir) : std::vector<std::string>{o.route};
+    for (const std::string& n : names) {
+      auto r = std::make_unique<mission::Route>();
+      const mission::RouteStatus st = mission::load_route_or_previous(mission::route_path(o.state_dir, n), *r);
+      if (!st.ok) {
+        std::fprintf(stderr, "guidedog: %s\n", st.reason.c_str());
+        continue;
+      }
+      if (!st.reason.empty()) std::fprintf(stderr, "guidedog: %s\n", st.reason.c_str());
+      routes.push_back(std::move(r));
+      route_names.push_back(n);
+    }
+    if (routes.empty()) {
+      std::fprintf(stderr, "guidedog: no route to repeat in %s/routes (teach one first: guidedog teach)\n", o.state_dir.c_str());
+      return 6;
+    }
+  }
+  std::unique_ptr<vision::PanoCalibration> cal;
+  if (o.mode != Mode::scripted || !o.calibration.empty()) {
+    const std::string path = o.calibration.empty() ? o.state_dir + "/calibration.json" : o.calibration;
+    cal = std::make_unique<vision::PanoCalibration>();
+    const vision::FileStatus st = vision::load_calibration_or_previous(path, *cal);
+    if (!st.ok) throw std::runtime_error("no usable calibration (" + st.reason + "); calibrate first (guidedog pano-calibrate, or sim-calibrate on the simulated dog)");
+    if (!st.reason.empty()) std::fprintf(stderr, "guidedog: %s\n", st.reason.c_str());
+  }
+  std::unique_ptr<hal::Board> board = hal::Board::create(o.board);
+  fs::create_directories(o.out_dir);
+  hal::Clock& clock = board->clock();
+  hal::Camera& camera = board->camera();
+  if (cal && (cal->width_px != camera.width_px() || cal->height_px != camera.height_px()))
+    throw std::runtime_error("the calibration is for " + std::to_string(cal->width_px) + "x" + std::to_string(cal->height_px) + " but the camera gives " +
+                             std::to_string(camera.width_px()) + "x" + std::to_string(camera.height_px()));
+  auto route = std::make_unique<mission::Route>();  // teaching builds it here
+  int curb_side = +1;
+  if (o.mode == Mode::repeat) curb_side = routes.front()->curb_side;
+  if (o.mode == Mode::teach)
+    for (const auto& c : teach_plan)
+      if (c.verb == mission::TeachVerb::curb_side) curb_side = std::strcmp(c.text.data(), "left") == 0 ? +1 : -1;
+  std::unique_ptr<Perception> vision;
+  if (o.mode != Mode::scripted) vision = std::make_unique<Perception>(*cal, curb_side, camera.exposure_range());
+  hal::ArcosBaseLink link(board->base_serial());
+  if (camera.start() != hal::Status::ok) throw std::runtime_error("camera failed to start");
+
+  std::vector<TrackRow> track;
+  track.reserve(static_cast<std::size_t>(o.max_time_s * o.tick_hz / 2) + 16);
+  std::vector<hal::TrackPoint> board_track;
+  board_track.reserve(track.capacity());
+  Dog dog(o, clock, camera, board->handle(), link, track, board_track);
+  std::optional<PlanExecutor> exec;
+  if (plan) {
+    exec.emplace(*plan);
+    dog.exec = &*exec;
+  }
+  mission::TeachConfig tcfg;
+  mission::Teacher teacher(tcfg, cal.get());
+  mission::RepeatConfig rcfg;
+  rcfg.use_landmarks = !o.no_landmarks;
+  mission::Repeat repeat(rcfg);
+  if (o.mode == Mode::teach) {
+    teacher.begin(*route, clock.now_us() / 1000);
+    for (const auto& c : teach_plan) (void)teacher.push(c);
+    dog.teacher = &teacher;
+  }
+  if (o.mode == Mode::repeat) {
+    dog.repeat = &repeat;
+    dog.routes = &routes;
+    dog.route_names = &route_names;
+  }
+  dog.vision = vision.get();
+  std::array<mission::StateBehaviour*, mission::kStateCount> behaviours{};
+  behaviours[static_cast<int>(mission::State::learn)] = &dog.learn;
+  behaviours[static_cast<int>(mission::State::navigate)] = &dog.nav;
+  behaviours[static_cast<int>(mission::State::avoid)] = &dog.nav;
+  behaviours[static_cast<int>(mission::State::localize)] = &dog.nav;
+  behaviours[static_cast<int>(mission::State::paused)] = &dog.paused;
+  behaviours[static_cast<int>(mission::State::safe_stop)] = &dog.safe;
+  behaviours[static_cast<int>(mission::State::arrived)] = &dog.arrived;
+  mission::StateMachine sm(behaviours);
+  dog.sm = &sm;
+  // The loop as data: link, handle and control at the control rate, vision at the vision rate (each run
+  // takes the newest frame); budgets are what the board allows at 20 Hz.
+  const std::int64_t period_us = static_cast<std::int64_t>(1e6 / o.tick_hz);
+  const std::int64_t vision_us = period_us * std::max<std::int64_t>(1, static_cast<std::int64_t>(std::llround(o.tick_hz / o.vision_hz)));
+  const std::array<TaskSpec, 4> tasks{{
+      {"link", period_us, 2000, &Dog::task_link, &dog},
+      {"handle", period_us, 1000, &Dog::task_handle, &dog},
+      {"vision", vision_us, 40000, &Dog::task_vision, &dog},
+      {"control", period_us, 5000, &Dog::task_control, &dog},
+  }};
+  g_board = board.get();
+  TaskLoop<4> loop(clock, tasks, period_us, &work_us);
+  const std::int64_t t_end = clock.now_us() + static_cast<std::int64_t>(o.max_time_s * 1e6);
+  const char* mode = o.mode == Mode::teach ? "teach" : o.mode == Mode::repeat ? "repeat" : "scripted drive";
+  std::printf("guidedog: board %s, %s, output %s\n", board->name(), mode, o.out_dir.c_str());
+  std::fflush(stdout);
+  sm.start(clock.now_us() / 1000);
+  if (o.on_loop_start) o.on_loop_start();
+  loop.start();
+  // ---- the loop ----
+  while (!dog.finished && clock.now_us() < t_end) loop.tick();
+  if (o.on_loop_end) o.on_loop_end();
+  g_board = nullptr;
+  // ---- shutdown: stop the base first, then the files ----
+  link.stop();
+  std::int64_t deadline = clock.now_us();
+  for (int i = 0; i < 10; ++i) {
+    deadline += period_us;
+    clock.sleep_until(deadline);
+    link.poll(clock.now_us());
+  }
+  link.disconnect();
+  clock.sleep_until(clock.now_us() + 200000);
+
+  int rc = 0;
+  const bool fault = sm.fault() != mission::Fault::none;
+  nlohmann::json j;
+  j["mode"] = o.mode == Mode::teach ? "teach" : o.mode == Mode::repeat ? "repeat" : "scripted";
+  j["final_state"] = mission::to_string(sm.state());
+  j["fault"] = mission::to_string(sm.fault());
+  j["time_s"] = clock.now_us() * 1e-6;
+  j["loop"] = {{"ticks", loop.ticks()}, {"late_ticks", loop.late_ticks()}, {"overruns", loop.overruns()}, {"worst_cycle_ms", loop.worst_cycle_us() / 1000.0}};
+  for (std::size_t i = 0; i < tasks.size(); ++i)
+    j["loop"]["tasks"][tasks[i].name] = {{"runs", loop.stats(i).runs}, {"overruns", loop.stats(i).overruns}, {"worst_ms", loop.stats(i).worst_us / 1000.0},
+                                         {"budget_ms", tasks[i].budget_us / 1000.0}};
+  const auto& lc = link.counters();
+  j["link"] = {{"sips", link.state().sips}, {"bad_packets", lc.bad_packets}, {"link_losses", lc.link_losses}, {"write_faults", lc.write_faults}};
+  if (vision) {
+    const PerceptionCounters& pc = vision->counters();
+    j["vision"] = {{"frames", pc.frames}, {"curb_found", pc.curb_found}, {"obstacle_found", pc.obstacle_found}, {"landmark_looks", pc.landmark_looks},
+                   {"landmark_found", pc.landmark_found}, {"exposure_changes", pc.exposure_changes}, {"exposure_gave_up", pc.exposure_gave_up}};
+  }
+  const mission::MissionLog* log = nullptr;
+  if (o.mode == Mode::teach) {
+    log = &teacher.log();
+    const mission::TeachStats& ts = teacher.stats();
+    j["teach"] = {{"nodes", route->nodes.size()}, {"landmarks", ts.landmarks}, {"fixed_obstacles", ts.fixed_obstacles}, {"curb_nodes", ts.curb_nodes},
+                  {"errors", ts.errors}, {"curb_detections", ts.curb_detections}, {"curb_rejected", ts.curb_rejected}, {"saved", teacher.saved()}};
+    if (teacher.saved()) {
+      // Saved after the loop: the file is written atomically, the previous version kept.
+      const std::string path = mission::route_path(o.state_dir, route->name_str());
+      const mission::RouteStatus st = mission::save_route(path, *route);
+      j["route_file"] = path;
+      if (!st.ok) {
+        std::fprintf(stderr, "guidedog: %s\n", st.reason.c_str());
+        rc = 5;
+      } else {
+        std::printf("guidedog teach: saved %s (%zu nodes, %d landmarks, %d fixed obstacles)\n", path.c_str(), route->nodes.size(), ts.landmarks, ts.fixed_obstacles);
+      }
+      if (ts.errors) rc = 5;
+    } else {
+      rc = fault ? 4 : 3;
+    }
+  }
+  if (o.mode == Mode::repeat) {
+    log = &repeat.log();
+    const mission::RepeatStats& rs = repeat.stats();
+    j["route"] = dog.selected >= 0 ? route_names[static_cast<std::size_t>(dog.selected)] : "";
+    j["route_file"] = dog.selected >= 0 ? mission::route_path(o.state_dir, route_names[static_cast<std::size_t>(dog.selected)]) : "";
+    j["use_landmarks"] = !o.no_landmarks;
+    j["repeat"] = {{"landmark_fixes", rs.landmark_fixes}, {"landmarks_missed", rs.landmarks_missed}, {"landmark_rejected", rs.landmark_rejected},
+                   {"obstacles_avoided", rs.obstacles_avoided}, {"blocked", rs.blocked}, {"curb_fixes", rs.curb_fixes},
+                   {"curb_rejected", rs.curb_rejected}, {"curb_calibrations", rs.curb_calibrations}, {"waypoints", repeat.waypoint_count()},
+                   {"phase", mission::to_string(repeat.phase())}};
+    rc = fault ? 4 : sm.state() == mission::State::arrived ? 0 : 3;
+  }
+  if (o.mode == Mode::scripted) rc = fault ? 4 : (dog.finished && sm.state() == mission::State::arrived) ? 0 : 3;
+  if (log) {
+    nlohmann::json ev = nlohmann::json::array();
+    for (const mission::MissionEvent& e : log->events)
+      ev.push_back({{"kind", mission::to_string(e.kind)}, {"t_s", e.t_ms * 1e-3}, {"before", pose_json(e.before)}, {"after", pose_json(e.after)},
+                    {"point", {e.point.x, e.point.y}}, {"node", e.node}});
+    j["events"] = ev;
+    j["events_dropped"] = log->dropped;
+  }
+  {
+    nlohmann::json l = j["loop"];
+    l["final_state"] = j["final_state"];
+    l["fault"] = j["fault"];
+    std::ofstream f(fs::path(o.out_dir) / "loop.json");
+    f << l.dump(2) << "\n";
+  }
+  {
+    std::ofstream f(fs::path(o.out_dir) / "mission.json");
+    f << j.dump(1) << "\n";
+  }
+  {
+    std::ofstream f(fs::path(o.out_dir) / "track.csv");
+    f << "t_s,odo_x_m,odo_y_m,odo_heading_rad,est_x_m,est_y_m,est_heading_rad\n";
+    for (const TrackRow& r : track)
+      f << r.t_ms * 1e-3 << ',' << r.odo.x_m << ',' << r.odo.y_m << ',' << r.odo.heading_rad << ',' << r.est.x_m << ',' << r.est.y_m << ','
+        << r.est.heading_rad << '\n';
+  }
+  board->write_report(o.out_dir, board_track);
+  std::printf("guidedog: %s ended in state %s%s%s after %.1f s; loop %lld ticks, %ld late, %ld overruns, worst cycle %.2f ms\n", mode,
+              mission::to_string(sm.state()), fault ? ", fault: " : "", fault ? mission::to_string(sm.fault()) : "", clock.now_us() * 1e-6,
+              static_cast<long long>(loop.ticks()), loop.late_ticks(), loop.overruns(), loop.worst_cycle_us() / 1000.0);
+  for (std::size_t i = 0; i < tasks.size(); ++i)
+    std::printf("guidedog: task %-8s %6ld runs, %ld over its %.1f ms budget, worst %.2f ms\n", tasks[i].name, loop.stats(i).runs, loop.stats(i).overruns,
+                tasks[i].budget_us / 1000.0, loop.stats(i).worst_us / 1000.0);
+  if (o.mode == Mode::repeat) {
+    const mission::RepeatStats& rs = repeat.stats();
+    std::printf("guidedog repeat: %d landmark fixes, %d missed, %d obstacles avoided, %d blocked, %d curb fixes (%d refused)\n", rs.landmark_fixes,
+                rs.landmarks_missed, rs.obstacles_avoided, rs.blocked, rs.curb_fixes, rs.curb_rejected);
+  }
+  if (o.mode == Mode::scripted) std::printf("guidedog: %d snapshots\n", dog.snapshots);
+  std::printf("guidedog: wrote %s/mission.json, track.csv, truth.csv, map.png\n", o.out_dir.c_str());
+  return rc;
+}
+
+}  // namespace gd::firmware

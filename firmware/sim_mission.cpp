@@ -1,0 +1,472 @@
+// Simulator tools around teach and repeat; see sim_mission.hpp. These see the simulator's truth; the
+// firmware (dog.cpp and what it runs) never does.
+#include "sim_mission.hpp"
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+#include "commands.hpp"
+#include "map_report.hpp"
+#include "mission/route_file.hpp"
+#include "renderer.hpp"
+#include "scene.hpp"
+#include "scene_variant.hpp"
+#include "sim_dog.hpp"
+#include "vision/calibration_file.hpp"
+#include "world.hpp"
+
+namespace gd::firmware {
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+namespace fs = std::filesystem;
+
+nlohmann::json read_json(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw std::runtime_error("cannot read " + path);
+  return nlohmann::json::parse(f);
+}
+
+struct TruthRow {
+  double t = 0, x = 0, y = 0, h = 0, ox = 0, oy = 0, oh = 0;
+  unsigned collisions = 0;
+};
+std::vector<TruthRow> read_truth(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw std::runtime_error("cannot read " + path);
+  std::string line;
+  std::getline(f, line);
+  std::vector<TruthRow> out;
+  while (std::getline(f, line)) {
+    TruthRow r;
+    if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%u", &r.t, &r.x, &r.y, &r.h, &r.ox, &r.oy, &r.oh, &r.collisions) == 8) out.push_back(r);
+  }
+  return out;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())) - 1))];
+}
+
+// Distance from p to a polyline.
+double to_polyline(const std::vector<cv::Point2d>& pl, const cv::Point2d& p) {
+  double best = 1e18;
+  for (std::size_t i = 1; i < pl.size(); ++i) {
+    const cv::Point2d a = pl[i - 1], d = pl[i] - a;
+    const double len2 = d.dot(d);
+    const double t = len2 > 0 ? std::clamp((p - a).dot(d) / len2, 0.0, 1.0) : 0.0;
+    best = std::min(best, cv::norm(p - (a + t * d)));
+  }
+  return best;
+}
+
+sim::Scene scene_of(const std::string& name, std::uint64_t variant) {
+  sim::Scene s = sim::load_scene(sim::resolve_scene_path(name));
+  sim::vary_scene(s, variant);
+  return s;
+}
+
+}  // namespace
+
+vision::PanoCalibration calibrate_at_sim_site(int width_px) {
+  const sim::Scene site = sim::load_scene(sim::resolve_scene_path("calibration"));
+  sim::World world(site);
+  sim::OmniOptics optics{sim::camera_spec_for_width(width_px)};
+  sim::Renderer renderer{optics, 77};
+  std::vector<std::uint8_t> rgb(static_cast<std::size_t>(optics.spec().width_px) * optics.spec().height_px * 3, 0);
+  renderer.render(world, site.start_pose, 8.0f, 0, rgb);
+  std::vector<vision::KnownPoint> survey;
+  for (std::size_t i = 0; i < site.markers.size(); ++i)
+    survey.push_back({static_cast<int>(i), -1, -1, site.markers[i].x_m, site.markers[i].y_m, site.markers[i].z_m});
+  const vision::CalibrationResult r =
+      vision::calibrate_from_leds({rgb.data(), optics.spec().width_px, optics.spec().height_px, optics.spec().width_px * 3}, survey, {});
+  if (!r.ok) throw std::runtime_error("calibration at the simulated calibration site failed: " + r.reason);
+  return r.cal;
+}
+
+std::string teach_plan_for_scene(const std::string& scene_name, std::uint64_t variant) {
+  const sim::Scene s = scene_of(scene_name, variant);
+  const double L = sim::route_length(s), half = 0.5 * s.sidewalk.width_m;
+  const int side = s.sidewalk.curb_side;
+  double s0 = 0, lat0 = 0;
+  sim::to_route(s, {s.start_pose.x_m, s.start_pose.y_m}, s0, lat0);
+  struct Stop {
+    double s;
+    int order;  // at one place: turns first, then the tasks
+    std::string verb;
+  };
+  std::vector<Stop> stops;
+  char buf[160];
+  auto lm = [&](const sim::Vec2& p, const char* verb, double diameter) {
+    double sl = 0, ll = 0;
+    sim::to_route(s, p, sl, ll);
+    const double ahead = 1.7;
+    if (diameter > 0) std::snprintf(buf, sizeof buf, "%s %.2f %.2f %.2f", verb, ahead, ll - lat0, diameter);
+    else std::snprintf(buf, sizeof buf, "%s %.2f %.2f", verb, ahead, ll - lat0);
+    stops.push_back({std::max(s0 + 0.5, sl - ahead), 2, buf});
+  };
+  for (const auto& h : s.hydrants) lm(h.pos_gcs, "learn_hydrant", 0);
+  for (const auto& p : s.poles) lm(p.pos_gcs, "learn_pole", p.diameter_m);
+  for (const auto& c : s.sewers) {
+    double so = 0, lo = 0;
+    sim::to_route(s, c.pos_gcs, so, lo);
+    if (c.handle_height_m < 0.03 || std::abs(lo) > half) continue;  // flush, or off the sidewalk
+    std::snprintf(buf, sizeof buf, "obstacle_at 2.00 %.2f %.2f 0.10   # raised handles: measured with a tape", lo - lat0, 0.5 * c.diameter_m);
+    stops.push_back({std::max(s0 + 0.5, so - 2.0), 3, buf});
+  }
+  {
+    const auto& c = s.sidewalk.centerline_gcs;
+    double acc = 0;
+    for (std::size_t i = 1; i + 1 < c.size(); ++i) {
+      acc += std::hypot(c[i].x - c[i - 1].x, c[i].y - c[i - 1].y);
+      const double a0 = std::atan2(c[i].y - c[i - 1].y, c[i].x - c[i - 1].x), a1 = std::atan2(c[i + 1].y - c[i].y, c[i + 1].x - c[i].x);
+      std::snprintf(buf, sizeof buf, "turn %.2f", std::remainder(a1 - a0, 2 * kPi) * 180 / kPi);
+      stops.push_back({acc, 0, buf});
+      stops.push_back({acc, 1, "calibrate_curb"});
+    }
+  }
+  std::sort(stops.begin(), stops.end(), [](const Stop& a, const Stop& b) { return a.s < b.s || (a.s == b.s && a.order < b.order); });
+  std::ostringstream out;
+  out << "guidedog_teach 1\n";
+  out << "# The trainer's plan for scene '" << s.name << "'" << (variant ? " variant " + std::to_string(variant) : std::string()) << " (guidedog teach-plan).\n";
+  out << "route " << s.name << "\n";
+  out << "curb " << (side > 0 ? "left" : "right") << "\n";
+  std::snprintf(buf, sizeof buf, "sidewalk %.2f\ncurb_colour %.2f\n", s.sidewalk.width_m, half - side * lat0);
+  out << buf;
+  double at = s0;
+  for (const Stop& st : stops) {
+    if (st.s > L - 1.0) continue;
+    if (st.s - at > 0.3) {
+      std::snprintf(buf, sizeof buf, "follow_curb %.2f\n", st.s - at);
+      out << buf;
+      at = st.s;
+    }
+    out << st.verb << "\n";
+  }
+  std::snprintf(buf, sizeof buf, "follow_curb %.2f\nsave\n", L - 1.0 - at);
+  out << buf;
+  return out.str();
+}
+
+std::string mission_report(const ReportOptions& o) {
+  const sim::Scene scene = scene_of(o.scene, o.variant);
+  sim::World world(scene);
+  const std::vector<TruthRow> taught = read_truth(o.teach_dir + "/truth.csv"), rep = read_truth(o.repeat_dir + "/truth.csv");
+  const nlohmann::json m = read_json(o.repeat_dir + "/mission.json");
+  if (taught.empty() || rep.empty()) throw std::runtime_error("an empty truth.csv");
+  mission::Route route;
+  const std::string route_file = m.value("route_file", std::string());
+  const mission::RouteStatus rs = mission::load_route(route_file, route);
+  if (!rs.ok) throw std::runtime_error(rs.reason);
+  const sim::Pose2 start = scene.start_pose;
+  auto to_gcs = [&](double x, double y) {
+    const sim::Pose2 p = sim::compose(start, {x, y, 0});
+    return cv::Point2d(p.x_m, p.y_m);
+  };
+  // The taught path as the dog truly drove it, while it moved.
+  std::vector<cv::Point2d> tp;
+  for (const TruthRow& r : taught)
+    if (tp.empty() || cv::norm(cv::Point2d(r.x, r.y) - tp.back()) > 0.02) tp.emplace_back(r.x, r.y);
+  // Obstacles the repeat stepped around: deviation there is the avoidance, reported apart.
+  std::vector<cv::Point2d> avoided, corrections_from, corrections_to, detour_nodes;
+  for (const auto& e : m.value("events", nlohmann::json::array())) {
+    const std::string k = e["kind"];
+    if (k == "obstacle" || k == "blocked") avoided.push_back(to_gcs(e["point"][0], e["point"][1]));
+    if (k == "avoidance_node") detour_nodes.push_back(to_gcs(e["point"][0], e["point"][1]));
+    if (k == "position_fix" || k == "curb_fix") {
+      corrections_from.push_back(to_gcs(e["before"][0], e["before"][1]));
+      corrections_to.push_back(to_gcs(e["after"][0], e["after"][1]));
+    }
+  }
+  double sum2 = 0, sum2_all = 0, lat_max = 0, lat_max_all = 0, min_curb = 1e9;
+  long n = 0, n_all = 0;
+  const double half = 0.5 * scene.sidewalk.width_m;
+  const int side = scene.sidewalk.curb_side;
+  bool moved = false;
+  for (std::size_t i = 0; i < rep.size(); ++i) {
+    const cv::Point2d p(rep[i].x, rep[i].y);
+    if (!moved && cv::norm(p - cv::Point2d(rep.front().x, rep.front().y)) < 0.05) continue;
+    moved = true;
+    const double d = to_polyline(tp, p);
+    sum2_all += d * d;
+    ++n_all;
+    lat_max_all = std::max(lat_max_all, d);
+    bool near_obstacle = false;
+    for (const auto& a : avoided) near_obstacle |= cv::norm(p - a) < 2.5;
+    if (!near_obstacle) {
+      sum2 += d * d;
+      ++n;
+      lat_max = std::max(lat_max, d);
+    }
+    double sm = 0, lm = 0;
+    world.route_coords(p.x, p.y, sm, lm);
+    if (sm > 0.5 && sm < world.route_length_m() - 0.5) min_curb = std::min(min_curb, half - side * lm);
+  }
+  const TruthRow& end = rep.back();
+  const TruthRow& taught_end = taught.back();
+  nlohmann::json s;
+  s["arrived"] = m.value("final_state", std::string()) == "arrived";
+  s["arrival_error_m"] = std::hypot(end.x - taught_end.x, end.y - taught_end.y);
+  s["lateral_rms_m"] = n ? std::sqrt(sum2 / n) : NAN;
+  s["lateral_max_m"] = lat_max;
+  s["lateral_rms_all_m"] = n_all ? std::sqrt(sum2_all / n_all) : NAN;
+  s["lateral_max_all_m"] = lat_max_all;
+  s["collisions"] = end.collisions;
+  s["min_curb_distance_m"] = min_curb < 1e8 ? min_curb : NAN;
+  s["dist1_m"] = route.dist1_m;
+  s["landmark_fixes"] = m["repeat"].value("landmark_fixes", 0);
+  s["landmarks_missed"] = m["repeat"].value("landmarks_missed", 0);
+  s["obstacles_avoided"] = m["repeat"].value("obstacles_avoided", 0);
+  s["blocked"] = m["repeat"].value("blocked", 0);
+  s["overruns"] = m["loop"].value("overruns", 0L);
+  s["worst_cycle_ms"] = m["loop"].value("worst_cycle_ms", 0.0);
+  s["odometry_end_error_m"] = std::hypot(end.ox - end.x, end.oy - end.y);
+  s["time_s"] = end.t;
+  s["fault"] = m.value("fault", std::string());
+  s["scene"] = o.scene;
+  s["variant"] = o.variant;
+  s["use_landmarks"] = m.value("use_landmarks", true);
+  fs::create_directories(o.out_dir);
+  {
+    std::ofstream f(fs::path(o.out_dir) / "summary.json");
+    f << s.dump(2) << "\n";
+  }
+  // The map: the scene, the taught path (yellow), its nodes as the map holds them, landmarks (magenta),
+  // fixed obstacles (orange), the true repeated path (green), the odometry alone (red), the estimate
+  // (blue), each correction (cyan), each avoidance (white nodes, red cross at the obstacle).
+  sim::MapCanvas c = sim::draw_scene(world);
+  cv::Mat& img = c.img;
+  auto P = [&](const cv::Point2d& q) { return c.px(q.x, q.y); };
+  auto poly = [&](const std::vector<cv::Point2d>& pts, const cv::Scalar& col, int th) {
+    std::vector<cv::Point> v;
+    for (const auto& q : pts) v.push_back(P(q));
+    if (v.size() > 1) cv::polylines(img, v, false, col, th, cv::LINE_AA);
+  };
+  poly(tp, {0, 220, 255}, 5);
+  std::vector<cv::Point2d> rp, op, ep;
+  for (const TruthRow& r : rep) {
+    rp.emplace_back(r.x, r.y);
+    op.emplace_back(r.ox, r.oy);
+  }
+  {
+    std::ifstream f(o.repeat_dir + "/track.csv");
+    std::string line;
+    std::getline(f, line);
+    while (std::getline(f, line)) {
+      double t, ox, oy, oh, ex, ey, eh;
+      if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf", &t, &ox, &oy, &oh, &ex, &ey, &eh) == 7) ep.push_back(to_gcs(ex, ey));
+    }
+  }
+  poly(op, {40, 40, 230}, 2);
+  poly(ep, {230, 120, 20}, 2);
+  poly(rp, {40, 200, 40}, 2);
+  for (const mission::Node& nd : route.nodes) {
+    const cv::Point q = P(to_gcs(nd.pose.x_m, nd.pose.y_m));
+    const int r = std::max(3, static_cast<int>(nd.radius_m * c.scale));
+    if (nd.type == mission::NodeType::hydrant || nd.type == mission::NodeType::light_pole) cv::circle(img, q, r + 3, {255, 0, 255}, 2, cv::LINE_AA);
+    else if (nd.type == mission::NodeType::fixed_obstacle) cv::circle(img, q, r, {0, 140, 255}, 2, cv::LINE_AA);
+    else cv::circle(img, q, 3, {0, 220, 255}, cv::FILLED, cv::LINE_AA);
+  }
+  for (std::size_t i = 0; i < corrections_from.size(); ++i) cv::line(img, P(corrections_from[i]), P(corrections_to[i]), {255, 255, 0}, 2, cv::LINE_AA);
+  for (const auto& q : detour_nodes) cv::circle(img, P(q), 4, {255, 255, 255}, cv::FILLED, cv::LINE_AA);
+  for (const auto& q : avoided) cv::drawMarker(img, P(q), {0, 0, 255}, cv::MARKER_CROSS, 12, 2);
+  const int H = img.rows, W = img.cols;
+  cv::rectangle(img, cv::Point(0, H - 60), cv::Point(W, H), {30, 30, 30}, cv::FILLED);
+  cv::putText(img, "yellow: taught path (true)  green: repeated (true)  red: odometry alone  blue: firmware estimate  cyan: corrections",
+              {10, H - 38}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {240, 240, 240}, 1, cv::LINE_AA);
+  char line[256];
+  std::snprintf(line, sizeof line, "magenta: landmarks  orange: fixed obstacles  white: avoidance nodes  red x: obstacles  | arrival %.3f m  lateral rms %.3f m  collisions %u",
+                s["arrival_error_m"].get<double>(), n ? std::sqrt(sum2 / n) : 0.0, end.collisions);
+  cv::putText(img, line, {10, H - 14}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {240, 240, 240}, 1, cv::LINE_AA);
+  const std::string png = (fs::path(o.out_dir) / o.map_name).string();
+  if (!cv::imwrite(png, img)) throw std::runtime_error(png + ": cannot write");
+  return s.dump();
+}
+
+namespace {
+
+struct EvalMissionOptions {
+  std::string scene = "default";
+  int runs = 20;
+  std::uint64_t seed = 1;
+  bool no_landmarks = false;
+  double odometry_scale = 1.0;
+  int jobs = 2;
+  int width_px = 1600;
+  std::string out_dir = "out/eval_mission";
+  bool keep = false;
+};
+
+std::string self_exe() {
+  std::array<char, 4096> buf{};
+  const ssize_t n = ::readlink("/proc/self/exe", buf.data(), buf.size() - 1);
+  if (n <= 0) throw std::runtime_error("cannot find the guidedog binary");
+  return std::string(buf.data(), static_cast<std::size_t>(n));
+}
+
+int eval_mission(const EvalMissionOptions& o) {
+  if (o.runs < 1) throw std::runtime_error("--runs must be at least 1");
+  fs::create_directories(o.out_dir);
+  const std::string exe = self_exe();
+  const std::string cal_path = (fs::path(o.out_dir) / "calibration.json").string();
+  {
+    const vision::FileStatus st = vision::save_calibration(cal_path, calibrate_at_sim_site(o.width_px));
+    if (!st.ok) throw std::runtime_error(st.reason);
+  }
+  std::vector<nlohmann::json> results(static_cast<std::size_t>(o.runs));
+  std::vector<int> codes(static_cast<std::size_t>(o.runs), -1);
+  std::atomic<int> next{0};
+  std::mutex print;
+  auto worker = [&]() {
+    for (;;) {
+      const int i = next++;
+      if (i >= o.runs) return;
+      const std::uint64_t variant = o.seed * 1000 + static_cast<std::uint64_t>(i) + 1;
+      const fs::path d = fs::path(o.out_dir) / ("run_" + std::to_string(i));
+      fs::create_directories(d);
+      {
+        std::ofstream f(d / "teach.plan");
+        f << teach_plan_for_scene(o.scene, variant);
+      }
+      const std::string common = " --scene " + o.scene + " --variant " + std::to_string(variant) + " --width " + std::to_string(o.width_px) +
+                                 " --calibration " + cal_path + " --state-dir " + (d / "state").string() + " --quiet";
+      std::string teach = exe + " teach" + common + " --no-dynamic --plan " + (d / "teach.plan").string() + " --out " + (d / "teach").string() + " > " +
+                          (d / "teach.log").string() + " 2>&1";
+      std::string rep = exe + " run" + common + " --auto-go --route " + o.scene + " --out " + (d / "repeat").string();
+      if (o.no_landmarks) rep += " --no-landmarks";
+      if (o.odometry_scale != 1.0) rep += " --odometry-scale " + std::to_string(o.odometry_scale);
+      rep += " > " + (d / "repeat.log").string() + " 2>&1";
+      int rc = std::system(teach.c_str());
+      int rr = -1;
+      if (rc == 0) rr = std::system(rep.c_str());
+      nlohmann::json s;
+      if (rc == 0 && WIFEXITED(rr)) {
+        try {
+          ReportOptions ro;
+          ro.scene = o.scene;
+          ro.variant = variant;
+          ro.teach_dir = (d / "teach").string();
+          ro.repeat_dir = (d / "repeat").string();
+          ro.out_dir = d.string();
+          s = nlohmann::json::parse(mission_report(ro));
+        } catch (const std::exception& e) {
+          s["error"] = e.what();
+        }
+      } else {
+        s["error"] = rc != 0 ? "teaching failed (see teach.log)" : "the repeat did not run (see repeat.log)";
+      }
+      codes[static_cast<std::size_t>(i)] = rc != 0 ? 100 + (WIFEXITED(rc) ? WEXITSTATUS(rc) : 99) : (WIFEXITED(rr) ? WEXITSTATUS(rr) : 99);
+      results[static_cast<std::size_t>(i)] = s;
+      std::lock_guard<std::mutex> lk(print);
+      std::fprintf(stderr, "eval mission: run %d (variant %llu): exit %d %s\n", i, static_cast<unsigned long long>(variant), codes[static_cast<std::size_t>(i)],
+                   s.dump().c_str());
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int k = 0; k < std::max(1, o.jobs); ++k) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  nlohmann::json out;
+  out["runs"] = o.runs;
+  out["scene"] = o.scene;
+  out["seed"] = o.seed;
+  out["use_landmarks"] = !o.no_landmarks;
+  out["odometry_error_scale"] = o.odometry_scale;
+  int failed = 0;
+  for (int i = 0; i < o.runs; ++i) {
+    const nlohmann::json& s = results[static_cast<std::size_t>(i)];
+    if (codes[static_cast<std::size_t>(i)] != 0 || !s.value("arrived", false)) ++failed;
+  }
+  out["failed_runs"] = failed;
+  for (const char* key : {"arrival_error_m", "lateral_rms_m", "lateral_max_m", "lateral_rms_all_m", "collisions", "min_curb_distance_m", "landmark_fixes",
+                          "landmarks_missed", "obstacles_avoided", "blocked", "overruns", "worst_cycle_ms", "odometry_end_error_m", "time_s"}) {
+    std::vector<double> v;
+    for (const auto& s : results)
+      if (s.contains(key) && s[key].is_number()) v.push_back(s[key].get<double>());
+    if (v.empty()) continue;
+    const bool low_is_bad = std::string(key) == "min_curb_distance_m";
+    out[key] = {{"median", median(v)}, {"p95", low_is_bad ? percentile(v, 0.05) : percentile(v, 0.95)},
+                {low_is_bad ? "min" : "max", low_is_bad ? *std::min_element(v.begin(), v.end()) : *std::max_element(v.begin(), v.end())}};
+  }
+  std::printf("%s\n", out.dump(2).c_str());
+  return 0;
+}
+
+}  // namespace
+
+void add_mission_tools(CLI::App& app, CLI::App* eval, std::vector<std::pair<CLI::App*, CommandFn>>& out) {
+  {
+    auto dir = std::make_shared<std::string>("state");
+    auto width = std::make_shared<int>(1600);
+    CLI::App* sub = app.add_subcommand("sim-calibrate", "sim: the trainer's calibration session at the simulated calibration site (writes STATE_DIR/calibration.json)");
+    sub->add_option("--state-dir", *dir, "the dog's state directory")->capture_default_str();
+    sub->add_option("--width", *width, "camera width in pixels")->capture_default_str();
+    out.emplace_back(sub, [dir, width]() {
+      fs::create_directories(*dir);
+      const std::string path = *dir + "/calibration.json";
+      const vision::FileStatus st = vision::save_calibration(path, calibrate_at_sim_site(*width));
+      if (!st.ok) throw std::runtime_error(st.reason);
+      std::printf("sim-calibrate: wrote %s\n", path.c_str());
+      return 0;
+    });
+  }
+  {
+    auto scene = std::make_shared<std::string>("default");
+    auto variant = std::make_shared<std::uint64_t>(0);
+    CLI::App* sub = app.add_subcommand("teach-plan", "sim: print the teach plan a trainer writes for a scene (its stops and tasks)");
+    sub->add_option("--scene", *scene, "scene name or path")->capture_default_str();
+    sub->add_option("--variant", *variant, "a seeded variation of the scene")->capture_default_str();
+    out.emplace_back(sub, [scene, variant]() {
+      std::printf("%s", teach_plan_for_scene(*scene, *variant).c_str());
+      return 0;
+    });
+  }
+  {
+    auto o = std::make_shared<ReportOptions>();
+    CLI::App* sub = app.add_subcommand("report", "sim: compare a repeat with its teaching against the truth: OUT/summary.json and the map");
+    sub->add_option("--scene", o->scene, "scene of both runs")->capture_default_str();
+    sub->add_option("--variant", o->variant, "its variant")->capture_default_str();
+    sub->add_option("--teach", o->teach_dir, "output folder of guidedog teach")->capture_default_str();
+    sub->add_option("--repeat", o->repeat_dir, "output folder of guidedog run")->capture_default_str();
+    sub->add_option("--out", o->out_dir, "where summary.json and the map go")->capture_default_str();
+    out.emplace_back(sub, [o]() {
+      std::printf("%s\n", nlohmann::json::parse(mission_report(*o)).dump(2).c_str());
+      return 0;
+    });
+  }
+  {
+    auto o = std::make_shared<EvalMissionOptions>();
+    CLI::App* sub = eval->add_subcommand("mission", "teach and repeat N seeded variations of a scene's world; one JSON object");
+    sub->add_option("--scene", o->scene, "scene")->capture_default_str();
+    sub->add_option("--runs", o->runs, "seeded variations")->capture_default_str();
+    sub->add_option("--seed", o->seed, "seed of the variations")->capture_default_str();
+    sub->add_flag("--no-landmarks", o->no_landmarks, "repeat without position fixes from landmarks");
+    sub->add_option("--odometry-scale", o->odometry_scale, "odometry errors times this (2: twice the issue's)")->capture_default_str();
+    sub->add_option("--jobs", o->jobs, "runs at once")->capture_default_str();
+    sub->add_option("--width", o->width_px, "camera width")->capture_default_str();
+    sub->add_option("--out", o->out_dir, "work folder (one sub-folder per run)")->capture_default_str();
+    out.emplace_back(sub, [o]() { return eval_mission(*o); });
+  }
+}
+
+}  // namespace gd::firmware

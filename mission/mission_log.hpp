@@ -1,0 +1,44 @@
+// What the mission did, as it believed it: events with the pose estimate before and after, counted in
+// fixed storage (written out after the loop; the sim's report compares them with the truth).
+#pragma once
+#include <cstdint>
+
+#include "fixed_vector.hpp"
+#include "guidance.hpp"
+#include "handle_ui.hpp"
+#include "state_machine.hpp"
+
+namespace gd::mission {
+
+enum class EventKind : std::uint8_t {
+  start_confirmed, node_reached, curb_fix, heading_fix, position_fix, landmark_missed, obstacle, avoidance_node, blocked, arrived,
+  node_learned, teach_error,
+};
+const char* to_string(EventKind k);
+
+struct MissionEvent {
+  EventKind kind = EventKind::node_reached;
+  std::int64_t t_ms = 0;
+  Pose2 before, after;  // the estimate (route frame) before and after a fix; otherwise both the estimate
+  Vec2 point;           // an obstacle, an avoidance node, a landmark
+  int node = -1;        // route node index, when there is one
+};
+constexpr std::size_t kMaxEvents = 1024;
+
+struct MissionLog {
+  FixedVector<MissionEvent, kMaxEvents> events;
+  long dropped = 0;  // events beyond the capacity (counted, never a crash)
+  void add(const MissionEvent& e) {
+    if (!events.push_back(e)) ++dropped;
+  }
+};
+
+// What a mission step asks of the firmware this tick.
+struct MissionTick {
+  Command cmd;
+  bool fire = false;
+  Trigger trigger = Trigger::go;
+  Cue cue = Cue::none;
+};
+
+}  // namespace gd::mission

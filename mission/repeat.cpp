@@ -1,0 +1,458 @@
+// Alg 4.3 node by node; see repeat.hpp. All storage is fixed; nothing here allocates after begin().
+#include "repeat.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gd::mission {
+namespace {
+constexpr double kDeg = 3.14159265358979323846 / 180;
+
+Vec2 pos_of(const Pose2& p) { return {p.x_m, p.y_m}; }
+double dot(const Vec2& a, const Vec2& b) { return a.x * b.x + a.y * b.y; }
+Vec2 sub(const Vec2& a, const Vec2& b) { return {a.x - b.x, a.y - b.y}; }
+Vec2 add_scaled(const Vec2& a, const Vec2& d, double s) { return {a.x + d.x * s, a.y + d.y * s}; }
+double norm(const Vec2& a) { return std::hypot(a.x, a.y); }
+bool is_vehicle_pose(NodeType t) { return static_cast<int>(t) <= static_cast<int>(NodeType::localization); }
+}  // namespace
+
+const char* to_string(RepeatPhase p) {
+  switch (p) {
+    case RepeatPhase::confirm_start: return "confirm_start";
+    case RepeatPhase::ready: return "ready";
+    case RepeatPhase::drive: return "drive";
+    case RepeatPhase::curb_calibration: return "curb_calibration";
+    case RepeatPhase::localize: return "localize";
+    case RepeatPhase::avoid: return "avoid";
+    case RepeatPhase::blocked: return "blocked";
+    case RepeatPhase::arrived: return "arrived";
+  }
+  return "?";
+}
+
+bool Repeat::begin(const Route& route, std::string& why) {
+  why = validate(route);
+  if (!why.empty()) return false;
+  route_ = &route;
+  wps_.clear();
+  detour_.clear();
+  k_ = 0;
+  phase_ = RepeatPhase::confirm_start;
+  pe_.reset();
+  stats_ = {};
+  log_ = {};
+  frames_ = found_ = retry_ = 0;
+  const auto& n = route.nodes;
+  // Obstacles the taught path must pass: fixed obstacles (their radius includes the avoidance distance)
+  // and light poles.
+  struct Obs { Vec2 c; double r; };
+  FixedVector<Obs, kMaxNodes> obs;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    // A fixed obstacle's radius already holds the trainer's avoidance distance; a pole gets the margin.
+    if (n[i].type == NodeType::fixed_obstacle) (void)obs.push_back({pos_of(n[i].pose), n[i].radius_m});
+    if (n[i].type == NodeType::light_pole) (void)obs.push_back({pos_of(n[i].pose), n[i].radius_m + cfg_.avoid_margin_m});
+  }
+  double last_curb_d = n[0].curb_distance_m > 0 ? n[0].curb_distance_m : route.dist2_m;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    if (!is_vehicle_pose(n[i].type)) {
+      if ((n[i].type == NodeType::light_pole || n[i].type == NodeType::hydrant) && !wps_.empty() &&
+          wps_.back().type == NodeType::localization && wps_.back().landmark_node < 0)
+        wps_.back().landmark_node = static_cast<int>(i);
+      continue;
+    }
+    Waypoint w;
+    w.pos = pos_of(n[i].pose);
+    w.heading_rad = n[i].pose.heading_rad;
+    w.type = n[i].type;
+    w.node = static_cast<int>(i);
+    const bool curb = (w.type == NodeType::curb_following || w.type == NodeType::curb_calibration) && n[i].curb_distance_m > 0;
+    w.curb_node = curb ? static_cast<int>(i) : -1;
+    // A localization node takes the curb line of the segment it lies on.
+    if (w.type == NodeType::localization && !wps_.empty()) w.curb_node = wps_.back().curb_node;
+    if (w.curb_node >= 0) last_curb_d = n[static_cast<std::size_t>(w.curb_node)].curb_distance_m;
+    if (!wps_.empty()) {
+      // Obstacles on the segment from the last waypoint, in order along it: a node before and after each,
+      // beside it on the side that stays on the sidewalk.
+      const Vec2 a = wps_.back().pos, b = w.pos, d = sub(b, a);
+      const double len = norm(d);
+      if (len > 1e-6) {
+        const Vec2 u{d.x / len, d.y / len}, nn{-u.y, u.x};
+        FixedVector<std::pair<double, std::size_t>, kMaxNodes> hits;
+        for (std::size_t j = 0; j < obs.size(); ++j) {
+          const Vec2 q = sub(obs[j].c, a);
+          const double along = dot(q, u), lat = dot(q, nn);
+          if (along > -obs[j].r && along < len + obs[j].r && std::abs(lat) < obs[j].r + cfg_.half_width_m)
+            (void)hits.push_back({along, j});
+        }
+        std::sort(hits.begin(), hits.end());
+        for (const auto& [along, j] : hits) {
+          Vec2 beside;
+          const double clearance = obs[j].r + cfg_.half_width_m;
+          if (!avoidance_node(a, b, obs[j].c, clearance, cfg_.half_width_m, route.curb_side, last_curb_d - route.dist1_m + cfg_.half_width_m,
+                              route.free_m, beside)) {
+            why = "a fixed obstacle or pole leaves no way past it on the sidewalk (node " + std::to_string(i) + ")";
+            return false;
+          }
+          const double off = dot(sub(beside, a), nn);
+          for (const double s : {along - obs[j].r - 0.6, along + obs[j].r + 0.6}) {
+            Waypoint x;
+            x.pos = add_scaled(add_scaled(a, u, std::clamp(s, 0.0, len)), nn, off);
+            x.heading_rad = std::atan2(u.y, u.x);
+            x.type = NodeType::blind;
+            x.curb_node = w.curb_node;
+            if (!wps_.push_back(x)) { why = "too many waypoints"; return false; }
+          }
+        }
+      }
+    }
+    if (!wps_.push_back(w)) { why = "too many waypoints"; return false; }
+  }
+  req_ = {};
+  req_.curb = n[0].curb_distance_m > 0;
+  req_.curb_params = &n[0].params;
+  req_.target_intensity = n[0].params.env_intensity > 0 ? n[0].params.env_intensity : 100;
+  return true;
+}
+
+void Repeat::go(std::int64_t now_ms) {
+  if (phase_ != RepeatPhase::ready) return;
+  phase_ = RepeatPhase::drive;
+  phase_ms_ = now_ms;
+  k_ = 1;
+  set_request_for_drive();
+}
+
+Vec2 Repeat::segment_start() const { return k_ > 0 ? wps_[k_ - 1].pos : wps_[0].pos; }
+
+void Repeat::set_request_for_drive() {
+  req_ = {};
+  req_.obstacle = true;
+  if (k_ < wps_.size() && wps_[k_].curb_node >= 0) {
+    const Node& cn = route_->nodes[static_cast<std::size_t>(wps_[k_].curb_node)];
+    req_.curb = true;
+    req_.curb_params = &cn.params;
+    req_.target_intensity = cn.params.env_intensity > 0 ? cn.params.env_intensity : 100;
+    req_.thr_y = cn.params.thr_y;
+  }
+}
+
+Command Repeat::follow_segment(const Pose2& est, const Vec2& a, const Vec2& b, double slow_end_m) const {
+  const Vec2 d = sub(b, a);
+  const double len = norm(d);
+  if (len < 1e-6) return steer_to(est, b, cfg_.steer);
+  const Vec2 u{d.x / len, d.y / len}, nn{-u.y, u.x}, q = sub(pos_of(est), a);
+  const double along = dot(q, u), lat = dot(q, nn);
+  const double desired = std::atan2(u.y, u.x) - std::atan2(lat, cfg_.lookahead_m);
+  const double err = wrap_angle(desired - est.heading_rad);
+  Command c;
+  c.w_rad_s = std::clamp(cfg_.steer.k_heading * err, -cfg_.steer.max_w_rad_s, cfg_.steer.max_w_rad_s);
+  if (std::abs(err) > cfg_.steer.turn_in_place_rad) return c;  // turn toward the next node first
+  double v = cfg_.steer.cruise_m_s;
+  if (slow_end_m > 0) v = std::min(v, std::max(cfg_.steer.slow_m_s, (len - along) / slow_end_m * cfg_.steer.cruise_m_s));
+  c.v_m_s = v * std::cos(err);
+  return c;
+}
+
+void Repeat::curb_update(std::int64_t now_ms, const Pose2& odo, const PerceptionResult& r, const Node& taught, double gain) {
+  const int side = route_->curb_side;
+  const Line2 lt = line_from_measurement(taught.pose, taught.curb_heading_rad, taught.curb_distance_m, side);
+  const Pose2 est = pe_.estimate(odo);
+  double th_p = 0, d_p = 0;
+  measure_line(lt, est, side, th_p, d_p);
+  const double dth = wrap_angle(r.curb_heading_rad - th_p), dd = r.curb_distance_m - d_p;
+  if (std::abs(dth) > cfg_.curb_gate_heading_rad || std::abs(dd) > cfg_.curb_gate_distance_m) {
+    ++stats_.curb_rejected;
+    return;
+  }
+  // Eq 4.1: the curb's direction is the taught one, so the heading is off by the angle difference; the
+  // distance to it moves the estimate across the line.
+  const Vec2 nn{-std::sin(lt.dir_rad), std::cos(lt.dir_rad)};
+  Pose2 fixed = est;
+  fixed.heading_rad = wrap_angle(est.heading_rad - gain * dth);
+  fixed.x_m += nn.x * (-side * dd * gain);
+  fixed.y_m += nn.y * (-side * dd * gain);
+  pe_.set(odo, fixed);
+  ++stats_.curb_fixes;
+  if (gain >= 0.99) log_.add({EventKind::curb_fix, now_ms, est, fixed, {}, taught.type == NodeType::terminal ? 0 : -1});
+}
+
+bool Repeat::obstacle_in_way(const Pose2&, const PerceptionResult& r, double ahead_m) const {
+  if (!r.obstacle_found) return false;
+  if (r.obstacle_v.x <= 0 || r.obstacle_v.x > ahead_m || std::abs(r.obstacle_v.y) > cfg_.half_width_m + cfg_.corridor_margin_m) return false;
+  return true;
+}
+
+bool Repeat::plan_detour(const Pose2& est, const Vec2& ov) {
+  const double rng = norm(ov);
+  const Vec2 centre_v = add_scaled(ov, {ov.x / rng, ov.y / rng}, cfg_.obstacle_radius_m);
+  const Vec2 o = to_parent(est, centre_v);
+  const Vec2 a = segment_start(), b = wps_[k_].pos, d = sub(b, a);
+  const double len = norm(d);
+  if (len < 1e-6) return false;
+  const Vec2 u{d.x / len, d.y / len}, nn{-u.y, u.x};
+  const int cn = wps_[k_].curb_node;
+  const double curb_d = cn >= 0 ? route_->nodes[static_cast<std::size_t>(cn)].curb_distance_m : route_->dist2_m;
+  const double clearance = cfg_.obstacle_radius_m + cfg_.half_width_m + cfg_.avoid_margin_m;
+  Vec2 beside;
+  if (!avoidance_node(a, b, o, clearance, cfg_.half_width_m, route_->curb_side, curb_d - route_->dist1_m + cfg_.half_width_m, route_->free_m,
+                      beside))
+    return false;
+  const double off = dot(sub(beside, a), nn), along_o = dot(sub(o, a), u), along_p = dot(sub(pos_of(est), a), u);
+  detour_.clear();
+  (void)detour_.push_back(add_scaled(add_scaled(a, u, std::max(along_p + 0.3, along_o - cfg_.obstacle_radius_m - 0.6)), nn, off));
+  (void)detour_.push_back(add_scaled(add_scaled(a, u, along_o + cfg_.obstacle_radius_m + 0.6), nn, off));
+  detour_i_ = 0;
+  detour_from_ = pos_of(est);
+  return true;
+}
+
+void Repeat::next_waypoint(std::int64_t now_ms, MissionTick& t) {
+  const Waypoint& w = wps_[k_];
+  const Pose2 est = pe_.estimate(odo_);
+  log_.add({EventKind::node_reached, now_ms, est, est, w.pos, w.node});
+  phase_ms_ = now_ms;
+  frames_ = found_ = 0;
+  if (k_ + 1 == wps_.size()) {
+    phase_ = RepeatPhase::arrived;
+    t.fire = true;
+    t.trigger = Trigger::arrived;
+    t.cue = Cue::arrived;
+    log_.add({EventKind::arrived, now_ms, est, est, w.pos, w.node});
+    req_ = {};
+    return;
+  }
+  if (w.type == NodeType::curb_calibration && w.curb_node >= 0) {
+    phase_ = RepeatPhase::curb_calibration;
+    req_ = {};
+    req_.curb = true;
+    req_.curb_params = &route_->nodes[static_cast<std::size_t>(w.curb_node)].params;
+    req_.target_intensity = req_.curb_params->env_intensity > 0 ? req_.curb_params->env_intensity : 100;
+    return;
+  }
+  if (w.type == NodeType::localization && w.landmark_node >= 0 && cfg_.use_landmarks) {
+    phase_ = RepeatPhase::localize;
+    retry_ = 0;
+    turning_ = true;
+    t.fire = true;
+    t.trigger = Trigger::landmark;
+    return;
+  }
+  ++k_;
+  set_request_for_drive();
+}
+
+MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const PerceptionResult* fresh) {
+  MissionTick t;
+  odo_ = odometry;
+  if (!route_) return t;
+  const Pose2 est = pe_.estimate(odometry);
+  const Node& start = route_->nodes[0];
+  switch (phase_) {
+    case RepeatPhase::confirm_start: {
+      // "Ready" only once the start pose is confirmed: the curb where the trainer's start saw it.
+      if (start.curb_distance_m <= 0) {
+        phase_ = RepeatPhase::ready;
+        log_.add({EventKind::start_confirmed, now_ms, est, est, {}, 0});
+        break;
+      }
+      if (fresh) {
+        ++frames_;
+        if (fresh->curb_found && fresh->exposure_settled) {
+          const int before = stats_.curb_fixes;
+          curb_update(now_ms, odometry, *fresh, start, 1.0);
+          if (stats_.curb_fixes > before) ++found_;
+        }
+        if (found_ >= 2) {
+          phase_ = RepeatPhase::ready;
+          const Pose2 e2 = pe_.estimate(odometry);
+          log_.add({EventKind::start_confirmed, now_ms, e2, e2, {}, 0});
+        } else if (frames_ >= cfg_.start_frames) {
+          t.cue = Cue::landmark_missed;  // not where the route starts: tell the user, keep looking, do not move
+          frames_ = 0;
+        }
+      }
+      break;
+    }
+    case RepeatPhase::ready:
+    case RepeatPhase::arrived: break;
+    case RepeatPhase::drive: {
+      const Waypoint& w = wps_[k_];
+      if (fresh && w.curb_node >= 0 && fresh->curb_found && fresh->exposure_settled)
+        curb_update(now_ms, odometry, *fresh, route_->nodes[static_cast<std::size_t>(w.curb_node)], cfg_.curb_gain);
+      const Pose2 e = pe_.estimate(odometry);
+      if (fresh && obstacle_in_way(e, *fresh, cfg_.obstacle_react_m)) {
+        const Vec2 og = to_parent(e, fresh->obstacle_v);
+        log_.add({EventKind::obstacle, now_ms, e, e, og, -1});
+        t.fire = true;
+        t.trigger = Trigger::obstacle;
+        phase_ms_ = now_ms;
+        if (plan_detour(e, fresh->obstacle_v)) {
+          phase_ = RepeatPhase::avoid;
+          t.cue = Cue::obstacle_avoiding;
+          for (const Vec2& p : detour_) log_.add({EventKind::avoidance_node, now_ms, e, e, p, -1});
+        } else {
+          phase_ = RepeatPhase::blocked;
+          ++stats_.blocked;
+          t.cue = Cue::blocked_waiting;
+          log_.add({EventKind::blocked, now_ms, e, e, og, -1});
+        }
+        break;
+      }
+      // Blocked a moment ago: no move before a new frame has looked at the way ahead.
+      if (look_first_ && !fresh) break;
+      look_first_ = false;
+      ArrivalParams ap = cfg_.arrival;
+      if (k_ + 1 == wps_.size()) ap.thr1_m = ap.thr2_m = 0.02;  // the end of the route: all the way
+      if (arrived(pos_of(e), segment_start(), w.pos, ap)) {
+        next_waypoint(now_ms, t);
+        break;
+      }
+      // Slow down into a node where the dog stops or turns.
+      double slow = 0;
+      if (k_ + 1 == wps_.size() || w.type == NodeType::curb_calibration || w.type == NodeType::localization) slow = 1.0;
+      else {
+        const Vec2 d1 = sub(w.pos, segment_start()), d2 = sub(wps_[k_ + 1].pos, w.pos);
+        if (std::abs(wrap_angle(std::atan2(d2.y, d2.x) - std::atan2(d1.y, d1.x))) > 20 * kDeg) slow = 1.0;
+      }
+      t.cmd = follow_segment(e, segment_start(), w.pos, slow);
+      if (k_ + 1 == wps_.size()) {
+        // Creep into the end so that the base stops on it (it decelerates at its own rate).
+        const double left = std::hypot(w.pos.x - e.x_m, w.pos.y - e.y_m);
+        t.cmd.v_m_s = std::min(t.cmd.v_m_s, std::max(0.05, 0.8 * left));
+      }
+      break;
+    }
+    case RepeatPhase::avoid: {
+      const Waypoint& w = wps_[k_];
+      if (fresh && w.curb_node >= 0 && fresh->curb_found && fresh->exposure_settled)
+        curb_update(now_ms, odometry, *fresh, route_->nodes[static_cast<std::size_t>(w.curb_node)], cfg_.curb_gain);
+      const Pose2 e = pe_.estimate(odometry);
+      if (fresh && obstacle_in_way(e, *fresh, cfg_.obstacle_blocked_m)) {
+        phase_ = RepeatPhase::blocked;
+        phase_ms_ = now_ms;
+        ++stats_.blocked;
+        t.cue = Cue::blocked_waiting;
+        log_.add({EventKind::blocked, now_ms, e, e, to_parent(e, fresh->obstacle_v), -1});
+        break;
+      }
+      const Vec2 from = detour_i_ == 0 ? detour_from_ : detour_[detour_i_ - 1];
+      if (arrived(pos_of(e), from, detour_[detour_i_], cfg_.arrival)) {
+        if (++detour_i_ >= detour_.size()) {
+          ++stats_.obstacles_avoided;
+          phase_ = RepeatPhase::drive;
+          t.fire = true;
+          t.trigger = Trigger::avoided;
+          set_request_for_drive();
+        }
+        break;
+      }
+      t.cmd = follow_segment(e, from, detour_[detour_i_], 0);
+      break;
+    }
+    case RepeatPhase::blocked: {
+      // Stopped; after the wait, look again from here (the detector decides whether the way is clear).
+      if (now_ms - phase_ms_ >= cfg_.blocked_wait_ms) {
+        phase_ = RepeatPhase::drive;
+        look_first_ = true;
+        detour_.clear();
+        t.fire = true;
+        t.trigger = Trigger::avoided;
+        set_request_for_drive();
+      }
+      break;
+    }
+    case RepeatPhase::curb_calibration: {
+      const Waypoint& w = wps_[k_];
+      if (fresh) {
+        ++frames_;
+        if (fresh->curb_found && fresh->exposure_settled) {
+          const int before = stats_.curb_fixes;
+          curb_update(now_ms, odometry, *fresh, route_->nodes[static_cast<std::size_t>(w.curb_node)], found_ == 0 ? 1.0 : 0.5);
+          found_ += stats_.curb_fixes > before;
+        }
+      }
+      if (found_ >= 2 || frames_ >= 10) {
+        stats_.curb_calibrations += found_ > 0;
+        ++k_;
+        phase_ = RepeatPhase::drive;
+        set_request_for_drive();
+      }
+      break;
+    }
+    case RepeatPhase::localize: {
+      const Waypoint& w = wps_[k_];
+      const Node& lm = route_->nodes[static_cast<std::size_t>(w.landmark_node)];
+      static constexpr double kLook[] = {0.0, 10 * kDeg, -10 * kDeg, 20 * kDeg, -20 * kDeg};
+      bool done = false, retry = false;
+      if (turning_) {
+        const double look = wrap_angle(w.heading_rad + kLook[std::min<std::size_t>(static_cast<std::size_t>(retry_), 4)]);
+        const double err = wrap_angle(look - est.heading_rad);
+        if (std::abs(err) < 1.5 * kDeg) {
+          turning_ = false;
+          frames_ = found_ = 0;
+          sum_a_ = sum_b_ = 0;
+        } else {
+          t.cmd.w_rad_s = std::clamp(1.2 * err, -0.4, 0.4);
+          if (std::abs(t.cmd.w_rad_s) < 0.05) t.cmd.w_rad_s = err > 0 ? 0.05 : -0.05;
+        }
+        req_ = {};
+        break;
+      }
+      req_ = {};
+      req_.landmark = lm.type == NodeType::hydrant ? LandmarkKind::hydrant : LandmarkKind::light_pole;
+      req_.landmark_expected_v = to_vehicle(est, pos_of(lm.pose));
+      req_.landmark_radius_m = lm.radius_m;
+      req_.landmark_params = &lm.params;
+      req_.expose_landmark = true;
+      req_.target_intensity = lm.params.env_intensity > 0 ? lm.params.env_intensity : 100;
+      req_.thr_y = lm.params.thr_y;
+      if (fresh) {
+        ++frames_;
+        if (fresh->landmark_found && fresh->exposure_settled) {
+          sum_a_ += fresh->landmark_v.x;
+          sum_b_ += fresh->landmark_v.y;
+          ++found_;
+        }
+        if (found_ >= 2) {
+          const Vec2 l{sum_a_ / found_, sum_b_ / found_};
+          const Vec2 p = position_from_landmark(pos_of(lm.pose), l, est.heading_rad);  // eq 4.2
+          if (norm(sub(p, pos_of(est))) <= cfg_.landmark_gate_m) {
+            Pose2 fixed = est;
+            fixed.x_m = p.x;
+            fixed.y_m = p.y;
+            pe_.set(odometry, fixed);
+            ++stats_.landmark_fixes;
+            log_.add({EventKind::position_fix, now_ms, est, fixed, pos_of(lm.pose), w.landmark_node});
+            done = true;
+          } else {
+            ++stats_.landmark_rejected;
+            retry = true;
+          }
+        } else if (frames_ >= cfg_.landmark_frames) {
+          retry = true;
+        }
+      }
+      if (retry) {
+        if (++retry_ > cfg_.landmark_retries) {
+          ++stats_.landmarks_missed;
+          t.cue = Cue::landmark_missed;
+          log_.add({EventKind::landmark_missed, now_ms, est, est, pos_of(lm.pose), w.landmark_node});
+          done = true;
+        } else {
+          turning_ = true;
+        }
+      }
+      if (done) {
+        t.fire = true;
+        t.trigger = Trigger::localized;
+        ++k_;
+        phase_ = RepeatPhase::drive;
+        set_request_for_drive();
+      }
+      break;
+    }
+  }
+  return t;
+}
+
+}  // namespace gd::mission

@@ -1,0 +1,100 @@
+// Repeating a taught route (thesis Alg 4.3): node by node on the pose estimate, the curb correcting the
+// heading and the distance to it (eq 4.1), landmarks the position (eq 4.2) with bounded retries, fixed
+// obstacles and poles on the path planned around, what the detector finds in the way stepped around on
+// the sidewalk (Fig 6.15) or waited for. Pure: time, odometry and perception results are arguments.
+#pragma once
+#include <cstdint>
+#include <string>
+
+#include "fixed_vector.hpp"
+#include "guidance.hpp"
+#include "mission_log.hpp"
+#include "path_map.hpp"
+#include "perception_link.hpp"
+
+namespace gd::mission {
+
+struct RepeatConfig {
+  SteerParams steer;
+  ArrivalParams arrival;
+  double lookahead_m = 1.0;          // cross-track error is taken out over about this distance
+  double half_width_m = 0.19;        // the base's body (Pioneer 3: 38 cm wide)
+  double corridor_margin_m = 0.25;   // an obstacle counts when it is this close to the body's path
+  double obstacle_react_m = 1.9;     // ahead of the vehicle centre: plan a way around
+  double obstacle_blocked_m = 0.75;  // this close while avoiding: stop and wait
+  double obstacle_radius_m = 0.3;    // the detector gives the nearest point; the body behind it is assumed this big
+  double avoid_margin_m = 0.15;      // between the body and the obstacle while passing it
+  double curb_gain = 0.3;            // share of a curb innovation taken per frame while moving
+  double curb_gate_heading_rad = 0.12, curb_gate_distance_m = 0.25;  // bigger innovations are not this curb
+  double landmark_gate_m = 0.6;      // a landmark fix further than this from the estimate is refused
+  int landmark_retries = 3;          // new poses to look from (§2.4.2) before going on blind
+  int landmark_frames = 10;          // frames per look, exposure included
+  int blocked_wait_ms = 3000;        // blocked: wait, then look again
+  int start_frames = 12;             // frames to confirm the start pose before telling the user
+  bool use_landmarks = true;         // false: the same run without position fixes (for comparison)
+};
+
+enum class RepeatPhase : std::uint8_t { confirm_start, ready, drive, curb_calibration, localize, avoid, blocked, arrived };
+const char* to_string(RepeatPhase p);
+
+struct RepeatStats {
+  int landmark_fixes = 0, landmarks_missed = 0, landmark_rejected = 0;
+  int obstacles_avoided = 0, blocked = 0;
+  int curb_fixes = 0, curb_rejected = 0, curb_calibrations = 0;
+};
+
+class Repeat {
+ public:
+  static constexpr std::size_t kMaxWaypoints = 2 * kMaxNodes;
+  explicit Repeat(RepeatConfig cfg = {}) : cfg_(cfg) {}
+  // Start-up: the waypoints of the route, with avoidance nodes around fixed obstacles and poles on the
+  // taught path. False with the reason when the route cannot be repeated.
+  bool begin(const Route& route, std::string& why);
+  // The user's go once the start is confirmed: the first move.
+  void go(std::int64_t now_ms);
+  // One control tick: the odometry now and, when a frame was processed since the last tick, its result.
+  MissionTick update(std::int64_t now_ms, const Pose2& odometry, const PerceptionResult* fresh);
+  const PerceptionRequest& request() const { return req_; }
+  RepeatPhase phase() const { return phase_; }
+  bool start_confirmed() const { return phase_ != RepeatPhase::confirm_start; }
+  Pose2 estimate(const Pose2& odometry) const { return pe_.estimate(odometry); }
+  const RepeatStats& stats() const { return stats_; }
+  const MissionLog& log() const { return log_; }
+  std::size_t waypoint_count() const { return wps_.size(); }
+
+ private:
+  struct Waypoint {
+    Vec2 pos;
+    double heading_rad = 0;
+    NodeType type = NodeType::blind;
+    int node = -1;           // route node, -1 for an inserted avoidance node
+    int curb_node = -1;      // the node whose learned curb line serves the segment ending here
+    int landmark_node = -1;  // for a localization node: the landmark's node
+  };
+  void next_waypoint(std::int64_t now_ms, MissionTick& t);
+  Command follow_segment(const Pose2& est, const Vec2& a, const Vec2& b, double slow_near_end_m) const;
+  void curb_update(std::int64_t now_ms, const Pose2& odo, const PerceptionResult& r, const Node& taught, double gain);
+  bool obstacle_in_way(const Pose2& est, const PerceptionResult& r, double ahead_m) const;
+  bool plan_detour(const Pose2& est, const Vec2& obstacle_v);
+  Vec2 segment_start() const;
+  void set_request_for_drive();
+
+  RepeatConfig cfg_;
+  const Route* route_ = nullptr;
+  FixedVector<Waypoint, kMaxWaypoints> wps_;
+  FixedVector<Vec2, 4> detour_;
+  std::size_t k_ = 0, detour_i_ = 0;
+  RepeatPhase phase_ = RepeatPhase::confirm_start;
+  PoseEstimate pe_;
+  Pose2 odo_;
+  PerceptionRequest req_;
+  RepeatStats stats_;
+  MissionLog log_;
+  int frames_ = 0, found_ = 0, retry_ = 0;
+  bool turning_ = false, look_first_ = false;
+  double sum_a_ = 0, sum_b_ = 0;
+  Vec2 detour_from_;
+  std::int64_t phase_ms_ = 0;
+};
+
+}  // namespace gd::mission

@@ -1,0 +1,280 @@
+// The repeat (Alg 4.3) against a small kinematic truth of its own: the dog's true pose moves with the
+// commands, the odometry drifts from it, and the perception results are computed from the true pose and
+// the true curb, landmark and box. Asserted against that truth: arrival, the fixes, the retries, the
+// avoidance side, the blocked wait and the start confirmation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "mission/repeat.hpp"
+
+namespace gd::mission {
+namespace {
+
+constexpr double kCurbY = 1.0;  // the inner curb line y = 1 (left of the path y = 0)
+
+Route straight_route(bool with_landmark = true, float free_m = 1.0f, float dist1 = 0.7f) {
+  Route r;
+  EXPECT_TRUE(r.set_name("test"));
+  r.curb_side = +1;
+  r.dist1_m = dist1;
+  r.dist2_m = 1.3f;
+  r.free_m = free_m;
+  auto node = [&](NodeType t, double x, double y, double h = 0) {
+    Node n;
+    n.type = t;
+    n.pose = {x, y, h};
+    if (t == NodeType::terminal || t == NodeType::curb_following || t == NodeType::curb_calibration) {
+      n.curb_heading_rad = 0;
+      n.curb_distance_m = static_cast<float>(kCurbY - y);
+    }
+    n.params.env_intensity = 100;
+    EXPECT_TRUE(r.nodes.push_back(n));
+  };
+  node(NodeType::terminal, 0, 0);
+  node(NodeType::curb_following, 10, 0);
+  if (with_landmark) {
+    node(NodeType::localization, 10, 0, 0.13);
+    node(NodeType::hydrant, 11.7, 0.72);
+    r.nodes.back().radius_m = 0.125f;
+  }
+  node(NodeType::curb_following, 20, 0);
+  node(NodeType::terminal, 22, 0);
+  return r;
+}
+
+struct Truth {
+  Pose2 pose, odo;
+  double scale_err = 0.005;        // odometry distance reads 0.5 % long (the wheel error)
+  double drift_rad_per_m = 0.002;  // and turns 0.11 deg per metre it should not
+  bool landmark_visible = true;
+  bool box = false;
+  Vec2 box_c{6.0, 0.0};
+  double box_r = 0.25;
+  double curb_offset = 0;  // the curb somewhere else than taught (start confirmation)
+  double min_box_clear = 1e9, min_curb = 1e9;
+
+  void step(const Command& c, double dt) {
+    const double ds = c.v_m_s * dt, dth = c.w_rad_s * dt;
+    pose.x_m += ds * std::cos(pose.heading_rad + 0.5 * dth);
+    pose.y_m += ds * std::sin(pose.heading_rad + 0.5 * dth);
+    pose.heading_rad = wrap_angle(pose.heading_rad + dth);
+    const double ds_o = ds * (1 + scale_err), dth_o = dth + drift_rad_per_m * std::abs(ds);
+    odo.x_m += ds_o * std::cos(odo.heading_rad + 0.5 * dth_o);
+    odo.y_m += ds_o * std::sin(odo.heading_rad + 0.5 * dth_o);
+    odo.heading_rad = wrap_angle(odo.heading_rad + dth_o);
+    if (box) min_box_clear = std::min(min_box_clear, std::hypot(pose.x_m - box_c.x, pose.y_m - box_c.y) - box_r);
+    min_curb = std::min(min_curb, kCurbY + curb_offset - pose.y_m);
+  }
+  PerceptionResult see(const PerceptionRequest& req, std::uint32_t frame) const {
+    PerceptionResult r;
+    r.frame = frame;
+    r.exposure_settled = true;
+    if (req.curb) {
+      r.curb_found = true;
+      r.curb_heading_rad = wrap_angle(-pose.heading_rad);
+      r.curb_distance_m = kCurbY + curb_offset - pose.y_m;
+    }
+    if (req.landmark != LandmarkKind::none && landmark_visible) {
+      r.landmark_found = true;
+      r.landmark_v = to_vehicle(pose, {11.7, 0.72});
+    }
+    if (req.obstacle && box) {
+      const Vec2 c = to_vehicle(pose, box_c);
+      const double d = std::hypot(c.x, c.y);
+      if (c.x > 0.5 && c.x < 3.0 && std::abs(c.y) < 0.8 + box_r) {
+        r.obstacle_found = true;
+        r.obstacle_v = {c.x - box_r * c.x / d, c.y - box_r * c.y / d};
+      }
+    }
+    return r;
+  }
+};
+
+struct RunResult {
+  int ticks = 0, missed_cues = 0, avoid_cues = 0, blocked_cues = 0;
+  bool arrived = false;
+};
+
+// 20 Hz control, a frame every 5th tick (4 Hz), up to max_s.
+RunResult drive(Repeat& rep, Truth& t, double max_s = 200, bool go = true) {
+  RunResult out;
+  std::uint32_t frame = 0;
+  for (int k = 0; k < static_cast<int>(max_s * 20); ++k) {
+    const std::int64_t now = k * 50;
+    PerceptionResult r;
+    const bool fresh = k % 5 == 0;
+    if (fresh) r = t.see(rep.request(), frame++);
+    const MissionTick mt = rep.update(now, t.odo, fresh ? &r : nullptr);
+    out.missed_cues += mt.cue == Cue::landmark_missed;
+    out.avoid_cues += mt.cue == Cue::obstacle_avoiding;
+    out.blocked_cues += mt.cue == Cue::blocked_waiting;
+    if (go && rep.phase() == RepeatPhase::ready) rep.go(now);
+    if (rep.phase() == RepeatPhase::arrived) { out.arrived = true; break; }
+    t.step(mt.cmd, 0.05);
+    ++out.ticks;
+  }
+  return out;
+}
+
+TEST(Repeat, ArrivesAtTheTaughtEndDespiteOdometryErrorsAndFixesItsPosition) {
+  const Route route = straight_route();
+  Repeat rep;
+  std::string why;
+  ASSERT_TRUE(rep.begin(route, why)) << why;
+  Truth t;
+  const RunResult r = drive(rep, t);
+  ASSERT_TRUE(r.arrived);
+  EXPECT_LT(std::hypot(t.pose.x_m - 22, t.pose.y_m), 0.10);
+  EXPECT_EQ(rep.stats().landmark_fixes, 1);
+  EXPECT_GT(rep.stats().curb_fixes, 20);
+  EXPECT_GT(t.min_curb, route.dist1_m - 0.05);
+  // Odometry alone (0.5 % long, turning 0.11 deg per metre) ends far from where the dog is.
+  EXPECT_GT(std::hypot(t.odo.x_m - t.pose.x_m, t.odo.y_m - t.pose.y_m), 0.3);
+}
+
+TEST(Repeat, WithoutLandmarksTheAlongTrackErrorOfOdometryRemains) {
+  const Route route = straight_route();
+  RepeatConfig cfg;
+  cfg.use_landmarks = false;
+  Repeat rep(cfg);
+  std::string why;
+  ASSERT_TRUE(rep.begin(route, why)) << why;
+  Truth t;
+  t.scale_err = 0.02;
+  ASSERT_TRUE(drive(rep, t).arrived);
+  EXPECT_EQ(rep.stats().landmark_fixes, 0);
+  // The curb holds the lateral error; along the curb the 2 % remain: about 0.43 m short.
+  EXPECT_GT(std::hypot(t.pose.x_m - 22, t.pose.y_m), 0.3);
+  EXPECT_LT(std::abs(t.pose.y_m), 0.05);
+}
+
+TEST(Repeat, AMissedLandmarkIsLookedForAgainThenTheUserIsToldAndTheDogGoesOn) {
+  const Route route = straight_route();
+  Repeat rep;
+  std::string why;
+  ASSERT_TRUE(rep.begin(route, why)) << why;
+  Truth t;
+  t.landmark_visible = false;
+  const RunResult r = drive(rep, t);
+  ASSERT_TRUE(r.arrived);
+  EXPECT_EQ(rep.stats().landmarks_missed, 1);
+  EXPECT_EQ(r.missed_cues, 1);
+  int missed_events = 0;
+  for (const MissionEvent& e : rep.log().events) missed_events += e.kind == EventKind::landmark_missed;
+  EXPECT_EQ(missed_events, 1);
+}
+
+TEST(Repeat, ABoxOnThePathIsPassedOnTheSideAwayFromTheCurb) {
+  const Route route = straight_route(false);
+  Repeat rep;
+  std::string why;
+  ASSERT_TRUE(rep.begin(route, why)) << why;
+  Truth t;
+  t.box = true;
+  double min_y = 0;
+  std::uint32_t frame = 0;
+  bool arrived = false;
+  int avoid_cues = 0;
+  for (int k = 0; k < 200 * 20 && !arrived; ++k) {
+    PerceptionResult r;
+    const bool fresh = k % 5 == 0;
+    if (fresh) r = t.see(rep.request(), frame++);
+    const MissionTick mt = rep.update(k * 50, t.odo, fresh ? &r : nullptr);
+    avoid_cues += mt.cue == Cue::obstacle_avoiding;
+    if (rep.phase() == RepeatPhase::ready) rep.go(k * 50);
+    arrived = rep.phase() == RepeatPhase::arrived;
+    t.step(mt.cmd, 0.05);
+    if (std::abs(t.pose.x_m - 6.0) < 0.5) min_y = std::min(min_y, t.pose.y_m);
+  }
+  ASSERT_TRUE(arrived);
+  EXPECT_EQ(rep.stats().obstacles_avoided, 1);
+  EXPECT_GE(avoid_cues, 1);
+  EXPECT_LT(min_y, -0.4);                 // beside the box, on the right (the curb is on the left)
+  EXPECT_GT(t.min_box_clear, 0.19 + 0.05);  // the body (half width 0.19 m) never touched it
+  EXPECT_LT(std::hypot(t.pose.x_m - 22, t.pose.y_m), 0.25);  // no landmark on this route: 0.5 % of 22 m and the detour
+}
+
+TEST(Repeat, NoRoomOnTheSidewalkMeansStopWaitAndLookAgain) {
+  const Route route = straight_route(false, 0.2f, 0.95f);  // a narrow sidewalk and the curb right there
+  RepeatConfig cfg;
+  cfg.blocked_wait_ms = 2000;
+  Repeat rep(cfg);
+  std::string why;
+  ASSERT_TRUE(rep.begin(route, why)) << why;
+  Truth t;
+  t.box = true;
+  const RunResult r = drive(rep, t, 60);
+  EXPECT_FALSE(r.arrived);
+  EXPECT_GE(r.blocked_cues, 2);  // blocked, waited, looked again: still blocked
+  EXPECT_GE(rep.stats().blocked, 2);
+  EXPECT_EQ(rep.stats().obstacles_avoided, 0);
+  EXPECT_GT(t.min_box_clear, 0.5);  // stopped well before it
+}
+
+TEST(Repeat, NothingMovesUntilTheStartPoseIsConfirmed) {
+  const Route route = straight_route();
+  Repeat rep;
+  std::string why;
+  ASSERT_TRUE(rep.begin(route, why)) << why;
+  Truth t;
+  t.curb_offset = 0.45;  // the curb is not where the route starts: this is not the start
+  const RunResult r = drive(rep, t, 10);
+  EXPECT_FALSE(rep.start_confirmed());
+  EXPECT_EQ(rep.phase(), RepeatPhase::confirm_start);
+  EXPECT_GE(r.missed_cues, 1);
+  EXPECT_NEAR(t.pose.x_m, 0, 1e-9);
+  EXPECT_NEAR(t.pose.heading_rad, 0, 1e-9);
+}
+
+TEST(Repeat, AFixedObstacleOnTheTaughtPathGetsAvoidanceNodesAtStartUp) {
+  Route route = straight_route(false);
+  Node obs;
+  obs.type = NodeType::fixed_obstacle;
+  obs.pose = {15, -0.3, 0};
+  obs.radius_m = 0.4f;  // 0.3 m and the trainer's 0.1 m avoidance distance
+  Route with;
+  ASSERT_TRUE(with.set_name("x"));
+  with.curb_side = route.curb_side;
+  with.dist1_m = route.dist1_m;
+  with.dist2_m = route.dist2_m;
+  with.free_m = route.free_m;
+  for (std::size_t i = 0; i < route.nodes.size(); ++i) {
+    ASSERT_TRUE(with.nodes.push_back(route.nodes[i]));
+    if (i == 1) {
+      ASSERT_TRUE(with.nodes.push_back(obs));
+    }
+  }
+  Repeat rep;
+  std::string why;
+  ASSERT_TRUE(rep.begin(with, why)) << why;
+  EXPECT_EQ(rep.waypoint_count(), 4u + 2u);
+  Truth t;
+  double clear = 1e9;
+  std::uint32_t frame = 0;
+  for (int k = 0; k < 4000 && rep.phase() != RepeatPhase::arrived; ++k) {
+    PerceptionResult r;
+    const bool fresh = k % 5 == 0;
+    if (fresh) r = t.see(rep.request(), frame++);
+    const MissionTick mt = rep.update(k * 50, t.odo, fresh ? &r : nullptr);
+    if (rep.phase() == RepeatPhase::ready) rep.go(k * 50);
+    t.step(mt.cmd, 0.05);
+    clear = std::min(clear, std::hypot(t.pose.x_m - 15, t.pose.y_m + 0.3));
+  }
+  EXPECT_EQ(rep.phase(), RepeatPhase::arrived);
+  EXPECT_GT(clear - 0.19, 0.4 - 0.03);  // the body kept (nearly) the avoidance distance
+  EXPECT_LT(std::hypot(t.pose.x_m - 22, t.pose.y_m), 0.25);
+}
+
+TEST(Repeat, ARouteThatCannotBeRepeatedIsRefusedWithAReason) {
+  Route r = straight_route();
+  r.nodes.pop_back();  // no terminal node at the end
+  Repeat rep;
+  std::string why;
+  EXPECT_FALSE(rep.begin(r, why));
+  EXPECT_FALSE(why.empty());
+}
+
+}  // namespace
+}  // namespace gd::mission

@@ -1,0 +1,165 @@
+// The trainer's verbs: the plan file and console line parser (errors with their line), and the Teacher
+// against a kinematic truth of its own (curb following to the trainer's stop, a landmark learned from
+// several poses, a fixed obstacle, the route it saves).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "mission/path_map.hpp"
+#include "mission/teach.hpp"
+
+namespace gd::mission {
+namespace {
+
+TEST(TeachPlan, ParsesVerbsAndRefusesBadLinesWithTheirNumber) {
+  TeachPlan plan;
+  std::string why;
+  ASSERT_TRUE(parse_teach_plan("guidedog_teach 1\n# comment\nroute a_1\ncurb left\ncurb_colour 1.0\nfollow_curb 5 # to the hydrant\n"
+                               "learn_hydrant 1.7 0.7\nobstacle_px 0.1 10 20 11 21 30 40 31 41\nsave\n",
+                               plan, why))
+      << why;
+  ASSERT_EQ(plan.size(), 7u);
+  EXPECT_EQ(plan[0].verb, TeachVerb::route);
+  EXPECT_STREQ(plan[0].text.data(), "a_1");
+  EXPECT_EQ(plan[3].verb, TeachVerb::follow_curb);
+  EXPECT_DOUBLE_EQ(plan[3].v[0], 5);
+  EXPECT_EQ(plan[3].line, 6);
+  EXPECT_EQ(plan[5].pairs.size(), 2u);
+  EXPECT_DOUBLE_EQ(plan[5].pairs[1].col_b_px, 31);
+
+  struct Bad { const char* text; const char* says; };
+  const Bad bad[] = {
+      {"route x\nsave\n", "line 1: not a teach plan"},
+      {"guidedog_teach 2\nsave\n", "version 2"},
+      {"guidedog_teach 1\nfly 3\nsave\n", "line 2: unknown verb 'fly'"},
+      {"guidedog_teach 1\nfollow_curb\nsave\n", "line 2: follow_curb: needs 1 numbers"},
+      {"guidedog_teach 1\nfollow_curb -3\nsave\n", "line 2: follow_curb: must be positive"},
+      {"guidedog_teach 1\nturn 9x\nsave\n", "line 2: turn: '9x' is not a number"},
+      {"guidedog_teach 1\ncurb up\nsave\n", "line 2: curb: left or right"},
+      {"guidedog_teach 1\nobstacle_px 0.1 1 2 3\nsave\n", "line 2: obstacle_px"},
+      {"guidedog_teach 1\nfollow_curb 3\n", "does not end with 'save'"},
+      {"", "empty teach plan"},
+  };
+  for (const Bad& b : bad) {
+    TeachPlan p;
+    std::string w;
+    EXPECT_FALSE(parse_teach_plan(b.text, p, w)) << b.text;
+    EXPECT_NE(w.find(b.says), std::string::npos) << "got: " << w;
+  }
+}
+
+// The dog's truth: a straight curb at y = 1.0; odometry 1 % long; a hydrant at (7.7, 0.72).
+struct Truth {
+  Pose2 pose, odo;
+  Vec2 hydrant{7.7, 0.72};
+  void step(const Command& c, double dt) {
+    const double ds = c.v_m_s * dt, dth = c.w_rad_s * dt;
+    pose.x_m += ds * std::cos(pose.heading_rad + 0.5 * dth);
+    pose.y_m += ds * std::sin(pose.heading_rad + 0.5 * dth);
+    pose.heading_rad = wrap_angle(pose.heading_rad + dth);
+    odo.x_m += 1.01 * ds * std::cos(odo.heading_rad + 0.5 * dth);
+    odo.y_m += 1.01 * ds * std::sin(odo.heading_rad + 0.5 * dth);
+    odo.heading_rad = wrap_angle(odo.heading_rad + dth);
+  }
+  PerceptionResult see(const PerceptionRequest& req) const {
+    PerceptionResult r;
+    r.exposure_settled = true;
+    r.window_intensity = 100;
+    if (req.learn_curb_colour) {
+      r.colour_learned = true;
+      r.curb_colour = {350, 15, 0.4f, 1.0f, false, 0, 1};
+    }
+    if (req.curb) {
+      r.curb_found = true;
+      r.curb_heading_rad = wrap_angle(-pose.heading_rad);
+      r.curb_distance_m = 1.0 - pose.y_m;
+    }
+    if (req.landmark == LandmarkKind::hydrant) {
+      r.landmark_found = true;
+      r.landmark_v = to_vehicle(pose, hydrant);
+      r.omega_deg = 2;
+      r.eta = 4;
+      r.height_m = 0.7;
+    }
+    return r;
+  }
+};
+
+TEST(Teacher, FollowsTheCurbToTheStopLearnsAHydrantAndBuildsTheRoute) {
+  TeachPlan plan;
+  std::string why;
+  ASSERT_TRUE(parse_teach_plan("guidedog_teach 1\nroute t\ncurb left\nsidewalk 2\ncurb_colour 1.0\nfollow_curb 6\nlearn_hydrant 1.7 0.7\n"
+                               "obstacle_at 2 -0.6 0.3 0.1\nfollow_curb 4\ncalibrate_curb\nsave\n",
+                               plan, why))
+      << why;
+  Route route;
+  Teacher teacher({}, nullptr);
+  teacher.begin(route, 0);
+  for (const auto& c : plan) ASSERT_TRUE(teacher.push(c));
+  Truth t;
+  t.pose.y_m = 0.02;  // placed 2 cm off the line it will hold
+  bool done = false;
+  for (int k = 0; k < 20 * 300 && !done; ++k) {
+    PerceptionResult r;
+    const bool fresh = k % 5 == 0;
+    if (fresh) r = t.see(teacher.request());
+    const MissionTick mt = teacher.update(k * 50, t.odo, fresh ? &r : nullptr);
+    if (mt.fire) {
+      EXPECT_EQ(mt.trigger, Trigger::teach_done);
+      done = true;
+    }
+    t.step(mt.cmd, 0.05);
+  }
+  ASSERT_TRUE(done);
+  ASSERT_TRUE(teacher.saved());
+  EXPECT_EQ(teacher.stats().errors, 0) << teacher.message();
+  EXPECT_EQ(validate(route), "");
+  // Nodes: start, curb following, localization + hydrant, fixed obstacle, curb following, curb calibration, end.
+  ASSERT_EQ(route.nodes.size(), 8u);
+  EXPECT_EQ(route.nodes[0].type, NodeType::terminal);
+  EXPECT_NEAR(route.nodes[0].curb_distance_m, 0.98, 0.01);
+  EXPECT_EQ(route.nodes[1].type, NodeType::curb_following);
+  // The trainer's 6 m are odometry metres (1 % long): the stop is 6 / 1.01 m along in truth.
+  EXPECT_NEAR(route.nodes[1].pose.x_m, 6.0, 0.05);
+  EXPECT_EQ(route.nodes[2].type, NodeType::localization);
+  EXPECT_EQ(route.nodes[3].type, NodeType::hydrant);
+  // The landmark in the route (odometry) frame: where odometry put the dog plus what it saw.
+  EXPECT_NEAR(route.nodes[3].pose.y_m, 0.72, 0.03);
+  EXPECT_NEAR(route.nodes[3].pose.x_m, 7.7 * 1.01 - 0.01 * 1.7, 0.1);
+  EXPECT_NEAR(route.nodes[3].params.height_min_m, 0.75 * 0.7, 1e-3);
+  EXPECT_EQ(route.nodes[4].type, NodeType::fixed_obstacle);
+  EXPECT_NEAR(route.nodes[4].radius_m, 0.4, 1e-6);
+  EXPECT_EQ(route.nodes[6].type, NodeType::curb_calibration);
+  EXPECT_EQ(route.nodes.back().type, NodeType::terminal);
+  // The safe band from the distances it held; the room on the free side from the sidewalk's width.
+  EXPECT_NEAR(route.dist1_m, 0.98 - 0.3, 0.03);
+  EXPECT_NEAR(route.free_m, 2.0 - 0.98, 0.03);
+  // It held the curb distance it started with.
+  EXPECT_NEAR(t.pose.y_m, 0.02, 0.03);
+}
+
+TEST(Teacher, FollowingTheCurbBeforeLearningItsColourIsAnErrorNotAMove) {
+  TeachPlan plan;
+  std::string why;
+  ASSERT_TRUE(parse_teach_plan("guidedog_teach 1\nroute t\nfollow_curb 6\nsave\n", plan, why)) << why;
+  Route route;
+  Teacher teacher({}, nullptr);
+  teacher.begin(route, 0);
+  for (const auto& c : plan) ASSERT_TRUE(teacher.push(c));
+  Truth t;
+  double moved = 0;
+  for (int k = 0; k < 200 && !teacher.saved(); ++k) {
+    PerceptionResult r = t.see(teacher.request());
+    const MissionTick mt = teacher.update(k * 50, t.odo, &r);
+    moved += std::abs(mt.cmd.v_m_s);
+    t.step(mt.cmd, 0.05);
+  }
+  EXPECT_TRUE(teacher.saved());
+  EXPECT_EQ(teacher.stats().errors, 1);
+  EXPECT_EQ(moved, 0.0);
+  EXPECT_NE(std::string(teacher.message()).find("route 't'"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace gd::mission
