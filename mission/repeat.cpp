@@ -105,6 +105,14 @@ bool Repeat::begin(const Route& route, std::string& why) {
         }
       }
     }
+    // A node where the last one is (the trainer's stop, then the landmark's pose or the route's end
+    // there) is one waypoint: the later node's task, the earlier one's curb.
+    if (wps_.size() > 1 && norm(sub(w.pos, wps_.back().pos)) < 0.1 &&
+        (wps_.back().type == NodeType::curb_following || wps_.back().type == NodeType::blind)) {
+      if (w.curb_node < 0) w.curb_node = wps_.back().curb_node;
+      wps_.back() = w;
+      continue;
+    }
     if (!wps_.push_back(w)) { why = "too many waypoints"; return false; }
   }
   req_ = {};
@@ -153,7 +161,7 @@ Command Repeat::follow_segment(const Pose2& est, const Vec2& a, const Vec2& b, d
   return c;
 }
 
-void Repeat::curb_update(std::int64_t now_ms, const Pose2& odo, const PerceptionResult& r, const Node& taught, double gain) {
+void Repeat::curb_update(std::int64_t now_ms, const Pose2& odo, const PerceptionResult& r, const Node& taught, double gain, bool reacquire) {
   const int side = route_->curb_side;
   const Line2 lt = line_from_measurement(taught.pose, taught.curb_heading_rad, taught.curb_distance_m, side);
   const Pose2 est = pe_.estimate(odo);
@@ -162,8 +170,18 @@ void Repeat::curb_update(std::int64_t now_ms, const Pose2& odo, const Perception
   const double dth = wrap_angle(r.curb_heading_rad - th_p), dd = r.curb_distance_m - d_p;
   if (std::abs(dth) > cfg_.curb_gate_heading_rad || std::abs(dd) > cfg_.curb_gate_distance_m) {
     ++stats_.curb_rejected;
-    return;
+    // Refused as far from the estimate; but when several refused sightings in a row agree with each
+    // other, it is the estimate that is wrong (it drifted while the curb was out of sight): take them.
+    const bool agrees = rejected_run_ > 0 && std::abs(wrap_angle(dth - last_rej_dth_)) < 0.035 && std::abs(dd - last_rej_dd_) < 0.06;
+    rejected_run_ = agrees ? rejected_run_ + 1 : 1;
+    last_rej_dth_ = dth;
+    last_rej_dd_ = dd;
+    // Never at the start (that is the check that this is the route's start) nor at a calibration node.
+    if (!reacquire || rejected_run_ < 3 || std::abs(dth) > 0.5 || std::abs(dd) > 0.8) return;
+    gain = 1.0;
+    ++stats_.curb_reacquired;
   }
+  rejected_run_ = 0;
   // Eq 4.1: the curb's direction is the taught one, so the heading is off by the angle difference; the
   // distance to it moves the estimate across the line.
   const Vec2 nn{-std::sin(lt.dir_rad), std::cos(lt.dir_rad)};
@@ -277,8 +295,13 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
     case RepeatPhase::arrived: break;
     case RepeatPhase::drive: {
       const Waypoint& w = wps_[k_];
-      if (fresh && w.curb_node >= 0 && fresh->curb_found && fresh->exposure_settled)
-        curb_update(now_ms, odometry, *fresh, route_->nodes[static_cast<std::size_t>(w.curb_node)], cfg_.curb_gain);
+      if (fresh && w.curb_node >= 0 && fresh->curb_found && fresh->exposure_settled) {
+        // Re-acquiring a curb the estimate has lost only while heading along the segment (turned away,
+        // the window sees other edges: a wall's foot, the verge).
+        const Vec2 sd = sub(w.pos, segment_start());
+        const bool along = std::abs(wrap_angle(est.heading_rad - std::atan2(sd.y, sd.x))) < 0.26;
+        curb_update(now_ms, odometry, *fresh, route_->nodes[static_cast<std::size_t>(w.curb_node)], cfg_.curb_gain, along);
+      }
       const Pose2 e = pe_.estimate(odometry);
       if (fresh && obstacle_in_way(e, *fresh, cfg_.obstacle_react_m)) {
         const Vec2 og = to_parent(e, fresh->obstacle_v);

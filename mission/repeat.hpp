@@ -40,7 +40,7 @@ const char* to_string(RepeatPhase p);
 struct RepeatStats {
   int landmark_fixes = 0, landmarks_missed = 0, landmark_rejected = 0;
   int obstacles_avoided = 0, blocked = 0;
-  int curb_fixes = 0, curb_rejected = 0, curb_calibrations = 0;
+  int curb_fixes = 0, curb_rejected = 0, curb_reacquired = 0, curb_calibrations = 0;
 };
 
 class Repeat {
@@ -73,7 +73,7 @@ class Repeat {
   };
   void next_waypoint(std::int64_t now_ms, MissionTick& t);
   Command follow_segment(const Pose2& est, const Vec2& a, const Vec2& b, double slow_near_end_m) const;
-  void curb_update(std::int64_t now_ms, const Pose2& odo, const PerceptionResult& r, const Node& taught, double gain);
+  void curb_update(std::int64_t now_ms, const Pose2& odo, const PerceptionResult& r, const Node& taught, double gain, bool reacquire = false);
   bool obstacle_in_way(const Pose2& est, const PerceptionResult& r, double ahead_m) const;
   bool plan_detour(const Pose2& est, const Vec2& obstacle_v);
   Vec2 segment_start() const;
@@ -92,6 +92,8 @@ class Repeat {
   MissionLog log_;
   int frames_ = 0, found_ = 0, retry_ = 0;
   bool turning_ = false, look_first_ = false;
+  int rejected_run_ = 0;
+  double last_rej_dth_ = 0, last_rej_dd_ = 0;
   double sum_a_ = 0, sum_b_ = 0;
   Vec2 detour_from_;
   std::int64_t phase_ms_ = 0;

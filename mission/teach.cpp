@@ -174,10 +174,10 @@ void Teacher::begin(Route& route, std::int64_t now_ms) {
   req_ = {};
 }
 
-bool Teacher::add_node(const Node& n) {
+bool Teacher::add_node(const Node& n, std::int64_t now_ms) {
   if (!route_->nodes.push_back(n)) return false;
   ++stats_.nodes;
-  log_.add({EventKind::node_learned, 0, n.pose, n.pose, pos_of(n.pose), static_cast<int>(route_->nodes.size() - 1)});
+  log_.add({EventKind::node_learned, now_ms, last_odo_, last_odo_, pos_of(n.pose), static_cast<int>(route_->nodes.size() - 1)});
   return true;
 }
 
@@ -219,6 +219,7 @@ MissionTick Teacher::step_follow(std::int64_t now_ms, const Pose2& odo, const Pe
   if (sub_ == 0) {  // standing: the curb line to follow (a blind drive goes now)
     start_odo_ = odo;
     travelled_ = 0;
+    next_node_m_ = cfg_.curb_node_spacing_m;
     last_odo_ = odo;
     hold_heading_ = odo.heading_rad;
     if (!follow) { sub_ = 1; return t; }
@@ -259,6 +260,20 @@ MissionTick Teacher::step_follow(std::int64_t now_ms, const Pose2& odo, const Pe
       sub_ms_ = now_ms;
       return t;
     }
+    // Along a long curb, a node every few metres holds the curb line where it was seen: odometry turns
+    // slowly away from the truth, so the line is only valid in the route's frame near where it was taken.
+    if (follow && travelled_ >= next_node_m_ && dist - travelled_ > 0.5 * cfg_.curb_node_spacing_m) {
+      next_node_m_ += cfg_.curb_node_spacing_m;
+      Node n;
+      n.type = NodeType::curb_following;
+      n.pose = odo;
+      double th = 0, d = 0;
+      measure_line(line_, odo, side, th, d);
+      n.curb_heading_rad = static_cast<float>(th);
+      n.curb_distance_m = static_cast<float>(d);
+      n.params = curb_params_;
+      if (!add_node(n, now_ms)) { fail(now_ms, "the route is full"); return t; }
+    }
     double desired = hold_heading_;
     if (follow) {
       double th = 0, d = 0;
@@ -285,7 +300,7 @@ MissionTick Teacher::step_follow(std::int64_t now_ms, const Pose2& odo, const Pe
     n.curb_distance_m = static_cast<float>(d);
     n.params = curb_params_;
   }
-  if (!add_node(n)) { fail(now_ms, "the route is full"); return t; }
+  if (!add_node(n, now_ms)) { fail(now_ms, "the route is full"); return t; }
   say("node %zu: %s at (%.2f, %.2f) m, %.1f deg%s", route_->nodes.size() - 1, to_string(n.type), n.pose.x_m, n.pose.y_m,
       n.pose.heading_rad / kDeg, follow ? ", curb followed" : "");
   finish_command();
@@ -386,10 +401,11 @@ MissionTick Teacher::step_landmark(std::int64_t now_ms, const Pose2& odo, const 
     lm.radius_m = static_cast<float>(radius);
     const auto [om_lo, om_hi] = std::minmax_element(omega_.begin(), omega_.end());
     const auto [e_lo, e_hi] = std::minmax_element(eta_.begin(), eta_.end());
-    lm.params.omega_min_deg = static_cast<float>(*om_lo - 10);
-    lm.params.omega_max_deg = static_cast<float>(*om_hi + 10);
-    lm.params.eta_min = static_cast<float>(*e_lo * 0.7);
-    lm.params.eta_max = static_cast<float>(*e_hi * 1.4);
+    // The contour ranges from a few sightings, widened: the repeat sees it from other poses and lights.
+    lm.params.omega_min_deg = static_cast<float>(*om_lo - 15);
+    lm.params.omega_max_deg = static_cast<float>(*om_hi + 15);
+    lm.params.eta_min = static_cast<float>(*e_lo * 0.6);
+    lm.params.eta_max = static_cast<float>(*e_hi * 1.7);
     const double h = median_of(height_);
     lm.params.height_min_m = static_cast<float>(0.75 * h);
     lm.params.height_max_m = static_cast<float>(1.25 * h);
@@ -398,7 +414,7 @@ MissionTick Teacher::step_landmark(std::int64_t now_ms, const Pose2& odo, const 
     lm.radius_m = static_cast<float>(0.5 * d);
     lm.params.diameter_m = static_cast<float>(d);
   }
-  if (!add_node(vp) || !add_node(lm)) { fail(now_ms, "the route is full"); return t; }
+  if (!add_node(vp, now_ms) || !add_node(lm, now_ms)) { fail(now_ms, "the route is full"); return t; }
   ++stats_.landmarks;
   say("%s at (%.2f, %.2f) m from %d sightings at %d poses, spread %.3f m; look from (%.2f, %.2f) m, %.1f deg", hydrant ? "hydrant" : "light pole",
       lm.pose.x_m, lm.pose.y_m, learned.observations, learned.positions, learned.spread_m, vp.pose.x_m, vp.pose.y_m, vp.pose.heading_rad / kDeg);
@@ -501,7 +517,7 @@ MissionTick Teacher::update(std::int64_t now_ms, const Pose2& odo, const Percept
         n.curb_heading_rad = static_cast<float>(sum_a_ / found_);
         n.curb_distance_m = static_cast<float>(sum_b_ / found_);
         n.params = curb_params_;
-        if (!add_node(n)) { fail(now_ms, "the route is full"); break; }
+        if (!add_node(n, now_ms)) { fail(now_ms, "the route is full"); break; }
         ++stats_.curb_nodes;
         say("curb calibration node at (%.2f, %.2f) m: curb %.2f m, %.1f deg", odo.x_m, odo.y_m, n.curb_distance_m, n.curb_heading_rad / kDeg);
         finish_command();
@@ -518,7 +534,7 @@ MissionTick Teacher::update(std::int64_t now_ms, const Pose2& odo, const Percept
       const Vec2 g = to_parent(odo, {c.v[0], c.v[1]});
       n.pose = {g.x, g.y, 0};
       n.radius_m = static_cast<float>(c.v[2] + c.v[3]);
-      if (!add_node(n)) { fail(now_ms, "the route is full"); break; }
+      if (!add_node(n, now_ms)) { fail(now_ms, "the route is full"); break; }
       ++stats_.fixed_obstacles;
       say("fixed obstacle at (%.2f, %.2f) m, kept %.2f m from its centre", g.x, g.y, n.radius_m);
       finish_command();
@@ -533,7 +549,7 @@ MissionTick Teacher::update(std::int64_t now_ms, const Pose2& odo, const Percept
       n.type = NodeType::fixed_obstacle;
       n.pose = {g.x, g.y, 0};
       n.radius_m = static_cast<float>(c.v[0]);
-      if (!add_node(n)) { fail(now_ms, "the route is full"); break; }
+      if (!add_node(n, now_ms)) { fail(now_ms, "the route is full"); break; }
       ++stats_.fixed_obstacles;
       say("fixed obstacle from %zu point pairs at (%.2f, %.2f) m", c.pairs.size(), g.x, g.y);
       finish_command();
@@ -564,7 +580,7 @@ MissionTick Teacher::update(std::int64_t now_ms, const Pose2& odo, const Percept
         n.curb_distance_m = d > 0 ? static_cast<float>(d) : 0.0f;
         n.params = curb_params_;
       }
-      if (!add_node(n)) { fail(now_ms, "the route is full"); break; }
+      if (!add_node(n, now_ms)) { fail(now_ms, "the route is full"); break; }
       if (d_max_ > 0) {
         route_->dist1_m = static_cast<float>(std::max(0.25, d_min_ - cfg_.band_m));
         route_->dist2_m = static_cast<float>(d_max_ + cfg_.band_m);

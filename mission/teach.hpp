@@ -48,6 +48,7 @@ struct TeachConfig {
   double hydrant_radius_m = 0.125;  // a hydrant's body, when the trainer does not say
   double band_m = 0.3;              // Dist1 / Dist2: this much inside / outside the taught curb distances
   int frames_per_look = 12;
+  double curb_node_spacing_m = 2.5;  // curb-following nodes this far apart along a followed curb
 };
 
 struct TeachStats {
@@ -76,7 +77,7 @@ class Teacher {
   void say(const char* fmt, ...) __attribute__((format(printf, 2, 3)));
   void fail(std::int64_t now_ms, const char* what);
   void finish_command();
-  bool add_node(const Node& n);
+  bool add_node(const Node& n, std::int64_t now_ms);  // logs it with the odometry pose at that moment
   MissionTick step_follow(std::int64_t now_ms, const Pose2& odo, const PerceptionResult* fresh, bool follow);
   MissionTick step_landmark(std::int64_t now_ms, const Pose2& odo, const PerceptionResult* fresh);
   bool turn_to(double heading_rad, const Pose2& odo, Command& c) const;
@@ -95,6 +96,7 @@ class Teacher {
   float manual_exposure_ms_ = 0;
   Line2 line_;
   float env_ = 0, exposure_ = 0;
+  double next_node_m_ = 0;
   double d0_ = 0, travelled_ = 0, sum_a_ = 0, sum_b_ = 0, hold_heading_ = 0, d_min_ = 1e9, d_max_ = 0, width_m_ = 0;
   Pose2 last_odo_, start_odo_;
   Vec2 lm_guess_;

@@ -42,7 +42,7 @@ struct HydrantParams {
   int min_area_a = 150, min_area_b = 20;
   double radius_m = 0.125;             // body radius: the axis is this far behind the nearest base point
   double height_min_m = 0.0, height_max_m = 10.0;  // learned: the blob's top above the ground
-  double max_bearing_disagreement_rad = 0.05;  // Mirror B's blob bearing vs the bearing of the axis from F_b
+  double max_bearing_disagreement_rad = 0.1;  // Mirror B's blob bearing vs the bearing of the axis from F_b
 };
 struct HydrantResult {
   DetectionStatus status;

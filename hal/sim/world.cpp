@@ -366,27 +366,44 @@ void World::set_time(double t_s) {
     f = std::min(f, 1.0 - w * (1.0 - c.sun_factor));
   }
   sun_factor_ = static_cast<float>(f);
-  // Pedestrians walk their path back and forth.
+  // Pedestrians walk their path back and forth, and yield: one whose next step would bring it within
+  // reach of the robot's body waits (people do not walk into a guide dog standing in their way).
+  const double dt = t_s - ped_time_s_;
+  const bool fresh = dt < 0 || dt > 5.0;  // a jump (a rendered still at some time): no yielding in between
+  ped_time_s_ = t_s;
+  if (ped_walked_m_.size() != scene_.pedestrians.size()) ped_walked_m_.assign(scene_.pedestrians.size(), 0.0);
   for (std::size_t i = 0; i < scene_.pedestrians.size(); ++i) {
     const Pedestrian& p = scene_.pedestrians[i];
     double total = 0;
     for (std::size_t k = 1; k < p.path_gcs.size(); ++k)
       total += std::hypot(p.path_gcs[k].x - p.path_gcs[k - 1].x, p.path_gcs[k].y - p.path_gcs[k - 1].y);
-    double d = std::max(0.0, t_s - p.start_delay_s) * p.speed_m_s;
-    if (total > 0) {
-      d = std::fmod(d, 2 * total);
-      if (d > total) d = 2 * total - d;
-    }
-    Vec2 pos = p.path_gcs[0];
-    for (std::size_t k = 1; k < p.path_gcs.size(); ++k) {
-      const double len = std::hypot(p.path_gcs[k].x - p.path_gcs[k - 1].x, p.path_gcs[k].y - p.path_gcs[k - 1].y);
-      if (d <= len || k + 1 == p.path_gcs.size()) {
-        const double u = len > 0 ? std::min(1.0, d / len) : 0;
-        pos = {p.path_gcs[k - 1].x + u * (p.path_gcs[k].x - p.path_gcs[k - 1].x), p.path_gcs[k - 1].y + u * (p.path_gcs[k].y - p.path_gcs[k - 1].y)};
-        break;
+    auto where = [&](double walked) {
+      double d = walked;
+      if (total > 0) {
+        d = std::fmod(d, 2 * total);
+        if (d > total) d = 2 * total - d;
       }
-      d -= len;
+      Vec2 pos = p.path_gcs[0];
+      for (std::size_t k = 1; k < p.path_gcs.size(); ++k) {
+        const double len = std::hypot(p.path_gcs[k].x - p.path_gcs[k - 1].x, p.path_gcs[k].y - p.path_gcs[k - 1].y);
+        if (d <= len || k + 1 == p.path_gcs.size()) {
+          const double u = len > 0 ? std::min(1.0, d / len) : 0;
+          pos = {p.path_gcs[k - 1].x + u * (p.path_gcs[k].x - p.path_gcs[k - 1].x), p.path_gcs[k - 1].y + u * (p.path_gcs[k].y - p.path_gcs[k - 1].y)};
+          break;
+        }
+        d -= len;
+      }
+      return pos;
+    };
+    if (fresh) {
+      ped_walked_m_[i] = std::max(0.0, t_s - p.start_delay_s) * p.speed_m_s;
+    } else if (t_s > p.start_delay_s) {
+      const double step = std::min(dt, t_s - p.start_delay_s) * p.speed_m_s;
+      const Vec2 next = where(ped_walked_m_[i] + step + 0.3);  // a little ahead of where it would be
+      const double reach = 0.5 * p.diameter_m + 0.35;          // its body, the robot's half width and a gap
+      if (!robot_known_ || std::hypot(next.x - robot_x_, next.y - robot_y_) > reach) ped_walked_m_[i] += step;
     }
+    const Vec2 pos = where(ped_walked_m_[i]);
     for (int k = 0; k < 2; ++k) {
       Prim& pr = prims_[pedestrian_prims_[i] + k];
       pr.cx = static_cast<float>(pos.x);
@@ -398,6 +415,9 @@ void World::set_time(double t_s) {
 
 void World::set_robot_pose(const Pose2& pose, const Vec3& lens_v, const Vec3& focus_v) {
   const double c = std::cos(pose.heading_rad), s = std::sin(pose.heading_rad);
+  robot_known_ = true;
+  robot_x_ = pose.x_m;
+  robot_y_ = pose.y_m;
   Prim& body = prims_[robot_prim_];
   body.cx = static_cast<float>(pose.x_m); body.cy = static_cast<float>(pose.y_m);
   body.cos_yaw = static_cast<float>(c); body.sin_yaw = static_cast<float>(s);

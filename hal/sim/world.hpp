@@ -95,6 +95,11 @@ class World {
   int robot_prim_ = -1, robot_obj_ = -1;
   int first_marking_obj_ = 0;
   double t_s_ = 0;
+  // Pedestrians: how far each has walked (they wait for the robot), at ped_time_s_; the robot's last pose.
+  std::vector<double> ped_walked_m_;
+  double ped_time_s_ = 0;
+  bool robot_known_ = false;
+  double robot_x_ = 0, robot_y_ = 0;
   float sun_factor_ = 1;
   Vec3f sun_dir_;
   // Sidewalk geometry.

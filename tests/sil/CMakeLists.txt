@@ -9,3 +9,10 @@ target_link_libraries(sil_calibrate PRIVATE gd_vision nlohmann_json::nlohmann_js
 gd_test(sil_eval_perception sil test_eval_perception.cpp)
 add_dependencies(sil_eval_perception guidedog)
 target_link_libraries(sil_eval_perception PRIVATE nlohmann_json::nlohmann_json)
+gd_test(sil_teach_repeat sil test_teach_repeat.cpp)
+add_dependencies(sil_teach_repeat guidedog)
+target_link_libraries(sil_teach_repeat PRIVATE gd_mission nlohmann_json::nlohmann_json)
+# The whole firmware in-process with a counting operator new (see tests/alloc_counter.hpp).
+gd_test(sil_dog_no_alloc sil test_dog_no_alloc.cpp)
+target_link_libraries(sil_dog_no_alloc PRIVATE gd_firmware gd_firmware_sim gd_board)
+target_compile_options(sil_dog_no_alloc PRIVATE -Wno-mismatched-new-delete)

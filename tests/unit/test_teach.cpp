@@ -94,7 +94,9 @@ TEST(Teacher, FollowsTheCurbToTheStopLearnsAHydrantAndBuildsTheRoute) {
                                plan, why))
       << why;
   Route route;
-  Teacher teacher({}, nullptr);
+  TeachConfig cfg;
+  cfg.curb_node_spacing_m = 100;  // one node per trainer's stop here (the spacing has its own test)
+  Teacher teacher(cfg, nullptr);
   teacher.begin(route, 0);
   for (const auto& c : plan) ASSERT_TRUE(teacher.push(c));
   Truth t;
@@ -137,6 +139,32 @@ TEST(Teacher, FollowsTheCurbToTheStopLearnsAHydrantAndBuildsTheRoute) {
   EXPECT_NEAR(route.free_m, 2.0 - 0.98, 0.03);
   // It held the curb distance it started with.
   EXPECT_NEAR(t.pose.y_m, 0.02, 0.03);
+}
+
+TEST(Teacher, ALongCurbGetsANodeEveryFewMetresWithTheCurbWhereItWasSeen) {
+  TeachPlan plan;
+  std::string why;
+  ASSERT_TRUE(parse_teach_plan("guidedog_teach 1\nroute t\ncurb left\ncurb_colour 1.0\nfollow_curb 10\nsave\n", plan, why)) << why;
+  Route route;
+  Teacher teacher({}, nullptr);  // 2.5 m spacing
+  teacher.begin(route, 0);
+  for (const auto& c : plan) ASSERT_TRUE(teacher.push(c));
+  Truth t;
+  for (int k = 0; k < 20 * 100 && !teacher.saved(); ++k) {
+    PerceptionResult r;
+    const bool fresh = k % 5 == 0;
+    if (fresh) r = t.see(teacher.request());
+    t.step(teacher.update(k * 50, t.odo, fresh ? &r : nullptr).cmd, 0.05);
+  }
+  ASSERT_TRUE(teacher.saved());
+  // start, nodes at 2.5, 5 and 7.5 m, the trainer's stop at 10 m, the end.
+  ASSERT_EQ(route.nodes.size(), 6u);
+  for (int i : {1, 2, 3}) {
+    EXPECT_EQ(route.nodes[static_cast<std::size_t>(i)].type, NodeType::curb_following);
+    EXPECT_NEAR(route.nodes[static_cast<std::size_t>(i)].pose.x_m, 2.5 * i * 1.01, 0.1);
+    EXPECT_NEAR(route.nodes[static_cast<std::size_t>(i)].curb_distance_m, 1.0, 0.02);
+  }
+  EXPECT_NEAR(route.nodes[4].pose.x_m, 10.0, 0.05);
 }
 
 TEST(Teacher, FollowingTheCurbBeforeLearningItsColourIsAnErrorNotAMove) {

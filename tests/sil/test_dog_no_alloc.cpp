@@ -1,0 +1,59 @@
+// The whole firmware (dog.cpp: task table, state machine, vision, teach, repeat, handle) on the simulated
+// dog: after start-up, nothing allocates on the heap through a whole teach and a whole repeat of the short
+// route. Counted through a replaced operator new, armed by the firmware's own loop-start hook.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "../alloc_counter.hpp"
+#include "../test_files.hpp"
+#include "dog.hpp"
+#include "sim_mission.hpp"
+#include "vision/calibration_file.hpp"
+
+namespace gd {
+namespace {
+namespace fs = std::filesystem;
+
+TEST(DogNoAlloc, AWholeTeachAndRepeatAllocateNothingAfterStartUp) {
+  const fs::path dir = test::temp_path("gd_dog_no_alloc");
+  fs::remove_all(dir);
+  fs::create_directories(dir / "state");
+  ASSERT_TRUE(vision::save_calibration((dir / "state" / "calibration.json").string(), firmware::calibrate_at_sim_site()).ok);
+  {
+    std::ofstream f(dir / "short.plan");
+    f << firmware::teach_plan_for_scene("short", 0);
+  }
+  long loops = 0;
+  auto arm = [&] { g_allocations = 0; g_counting = true; ++loops; };
+  auto disarm = [] { g_counting = false; };
+  firmware::DogOptions teach;
+  teach.mode = firmware::DogOptions::Mode::teach;
+  teach.board.scene = "short";
+  teach.board.no_dynamic = true;
+  teach.teach_plan = (dir / "short.plan").string();
+  teach.state_dir = (dir / "state").string();
+  teach.out_dir = (dir / "teach").string();
+  teach.quiet = true;
+  teach.on_loop_start = arm;
+  teach.on_loop_end = disarm;
+  ASSERT_EQ(firmware::run_dog(teach), 0);
+  EXPECT_EQ(g_allocations.load(), 0) << "heap allocations inside the teaching loop";
+
+  firmware::DogOptions rep = teach;
+  rep.mode = firmware::DogOptions::Mode::repeat;
+  rep.board.no_dynamic = false;  // the box on the path: avoidance runs too
+  rep.auto_go = true;
+  rep.out_dir = (dir / "repeat").string();
+  ASSERT_EQ(firmware::run_dog(rep), 0);
+  EXPECT_EQ(g_allocations.load(), 0) << "heap allocations inside the repeat loop";
+  EXPECT_EQ(loops, 2);
+  // The repeat did the work that is being counted: it arrived, having fixed its position at a landmark.
+  const std::string m = test::slurp((dir / "repeat" / "mission.json").string());
+  EXPECT_NE(m.find("\"final_state\": \"arrived\""), std::string::npos);
+  EXPECT_EQ(m.find("\"landmark_fixes\": 0,"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace gd

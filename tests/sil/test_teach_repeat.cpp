@@ -1,0 +1,141 @@
+// SIL: the trainer calibrates, teaches the short route from its teach plan (on a clear day: no box),
+// and the dog repeats it with the box on the path; the report compares the repeat with the truth.
+// Also: a corrupt route file is refused and the previous version is repeated instead.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "../test_files.hpp"
+#include "mission/route_file.hpp"
+
+namespace gd {
+namespace {
+namespace fs = std::filesystem;
+
+const std::string& bin() {
+  static const std::string b = std::string(GUIDEDOG_BINARY_DIR) + "/firmware/guidedog";
+  return b;
+}
+int sh(const std::string& cmd) {
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+struct Taught {
+  fs::path dir;
+  int teach_rc = -1;
+};
+// One teaching for all tests of this file (it is the slow part).
+const Taught& taught() {
+  static Taught t = [] {
+    Taught x;
+    x.dir = test::temp_path("gd_teach_repeat");
+    fs::remove_all(x.dir);
+    fs::create_directories(x.dir);
+    const std::string d = x.dir.string();
+    if (sh(bin() + " sim-calibrate --state-dir " + d + "/state > /dev/null") != 0) return x;
+    if (sh(bin() + " teach-plan --scene short > " + d + "/short.plan") != 0) return x;
+    x.teach_rc = sh(bin() + " teach --scene short --no-dynamic --plan " + d + "/short.plan --state-dir " + d + "/state --out " + d + "/teach > " + d +
+                    "/teach.log 2>&1");
+    return x;
+  }();
+  return t;
+}
+
+TEST(TeachRepeat, TheTaughtRouteHasItsNodesAndTheRepeatArrivesAroundTheBoxWithoutCollision) {
+  const Taught& t = taught();
+  ASSERT_EQ(t.teach_rc, 0) << test::slurp((t.dir / "teach.log").string());
+  const std::string d = t.dir.string();
+  mission::Route route;
+  const mission::RouteStatus st = mission::load_route(mission::route_path(d + "/state", "short"), route);
+  ASSERT_TRUE(st.ok) << st.reason;
+  int landmarks = 0, loc_nodes = 0;
+  for (const auto& n : route.nodes) {
+    landmarks += n.type == mission::NodeType::hydrant || n.type == mission::NodeType::light_pole;
+    loc_nodes += n.type == mission::NodeType::localization;
+  }
+  EXPECT_EQ(landmarks, 2);
+  EXPECT_EQ(loc_nodes, 2);
+  // The hydrant as far from the pose it is looked at from as it truly is. (The route frame is the
+  // teaching's odometry, which turns away from the truth by about a degree per metre in this scene, so
+  // the map's coordinates are not the scene's; distances between near nodes are.)
+  const nlohmann::json tm = nlohmann::json::parse(test::slurp(d + "/teach/mission.json"));
+  std::vector<std::array<double, 3>> truth;
+  {
+    std::ifstream f(d + "/teach/truth.csv");
+    std::string line;
+    std::getline(f, line);
+    double tt, x, y, h;
+    while (std::getline(f, line))
+      if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf", &tt, &x, &y, &h) == 4) truth.push_back({tt, x, y});
+  }
+  int checked = 0;
+  for (std::size_t i = 1; i < route.nodes.size(); ++i) {
+    if (route.nodes[i].type != mission::NodeType::hydrant) continue;
+    const auto& loc = route.nodes[i - 1];
+    ASSERT_EQ(loc.type, mission::NodeType::localization);
+    double t_learned = -1;
+    for (const auto& e : tm["events"])
+      if (e["kind"] == "node_learned" && e["node"] == static_cast<int>(i)) t_learned = e["t_s"];
+    ASSERT_GE(t_learned, 0);
+    std::array<double, 3> q{};
+    for (const auto& r : truth)
+      if (r[0] <= t_learned) q = r;
+    const double d_map = std::hypot(route.nodes[i].pose.x_m - loc.pose.x_m, route.nodes[i].pose.y_m - loc.pose.y_m);
+    const double d_true = std::hypot(6.0 - q[1], 0.72 - q[2]);
+    EXPECT_NEAR(d_map, d_true, 0.05);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 1);
+
+  ASSERT_EQ(sh(bin() + " run --scene short --auto-go --state-dir " + d + "/state --out " + d + "/repeat > " + d + "/repeat.log 2>&1"), 0)
+      << test::slurp(d + "/repeat.log");
+  ASSERT_EQ(sh(bin() + " report --scene short --teach " + d + "/teach --repeat " + d + "/repeat --out " + d + " > /dev/null"), 0);
+  const nlohmann::json s = nlohmann::json::parse(test::slurp(d + "/summary.json"));
+  EXPECT_TRUE(s["arrived"].get<bool>());
+  EXPECT_EQ(s["collisions"].get<int>(), 0);
+  EXPECT_LT(s["arrival_error_m"].get<double>(), 0.2) << s.dump();
+  EXPECT_LT(s["lateral_rms_m"].get<double>(), 0.1) << s.dump();
+  EXPECT_GE(s["obstacles_avoided"].get<int>() + s["blocked"].get<int>(), 1) << s.dump();  // the box was seen and dealt with
+  EXPECT_GE(s["landmark_fixes"].get<int>(), 1) << s.dump();
+  EXPECT_GT(s["min_curb_distance_m"].get<double>(), s["dist1_m"].get<double>() - 0.05) << s.dump();
+  EXPECT_TRUE(fs::exists(t.dir / "map.png"));
+  for (const char* k : {"lateral_max_m", "landmarks_missed", "overruns", "worst_cycle_ms"}) EXPECT_TRUE(s.contains(k)) << k;
+}
+
+TEST(TeachRepeat, ACorruptRouteFileIsRefusedAndThePreviousVersionIsRepeated) {
+  const Taught& t = taught();
+  ASSERT_EQ(t.teach_rc, 0);
+  const fs::path state = t.dir / "state2";
+  fs::remove_all(state);
+  fs::create_directories(state / "routes");
+  fs::copy_file(t.dir / "state" / "calibration.json", state / "calibration.json");
+  const std::string file = mission::route_path(state.string(), "short");
+  // An earlier good save is the previous version; the current file is cut short.
+  fs::copy_file(mission::route_path((t.dir / "state").string(), "short"), file + ".prev");
+  std::string text = test::slurp(mission::route_path((t.dir / "state").string(), "short"));
+  { std::ofstream f(file); f << text.substr(0, text.size() / 2); }
+  const std::string log = (t.dir / "repeat2.log").string();
+  ASSERT_EQ(sh(bin() + " run --scene short --auto-go --max-time 5 --state-dir " + state.string() + " --out " + (t.dir / "repeat2").string() + " > " + log +
+               " 2>&1"),
+            3);  // time limit: it started on the previous version (5 s is not the whole route)
+  const std::string out = test::slurp(log);
+  EXPECT_NE(out.find("truncated or corrupt"), std::string::npos) << out;
+  EXPECT_NE(out.find("start pose confirmed"), std::string::npos) << out;
+  // The corrupt file is left as it was for the trainer to see; nothing was written over it.
+  EXPECT_EQ(test::slurp(file), text.substr(0, text.size() / 2));
+  // Without a previous version there is nothing to repeat: a clear message and exit 6, no move.
+  fs::remove(file + ".prev");
+  EXPECT_EQ(sh(bin() + " run --scene short --auto-go --state-dir " + state.string() + " --out " + (t.dir / "repeat3").string() + " > " + log + " 2>&1"), 6);
+  EXPECT_NE(test::slurp(log).find("no route to repeat"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace gd
