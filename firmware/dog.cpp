@@ -140,6 +140,7 @@ struct Dog {
     void enter(std::int64_t) override { d->sm->set_camera_needed(d->repeat != nullptr); }
     bool update(std::int64_t now_ms, mission::Trigger& fire) override {
       if (!d->repeat) return d->scripted(now_ms, fire);
+      d->repeat->set_bumped(d->link.state().stalled);
       const mission::MissionTick t = d->repeat->update(now_ms, d->odometry(), d->take_fresh());
       d->apply(t, now_ms);
       if (t.fire && !d->o.quiet && t.trigger != mission::Trigger::avoided)
@@ -180,6 +181,7 @@ struct Dog {
     Dog* d = nullptr;
     void enter(std::int64_t now_ms) override {
       d->link.stop();
+      d->sm->set_camera_needed(false);  // the vision task rests: no frames are expected any more
       d->cues.play(mission::Cue::arrived, now_ms);
       d->finish_at_ms = now_ms + 1800;
       std::printf("  %7.2f s  arrived\n", now_ms * 1e-3);
@@ -289,11 +291,12 @@ struct Dog {
     const mission::PerceptionRequest* req = nullptr;
     if (x.teacher && s == mission::State::learn) req = &x.teacher->request();
     if (x.repeat && x.selected >= 0 && s != mission::State::safe_stop && s != mission::State::arrived) req = &x.repeat->request();
+    if (!req) return;  // nothing asked of the camera (a scripted drive takes its own snapshots)
     hal::FrameView f;
     const hal::Status st = x.camera.acquire(f, 0);
     if (st != hal::Status::ok) return;  // no frame yet; the parent watches how long (camera_stalled)
     x.last_frame_ms = now_us / 1000;
-    if (req) {
+    {
       float exposure_ms = 0;
       x.vision->process(f, *req, x.result, exposure_ms);
       x.fresh = true;
@@ -329,7 +332,8 @@ struct Dog {
       if (x.connected_ms < 0) {
         x.connected_ms = now_ms;
         x.last_frame_ms = now_ms;
-        if (!x.o.quiet) std::printf("  %7.2f s  base connected (%u SIPs so far)\n", now_ms * 1e-3, st.sips);
+        if (!x.o.quiet || x.exec)
+          std::printf("  %7.2f s  base connected (%u SIPs so far)%s\n", now_ms * 1e-3, st.sips, x.exec ? ", start pose confirmed, starting" : "");
         if (x.repeat) x.select_route(x.selected >= 0 ? x.selected : 0, now_ms);
         if (x.exec) x.cues.play(mission::Cue::starting, now_ms);
       }
@@ -431,7 +435,11 @@ int run_dog(const DogOptions& o) {
     for (const auto& c : teach_plan)
       if (c.verb == mission::TeachVerb::curb_side) curb_side = std::strcmp(c.text.data(), "left") == 0 ? +1 : -1;
   std::unique_ptr<Perception> vision;
-  if (o.mode != Mode::scripted) vision = std::make_unique<Perception>(*cal, curb_side, camera.exposure_range());
+  if (cal) {
+    vision = std::make_unique<Perception>(*cal, curb_side, camera.exposure_range());
+    std::printf("guidedog: calibration %dx%d (centre %.2f, %.2f), per-pixel table built\n", cal->width_px, cal->height_px, cal->center_col_px,
+                cal->center_row_px);
+  }
   hal::ArcosBaseLink link(board->base_serial());
   if (camera.start() != hal::Status::ok) throw std::runtime_error("camera failed to start");
 
@@ -552,7 +560,7 @@ int run_dog(const DogOptions& o) {
     j["route_file"] = dog.selected >= 0 ? mission::route_path(o.state_dir, route_names[static_cast<std::size_t>(dog.selected)]) : "";
     j["use_landmarks"] = !o.no_landmarks;
     j["repeat"] = {{"landmark_fixes", rs.landmark_fixes}, {"landmarks_missed", rs.landmarks_missed}, {"landmark_rejected", rs.landmark_rejected},
-                   {"obstacles_avoided", rs.obstacles_avoided}, {"blocked", rs.blocked}, {"curb_fixes", rs.curb_fixes},
+                   {"obstacles_avoided", rs.obstacles_avoided}, {"blocked", rs.blocked}, {"bumps", rs.bumps}, {"curb_fixes", rs.curb_fixes},
                    {"curb_rejected", rs.curb_rejected}, {"curb_reacquired", rs.curb_reacquired}, {"curb_calibrations", rs.curb_calibrations}, {"waypoints", repeat.waypoint_count()},
                    {"phase", mission::to_string(repeat.phase())}};
     rc = fault ? 4 : sm.state() == mission::State::arrived ? 0 : 3;

@@ -343,7 +343,11 @@ int eval_mission(const EvalMissionOptions& o) {
       const int i = next++;
       if (i >= o.runs) return;
       const std::uint64_t variant = o.seed * 1000 + static_cast<std::uint64_t>(i) + 1;
-      const fs::path d = fs::path(o.out_dir) / ("run_" + std::to_string(i));
+      // One folder per world (scene, variant, odometry errors): a second evaluation of the same worlds
+      // (--no-landmarks) repeats the route taught the first time instead of teaching it again.
+      char scale[32];
+      std::snprintf(scale, sizeof scale, "%g", o.odometry_scale);
+      const fs::path d = fs::path(o.out_dir) / (o.scene + "_" + std::to_string(variant) + "_x" + scale);
       fs::create_directories(d);
       {
         std::ofstream f(d / "teach.plan");
@@ -351,13 +355,18 @@ int eval_mission(const EvalMissionOptions& o) {
       }
       const std::string common = " --scene " + o.scene + " --variant " + std::to_string(variant) + " --width " + std::to_string(o.width_px) +
                                  " --calibration " + cal_path + " --state-dir " + (d / "state").string() + " --quiet";
-      std::string teach = exe + " teach" + common + " --no-dynamic --plan " + (d / "teach.plan").string() + " --out " + (d / "teach").string() + " > " +
-                          (d / "teach.log").string() + " 2>&1";
-      std::string rep = exe + " run" + common + " --auto-go --route " + o.scene + " --out " + (d / "repeat").string();
+      const std::string rep_dir = (d / (o.no_landmarks ? "repeat_no_landmarks" : "repeat")).string();
+      std::string teach = exe + " teach" + common + " --no-dynamic --plan " + (d / "teach.plan").string() + " --out " + (d / "teach").string();
+      std::string rep = exe + " run" + common + " --auto-go --route " + o.scene + " --out " + rep_dir;
       if (o.no_landmarks) rep += " --no-landmarks";
-      if (o.odometry_scale != 1.0) rep += " --odometry-scale " + std::to_string(o.odometry_scale);
-      rep += " > " + (d / "repeat.log").string() + " 2>&1";
-      int rc = std::system(teach.c_str());
+      if (o.odometry_scale != 1.0) {
+        teach += std::string(" --odometry-scale ") + scale;
+        rep += std::string(" --odometry-scale ") + scale;
+      }
+      teach += " > " + (d / "teach.log").string() + " 2>&1";
+      rep += " > " + rep_dir + ".log 2>&1";
+      const bool taught = fs::exists(d / "state" / "routes" / (o.scene + ".route.json")) && fs::exists(d / "teach" / "truth.csv");
+      int rc = taught ? 0 : std::system(teach.c_str());
       int rr = -1;
       if (rc == 0) rr = std::system(rep.c_str());
       nlohmann::json s;
@@ -367,8 +376,8 @@ int eval_mission(const EvalMissionOptions& o) {
           ro.scene = o.scene;
           ro.variant = variant;
           ro.teach_dir = (d / "teach").string();
-          ro.repeat_dir = (d / "repeat").string();
-          ro.out_dir = d.string();
+          ro.repeat_dir = rep_dir;
+          ro.out_dir = rep_dir;
           s = nlohmann::json::parse(mission_report(ro));
         } catch (const std::exception& e) {
           s["error"] = e.what();

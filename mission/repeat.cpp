@@ -52,6 +52,10 @@ bool Repeat::begin(const Route& route, std::string& why) {
     if (n[i].type == NodeType::fixed_obstacle) (void)obs.push_back({pos_of(n[i].pose), n[i].radius_m});
     if (n[i].type == NodeType::light_pole) (void)obs.push_back({pos_of(n[i].pose), n[i].radius_m + cfg_.avoid_margin_m});
   }
+  map_obs_.clear();
+  for (std::size_t i = 0; i < n.size(); ++i)
+    if (n[i].type == NodeType::fixed_obstacle || n[i].type == NodeType::light_pole || n[i].type == NodeType::hydrant)
+      (void)map_obs_.push_back({pos_of(n[i].pose), n[i].radius_m});
   double last_curb_d = n[0].curb_distance_m > 0 ? n[0].curb_distance_m : route.dist2_m;
   for (std::size_t i = 0; i < n.size(); ++i) {
     if (!is_vehicle_pose(n[i].type)) {
@@ -194,10 +198,29 @@ void Repeat::curb_update(std::int64_t now_ms, const Pose2& odo, const Perception
   if (gain >= 0.99) log_.add({EventKind::curb_fix, now_ms, est, fixed, {}, taught.type == NodeType::terminal ? 0 : -1});
 }
 
-bool Repeat::obstacle_in_way(const Pose2&, const PerceptionResult& r, double ahead_m) const {
+bool Repeat::obstacle_in_way(const Pose2& est, const PerceptionResult& r, double ahead_m) const {
   if (!r.obstacle_found) return false;
   if (r.obstacle_v.x <= 0 || r.obstacle_v.x > ahead_m || std::abs(r.obstacle_v.y) > cfg_.half_width_m + cfg_.corridor_margin_m) return false;
+  // The obstacle being stepped around is seen again and again, from its side and its corner, while the
+  // dog passes it: that is not a new obstacle.
+  if (avoiding_) {
+    const Vec2 g = to_parent(est, r.obstacle_v);
+    if (norm(sub(g, avoided_c_)) < cfg_.obstacle_radius_m + 0.45) return false;
+  }
   return true;
+}
+
+double Repeat::map_clearance(const Vec2& p0, const Vec2& p1) const {
+  // The smallest gap between the body swept along p0 -> p1 and the map's obstacles (hydrants, poles,
+  // fixed obstacles with their avoidance distance).
+  double best = 1e9;
+  const Vec2 d = sub(p1, p0);
+  const double len2 = dot(d, d);
+  for (const MapObstacle& m : map_obs_) {
+    const double t = len2 > 0 ? std::clamp(dot(sub(m.c, p0), d) / len2, 0.0, 1.0) : 0.0;
+    best = std::min(best, norm(sub(m.c, add_scaled(p0, d, t))) - m.r - cfg_.half_width_m);
+  }
+  return best;
 }
 
 bool Repeat::plan_detour(const Pose2& est, const Vec2& ov) {
@@ -209,19 +232,30 @@ bool Repeat::plan_detour(const Pose2& est, const Vec2& ov) {
   if (len < 1e-6) return false;
   const Vec2 u{d.x / len, d.y / len}, nn{-u.y, u.x};
   const int cn = wps_[k_].curb_node;
+  const int side = route_->curb_side;
   const double curb_d = cn >= 0 ? route_->nodes[static_cast<std::size_t>(cn)].curb_distance_m : route_->dist2_m;
   const double clearance = cfg_.obstacle_radius_m + cfg_.half_width_m + cfg_.avoid_margin_m;
-  Vec2 beside;
-  if (!avoidance_node(a, b, o, clearance, cfg_.half_width_m, route_->curb_side, curb_d - route_->dist1_m + cfg_.half_width_m, route_->free_m,
-                      beside))
-    return false;
-  const double off = dot(sub(beside, a), nn), along_o = dot(sub(o, a), u), along_p = dot(sub(pos_of(est), a), u);
-  detour_.clear();
-  (void)detour_.push_back(add_scaled(add_scaled(a, u, std::max(along_p + 0.3, along_o - cfg_.obstacle_radius_m - 0.6)), nn, off));
-  (void)detour_.push_back(add_scaled(add_scaled(a, u, along_o + cfg_.obstacle_radius_m + 0.6), nn, off));
-  detour_i_ = 0;
-  detour_from_ = pos_of(est);
-  return true;
+  const double along_o = dot(sub(o, a), u), lat_o = dot(sub(o, a), nn), along_p = dot(sub(pos_of(est), a), u);
+  // Fig 6.15: beside it on the side away from the curb unless that leaves the sidewalk, else toward the
+  // curb if the safe band allows; and neither way may touch what the map knows (a hydrant, a pole).
+  const double away = -side;
+  const double lim_away = route_->free_m - cfg_.half_width_m, lim_curb = curb_d - route_->dist1_m;
+  for (const double dir : {away, static_cast<double>(side)}) {
+    const double off = lat_o + dir * clearance;
+    if (dir * off > (dir == away ? lim_away : lim_curb)) continue;
+    const Vec2 pre = add_scaled(add_scaled(a, u, std::max(along_p + 0.3, along_o - cfg_.obstacle_radius_m - 0.6)), nn, off);
+    const Vec2 post = add_scaled(add_scaled(a, u, along_o + cfg_.obstacle_radius_m + 0.6), nn, off);
+    if (map_clearance(pos_of(est), pre) < 0.05 || map_clearance(pre, post) < 0.05 || map_clearance(post, b) < 0.05) continue;
+    detour_.clear();
+    (void)detour_.push_back(pre);
+    (void)detour_.push_back(post);
+    detour_i_ = 0;
+    detour_from_ = pos_of(est);
+    avoiding_ = true;
+    avoided_c_ = o;
+    return true;
+  }
+  return false;
 }
 
 void Repeat::next_waypoint(std::int64_t now_ms, MissionTick& t) {
@@ -265,6 +299,23 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
   if (!route_) return t;
   const Pose2 est = pe_.estimate(odometry);
   const Node& start = route_->nodes[0];
+  if (avoiding_ && to_vehicle(est, avoided_c_).x < -(cfg_.obstacle_radius_m + 0.5)) avoiding_ = false;  // passed it
+  if (bumped_ && (phase_ == RepeatPhase::drive || phase_ == RepeatPhase::avoid || phase_ == RepeatPhase::localize)) {
+    const bool was_driving = phase_ == RepeatPhase::drive;
+    phase_ = RepeatPhase::blocked;
+    phase_ms_ = now_ms;
+    backoff_from_ = odometry;
+    backing_off_ = true;  // off the thing it touched first, then wait
+    ++stats_.bumps;
+    ++stats_.blocked;
+    t.cue = Cue::blocked_waiting;
+    if (was_driving) {
+      t.fire = true;
+      t.trigger = Trigger::obstacle;
+    }
+    log_.add({EventKind::blocked, now_ms, est, est, pos_of(est), -1});
+    return t;
+  }
   switch (phase_) {
     case RepeatPhase::confirm_start: {
       // "Ready" only once the start pose is confirmed: the curb where the trainer's start saw it.
@@ -373,6 +424,14 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
       break;
     }
     case RepeatPhase::blocked: {
+      if (backing_off_) {
+        if (std::hypot(odometry.x_m - backoff_from_.x_m, odometry.y_m - backoff_from_.y_m) < 0.25 && now_ms - phase_ms_ < 5000) {
+          t.cmd.v_m_s = -0.1;
+          break;
+        }
+        backing_off_ = false;
+        phase_ms_ = now_ms;
+      }
       // Stopped; after the wait, look again from here (the detector decides whether the way is clear).
       if (now_ms - phase_ms_ >= cfg_.blocked_wait_ms) {
         phase_ = RepeatPhase::drive;

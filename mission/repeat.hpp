@@ -21,7 +21,7 @@ struct RepeatConfig {
   double half_width_m = 0.19;        // the base's body (Pioneer 3: 38 cm wide)
   double corridor_margin_m = 0.25;   // an obstacle counts when it is this close to the body's path
   double obstacle_react_m = 1.9;     // ahead of the vehicle centre: plan a way around
-  double obstacle_blocked_m = 0.75;  // this close while avoiding: stop and wait
+  double obstacle_blocked_m = 1.1;   // this close while avoiding: stop and wait (the window starts at 0.8 m)
   double obstacle_radius_m = 0.3;    // the detector gives the nearest point; the body behind it is assumed this big
   double avoid_margin_m = 0.15;      // between the body and the obstacle while passing it
   double curb_gain = 0.3;            // share of a curb innovation taken per frame while moving
@@ -39,7 +39,7 @@ const char* to_string(RepeatPhase p);
 
 struct RepeatStats {
   int landmark_fixes = 0, landmarks_missed = 0, landmark_rejected = 0;
-  int obstacles_avoided = 0, blocked = 0;
+  int obstacles_avoided = 0, blocked = 0, bumps = 0;
   int curb_fixes = 0, curb_rejected = 0, curb_reacquired = 0, curb_calibrations = 0;
 };
 
@@ -55,6 +55,9 @@ class Repeat {
   // One control tick: the odometry now and, when a frame was processed since the last tick, its result.
   MissionTick update(std::int64_t now_ms, const Pose2& odometry, const PerceptionResult* fresh);
   const PerceptionRequest& request() const { return req_; }
+  // The base reports its wheels stalled against something (a touch the camera did not see): stop, tell
+  // the user, wait and look again, as when blocked.
+  void set_bumped(bool stalled) { bumped_ = stalled; }
   RepeatPhase phase() const { return phase_; }
   bool start_confirmed() const { return phase_ != RepeatPhase::confirm_start; }
   Pose2 estimate(const Pose2& odometry) const { return pe_.estimate(odometry); }
@@ -76,6 +79,7 @@ class Repeat {
   void curb_update(std::int64_t now_ms, const Pose2& odo, const PerceptionResult& r, const Node& taught, double gain, bool reacquire = false);
   bool obstacle_in_way(const Pose2& est, const PerceptionResult& r, double ahead_m) const;
   bool plan_detour(const Pose2& est, const Vec2& obstacle_v);
+  double map_clearance(const Vec2& p0, const Vec2& p1) const;
   Vec2 segment_start() const;
   void set_request_for_drive();
 
@@ -83,6 +87,8 @@ class Repeat {
   const Route* route_ = nullptr;
   FixedVector<Waypoint, kMaxWaypoints> wps_;
   FixedVector<Vec2, 4> detour_;
+  struct MapObstacle { Vec2 c; double r = 0; };
+  FixedVector<MapObstacle, kMaxNodes> map_obs_;
   std::size_t k_ = 0, detour_i_ = 0;
   RepeatPhase phase_ = RepeatPhase::confirm_start;
   PoseEstimate pe_;
@@ -91,7 +97,9 @@ class Repeat {
   RepeatStats stats_;
   MissionLog log_;
   int frames_ = 0, found_ = 0, retry_ = 0;
-  bool turning_ = false, look_first_ = false;
+  bool turning_ = false, look_first_ = false, bumped_ = false, avoiding_ = false, backing_off_ = false;
+  Vec2 avoided_c_;
+  Pose2 backoff_from_;
   int rejected_run_ = 0;
   double last_rej_dth_ = 0, last_rej_dd_ = 0;
   double sum_a_ = 0, sum_b_ = 0;

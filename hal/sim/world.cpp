@@ -371,7 +371,15 @@ void World::set_time(double t_s) {
   const double dt = t_s - ped_time_s_;
   const bool fresh = dt < 0 || dt > 5.0;  // a jump (a rendered still at some time): no yielding in between
   ped_time_s_ = t_s;
-  if (ped_walked_m_.size() != scene_.pedestrians.size()) ped_walked_m_.assign(scene_.pedestrians.size(), 0.0);
+  if (ped_walked_m_.size() != scene_.pedestrians.size()) {
+    const std::size_t n = scene_.pedestrians.size();
+    ped_walked_m_.assign(n, 0.0);
+    ped_side_m_.assign(n, 0.0);
+    ped_nx_.assign(n, 0.0);
+    ped_ny_.assign(n, 0.0);
+    ped_wait_s_.assign(n, 0.0);
+  }
+  if (fresh) std::fill(ped_side_m_.begin(), ped_side_m_.end(), 0.0);
   for (std::size_t i = 0; i < scene_.pedestrians.size(); ++i) {
     const Pedestrian& p = scene_.pedestrians[i];
     double total = 0;
@@ -400,10 +408,33 @@ void World::set_time(double t_s) {
     } else if (t_s > p.start_delay_s) {
       const double step = std::min(dt, t_s - p.start_delay_s) * p.speed_m_s;
       const Vec2 next = where(ped_walked_m_[i] + step + 0.3);  // a little ahead of where it would be
-      const double reach = 0.5 * p.diameter_m + 0.35;          // its body, the robot's half width and a gap
-      if (!robot_known_ || std::hypot(next.x - robot_x_, next.y - robot_y_) > reach) ped_walked_m_[i] += step;
+      const double reach = 0.5 * p.diameter_m + 0.5;           // its body, the robot's half length and a gap
+      const Vec2 now_at = where(ped_walked_m_[i]);
+      auto off = [&](const Vec2& q) { return Vec2{q.x + ped_side_m_[i] * ped_nx_[i], q.y + ped_side_m_[i] * ped_ny_[i]}; };
+      const Vec2 nx = off(next), na = off(now_at);
+      if (!robot_known_ || std::hypot(nx.x - robot_x_, nx.y - robot_y_) > reach) {
+        ped_walked_m_[i] += step;
+        ped_wait_s_[i] = 0;
+        // Back onto its line once it has passed.
+        if (std::hypot(na.x - robot_x_, na.y - robot_y_) > reach + 1.0) ped_side_m_[i] *= std::max(0.0, 1.0 - dt);
+      } else {
+        if (std::hypot(na.x - robot_x_, na.y - robot_y_) < reach - 0.1) ped_walked_m_[i] = std::max(0.0, ped_walked_m_[i] - step);  // backs off
+        // Kept waiting by a dog that does not move on: steps aside, away from it, and passes.
+        ped_wait_s_[i] += dt;
+        if (ped_wait_s_[i] > 1.5 && std::abs(ped_side_m_[i]) < 0.9) {
+          const double dx = next.x - now_at.x, dy = next.y - now_at.y, l = std::hypot(dx, dy);
+          if (l > 1e-9 && ped_side_m_[i] == 0) {
+            ped_nx_[i] = -dy / l;
+            ped_ny_[i] = dx / l;
+            // The side away from the robot.
+            if ((robot_x_ - now_at.x) * ped_nx_[i] + (robot_y_ - now_at.y) * ped_ny_[i] > 0) { ped_nx_[i] = -ped_nx_[i]; ped_ny_[i] = -ped_ny_[i]; }
+          }
+          ped_side_m_[i] = std::min(0.9, ped_side_m_[i] + 0.5 * dt);
+        }
+      }
     }
-    const Vec2 pos = where(ped_walked_m_[i]);
+    Vec2 pos = where(ped_walked_m_[i]);
+    pos = {pos.x + ped_side_m_[i] * ped_nx_[i], pos.y + ped_side_m_[i] * ped_ny_[i]};
     for (int k = 0; k < 2; ++k) {
       Prim& pr = prims_[pedestrian_prims_[i] + k];
       pr.cx = static_cast<float>(pos.x);

@@ -96,7 +96,7 @@ class World {
   int first_marking_obj_ = 0;
   double t_s_ = 0;
   // Pedestrians: how far each has walked (they wait for the robot), at ped_time_s_; the robot's last pose.
-  std::vector<double> ped_walked_m_;
+  std::vector<double> ped_walked_m_, ped_side_m_, ped_nx_, ped_ny_, ped_wait_s_;  // and a sidestep, its direction, the wait
   double ped_time_s_ = 0;
   bool robot_known_ = false;
   double robot_x_ = 0, robot_y_ = 0;

@@ -41,17 +41,17 @@ TEST(PanoCalibrateCli, CalibratesFromTheSiteAndARefusedRunKeepsTheFile) {
 
   // The firmware loads the calibration at start-up and builds its per-pixel table once.
   const std::string run_out = (dir / "run.txt").string();
-  std::system((bin + " run --max-time 1 --calibration " + cal + " --out " + (dir / "run").string() + " > " + run_out + " 2>&1").c_str());
+  std::system((bin + " run --plan " + scenes + "default.plan.yaml --max-time 1 --calibration " + cal + " --out " + (dir / "run").string() + " > " + run_out + " 2>&1").c_str());
   EXPECT_NE(slurp(run_out).find("per-pixel table built"), std::string::npos) << slurp(run_out);
   // A camera of another size than the calibration's is refused before anything moves.
-  EXPECT_NE(std::system((bin + " run --width 400 --max-time 1 --calibration " + cal + " --out " + (dir / "run2").string() + " > " + run_out + " 2>&1").c_str()), 0);
+  EXPECT_NE(std::system((bin + " run --plan " + scenes + "default.plan.yaml --width 400 --max-time 1 --calibration " + cal + " --out " + (dir / "run2").string() + " > " + run_out + " 2>&1").c_str()), 0);
   EXPECT_NE(slurp(run_out).find("but the camera gives 400x300"), std::string::npos) << slurp(run_out);
   // Neither the file nor a previous version usable: no start.
   {
     std::ofstream(cal) << "garbage";
     std::ofstream(cal + ".prev") << "garbage";
   }
-  EXPECT_NE(std::system((bin + " run --max-time 1 --calibration " + cal + " --out " + (dir / "run3").string() + " > " + run_out + " 2>&1").c_str()), 0);
+  EXPECT_NE(std::system((bin + " run --plan " + scenes + "default.plan.yaml --max-time 1 --calibration " + cal + " --out " + (dir / "run3").string() + " > " + run_out + " 2>&1").c_str()), 0);
   EXPECT_NE(slurp(run_out).find("no usable calibration"), std::string::npos) << slurp(run_out);
 }
 

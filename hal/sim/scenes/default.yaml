@@ -1,5 +1,5 @@
 # The default route: 67.7 m of sidewalk with one bend, red curb on the left (road side), two hydrants,
-# three light poles and a sewer cover with raised handles. GCS metres; the dog starts at the origin facing +x.
+# three light poles, a sewer cover with raised handles, a box on the path and a pedestrian crossing. GCS metres; the dog starts at the origin facing +x.
 guidedog_scene: 1
 name: default
 seed: 20261213
@@ -42,6 +42,11 @@ markings:
   - {from: [16.0, -1.0], to: [16.0, 1.0], width_m: 0.3, color: yellow}
 pedestrians:
   - {path: [[2, -2.0], [38, -2.0]], speed_m_s: 1.1, color: [0.15, 0.3, 0.55]}
+  # crossing the sidewalk (and the road) after the bend, back and forth
+  - {path: [[47.58, -5.03], [42.40, 5.79]], speed_m_s: 1.2, start_delay_s: 20, color: [0.5, 0.2, 0.15]}
+boxes:
+  # a box someone left on the path (not there when the route was taught: teach with --no-dynamic)
+  - {pos: [30.5, 0.05], length_m: 0.5, width_m: 0.4, height_m: 0.45, yaw_deg: 8, color: blue}
 light:
   sun_azimuth_deg: 210
   sun_elevation_deg: 50
@@ -50,6 +55,7 @@ light:
   clouds:
     - {start_s: 40, ramp_s: 3, hold_s: 6, sun_factor: 0.45}
 odometry:
-  wheel_diameter_ratio: 0.9999
-  wheelbase_ratio: 1.003
-  slip_sigma_per_sqrt_m: 0.0003
+  # the issue's systematic errors: 0.5 % wheel-diameter mismatch, 1 % wheelbase, and random slip
+  wheel_diameter_ratio: 1.005
+  wheelbase_ratio: 1.01
+  slip_sigma_per_sqrt_m: 0.002
