@@ -167,7 +167,7 @@ void Teacher::begin(Route& route, std::int64_t now_ms) {
   sub_ms_ = now_ms;
   stats_ = {};
   log_ = {};
-  saved_ = curb_learned_ = false;
+  saved_ = curb_learned_ = line_valid_ = false;
   d_min_ = 1e9;
   d_max_ = 0;
   width_m_ = 0;
@@ -219,6 +219,7 @@ MissionTick Teacher::step_follow(std::int64_t now_ms, const Pose2& odo, const Pe
   if (sub_ == 0) {  // standing: the curb line to follow (a blind drive goes now)
     start_odo_ = odo;
     travelled_ = 0;
+    last_seen_m_ = 0;
     next_node_m_ = cfg_.curb_node_spacing_m;
     last_odo_ = odo;
     hold_heading_ = odo.heading_rad;
@@ -230,9 +231,17 @@ MissionTick Teacher::step_follow(std::int64_t now_ms, const Pose2& odo, const Pe
       if (fresh->curb_found && fresh->exposure_settled) {
         line_ = line_from_measurement(odo, fresh->curb_heading_rad, fresh->curb_distance_m, side);
         d0_ = fresh->curb_distance_m;
+        line_valid_ = true;
         sub_ = 1;
       } else if (frames_ >= cfg_.frames_per_look) {
-        fail(now_ms, "follow_curb: no curb in view where it was taught to be");
+        // The curb out of sight here (a shadow's edge, a parked thing): the trainer's semi-automatic mode
+        // goes on along the last curb line at the distance it held, and takes the curb again when it shows.
+        if (!line_valid_) {
+          fail(now_ms, "follow_curb: no curb in view where it was taught to be");
+        } else {
+          say("line %d: follow_curb: the curb is not in view here; going on along the last curb line", c.line);
+          sub_ = 1;
+        }
       }
     }
     return t;
@@ -249,6 +258,7 @@ MissionTick Teacher::step_follow(std::int64_t now_ms, const Pose2& odo, const Pe
         line_.dir_rad = wrap_angle(line_.dir_rad + cfg_.curb_gain * wrap_angle(m.dir_rad - line_.dir_rad));
         line_.offset_m += cfg_.curb_gain * (m.offset_m - line_.offset_m);
         ++stats_.curb_detections;
+        last_seen_m_ = travelled_;
         d_min_ = std::min(d_min_, fresh->curb_distance_m);
         d_max_ = std::max(d_max_, fresh->curb_distance_m);
       } else {
@@ -258,6 +268,12 @@ MissionTick Teacher::step_follow(std::int64_t now_ms, const Pose2& odo, const Pe
     if (travelled_ >= dist) {
       sub_ = 2;
       sub_ms_ = now_ms;
+      return t;
+    }
+    // Odometry alone turns away from the curb: a few metres without seeing it, and the dog stops and
+    // tells the trainer instead of walking on blind.
+    if (follow && travelled_ - last_seen_m_ > cfg_.max_unseen_m) {
+      fail(now_ms, "follow_curb: the curb has not been seen for a while; stopped (drive the dog back to it)");
       return t;
     }
     // Along a long curb, a node every few metres holds the curb line where it was seen: odometry turns
@@ -309,9 +325,10 @@ MissionTick Teacher::step_follow(std::int64_t now_ms, const Pose2& odo, const Pe
 
 MissionTick Teacher::step_landmark(std::int64_t now_ms, const Pose2& odo, const PerceptionResult* fresh) {
   // Alg 3.2: several positions and orientations, several images at each; then back where the trainer stopped.
-  static constexpr double kTurn[] = {0.0, 8 * kDeg, -8 * kDeg, 0.0};
-  static constexpr double kBack[] = {0.0, 0.0, 0.0, 0.3};
-  constexpr int kLooks = 4;
+  // Four looks; two more, wider, when they gave fewer than three sightings.
+  static constexpr double kTurn[] = {0.0, 8 * kDeg, -8 * kDeg, 0.0, 15 * kDeg, -15 * kDeg};
+  static constexpr double kBack[] = {0.0, 0.0, 0.0, 0.3, 0.3, 0.3};
+  constexpr int kLooks = 6;
   MissionTick t;
   const TeachCommand& c = queue_[cur_];
   const bool hydrant = c.verb == TeachVerb::learn_hydrant;
@@ -366,7 +383,8 @@ MissionTick Teacher::step_landmark(std::int64_t now_ms, const Pose2& odo, const 
       ++found_;
     }
     if (found_ >= 2 || frames_ >= cfg_.frames_per_look) {
-      if (++look_ < kLooks) { sub_ = 1; return t; }
+      ++look_;
+      if (look_ < kLooks && (look_ < 4 || obs_.size() < 3)) { sub_ = 1; return t; }
       sub_ = 3;
     }
     return t;
@@ -482,6 +500,9 @@ MissionTick Teacher::update(std::int64_t now_ms, const Pose2& odo, const Percept
         s.curb_heading_rad = static_cast<float>(sum_a_ / found_);
         s.curb_distance_m = static_cast<float>(sum_b_ / found_);
         s.params = curb_params_;
+        line_ = line_from_measurement(odo, s.curb_heading_rad, s.curb_distance_m, route_->curb_side);
+        line_valid_ = true;
+        d0_ = s.curb_distance_m;
         d_min_ = std::min(d_min_, static_cast<double>(s.curb_distance_m));
         d_max_ = std::max(d_max_, static_cast<double>(s.curb_distance_m));
         say("curb colour: hue %.0f-%.0f deg%s, saturation %.2f-%.2f; the curb %.2f m away at %.1f deg", curb_params_.colour.h_min_deg,
@@ -496,7 +517,11 @@ MissionTick Teacher::update(std::int64_t now_ms, const Pose2& odo, const Percept
     case TeachVerb::follow_curb: t = step_follow(now_ms, odo, fresh, true); break;
     case TeachVerb::drive: t = step_follow(now_ms, odo, fresh, false); break;
     case TeachVerb::turn:
-      if (sub_ == 0) { hold_heading_ = wrap_angle(odo.heading_rad + c.v[0] * kDeg); sub_ = 1; }
+      if (sub_ == 0) {
+        hold_heading_ = wrap_angle(odo.heading_rad + c.v[0] * kDeg);
+        sub_ = 1;
+        line_valid_ = std::abs(c.v[0]) < 5;  // after a real turn the old curb line is another curb's
+      }
       if (sub_ == 1 && turn_to(hold_heading_, odo, t.cmd)) { sub_ = 2; sub_ms_ = now_ms; }
       if (sub_ == 2 && now_ms - sub_ms_ >= 500) finish_command();
       break;

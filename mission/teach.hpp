@@ -49,6 +49,7 @@ struct TeachConfig {
   double band_m = 0.3;              // Dist1 / Dist2: this much inside / outside the taught curb distances
   int frames_per_look = 12;
   double curb_node_spacing_m = 2.5;  // curb-following nodes this far apart along a followed curb
+  double max_unseen_m = 3.0;         // following: stop when the curb has not been seen for this distance
 };
 
 struct TeachStats {
@@ -92,11 +93,11 @@ class Teacher {
   std::int64_t sub_ms_ = 0;
   PerceptionRequest req_;
   TaskParams curb_params_;
-  bool curb_learned_ = false, saved_ = false;
+  bool curb_learned_ = false, saved_ = false, line_valid_ = false;
   float manual_exposure_ms_ = 0;
   Line2 line_;
   float env_ = 0, exposure_ = 0;
-  double next_node_m_ = 0;
+  double next_node_m_ = 0, last_seen_m_ = 0;
   double d0_ = 0, travelled_ = 0, sum_a_ = 0, sum_b_ = 0, hold_heading_ = 0, d_min_ = 1e9, d_max_ = 0, width_m_ = 0;
   Pose2 last_odo_, start_odo_;
   Vec2 lm_guess_;

@@ -1,6 +1,6 @@
 // The whole firmware (dog.cpp: task table, state machine, vision, teach, repeat, handle) on the simulated
 // dog: after start-up, nothing allocates on the heap through a whole teach and a whole repeat of the short
-// route. Counted through a replaced operator new, armed by the firmware's own loop-start hook.
+// route, nor through a repeat that the user's stop button ends in a safe stop. Counted through a replaced operator new, armed by the firmware's own loop-start hook.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -48,7 +48,15 @@ TEST(DogNoAlloc, AWholeTeachAndRepeatAllocateNothingAfterStartUp) {
   rep.out_dir = (dir / "repeat").string();
   ASSERT_EQ(firmware::run_dog(rep), 0);
   EXPECT_EQ(g_allocations.load(), 0) << "heap allocations inside the repeat loop";
-  EXPECT_EQ(loops, 2);
+  // The user's stop in the middle of the route: the emergency stop, safe_stop and the fault cue, still
+  // without the heap.
+  firmware::DogOptions stop = rep;
+  stop.board.presses = "stop@25";
+  stop.out_dir = (dir / "stopped").string();
+  EXPECT_EQ(firmware::run_dog(stop), 4);
+  EXPECT_EQ(g_allocations.load(), 0) << "heap allocations inside the loop that ended in a safe stop";
+  EXPECT_NE(test::slurp((dir / "stopped" / "mission.json").string()).find("\"fault\": \"stop button\""), std::string::npos);
+  EXPECT_EQ(loops, 3);
   // The repeat did the work that is being counted: it arrived, having fixed its position at a landmark.
   const std::string m = test::slurp((dir / "repeat" / "mission.json").string());
   EXPECT_NE(m.find("\"final_state\": \"arrived\""), std::string::npos);

@@ -139,3 +139,32 @@ TEST(TeachRepeat, ACorruptRouteFileIsRefusedAndThePreviousVersionIsRepeated) {
 
 }  // namespace
 }  // namespace gd
+
+namespace gd {
+namespace {
+
+TEST(TeachRepeat, TheSelectButtonStepsThroughTheDogsRoutes) {
+  const Taught& t = taught();
+  ASSERT_EQ(t.teach_rc, 0);
+  const fs::path state = t.dir / "state3";
+  fs::remove_all(state);
+  fs::create_directories(state / "routes");
+  fs::copy_file(t.dir / "state" / "calibration.json", state / "calibration.json");
+  for (const char* name : {"home", "work"}) fs::copy_file(mission::route_path((t.dir / "state").string(), "short"), mission::route_path(state.string(), name));
+  const std::string log = (t.dir / "select.log").string();
+  // No go press: the dog waits with route 1 selected; a select press makes it route 2; nothing moves.
+  EXPECT_EQ(sh(bin() + " run --scene short --press select@2.5 --max-time 6 --state-dir " + state.string() + " --out " + (t.dir / "select").string() + " > " +
+               log + " 2>&1"),
+            3);
+  const std::string out = test::slurp(log);
+  const std::size_t r1 = out.find("route 1 selected: home"), r2 = out.find("route 2 selected: work");
+  EXPECT_NE(r1, std::string::npos) << out;
+  EXPECT_NE(r2, std::string::npos) << out;
+  EXPECT_LT(r1, r2);
+  EXPECT_EQ(out.find("SAFE STOP"), std::string::npos);
+  // And it never moved: the sim's truth ends where it started.
+  EXPECT_NE(out.find("travelled 0.0 m"), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace gd
