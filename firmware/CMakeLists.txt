@@ -3,7 +3,7 @@
 # the tests that run the whole firmware (allocation counting); gd_firmware_sim: the simulator's tools.
 add_library(gd_firmware STATIC dog.cpp perception.cpp drive_plan.cpp)
 target_include_directories(gd_firmware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gd_firmware PUBLIC gd_hal_iface gd_pioneer gd_vision gd_mission yaml-cpp nlohmann_json::nlohmann_json ${OpenCV_LIBS} PRIVATE gd_warnings)
+target_link_libraries(gd_firmware PUBLIC gd_hal_iface gd_pioneer gd_serial gd_vision gd_mission yaml-cpp nlohmann_json::nlohmann_json ${OpenCV_LIBS} PRIVATE gd_warnings)
 target_include_directories(gd_firmware SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 add_executable(guidedog main.cpp cmd_run.cpp cmd_pano_calibrate.cpp cmd_calibrate.cpp)

@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <poll.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <array>
@@ -22,6 +23,7 @@
 #include <vector>
 
 #include "drive_plan.hpp"
+#include "hal/linux/service_notify.hpp"
 #include "hal/pioneer/arcos_base_link.hpp"
 #include "mission/handle_ui.hpp"
 #include "mission/repeat.hpp"
@@ -34,6 +36,11 @@
 
 namespace gd::firmware {
 namespace {
+
+// SIGTERM (systemd stopping the service) or SIGINT: the loop ends at its next tick and the shutdown path
+// stops the base first.
+volatile sig_atomic_t g_terminate = 0;
+void on_terminate(int) { g_terminate = 1; }
 
 // Task times are the firmware's own work: the host's steady clock minus what the board spent simulating
 // the world meanwhile (rendering a frame inside the camera's acquire; zero on the real dog).
@@ -82,6 +89,7 @@ struct Dog {
   int selected = -1;
   mission::CuePlayer cues;
   mission::ButtonDebouncer debouncer{30, 2000};
+  hal::ServiceNotifier notifier;
   bool stop_down = false, go_pressed = false, finished = false, fresh = false;
   std::int64_t connected_ms = -1, finish_at_ms = -1, start_cue_ms = -1, last_frame_ms = 0, last_print_ms = 0;
   mission::PerceptionResult result;
@@ -257,6 +265,8 @@ struct Dog {
   }
 
   static void task_link(void* c, std::int64_t now_us) { static_cast<Dog*>(c)->link.poll(now_us); }
+  // The service watchdog: pinged from the loop itself, so a hung loop is what stops the pings.
+  static void task_watchdog(void* c, std::int64_t) { (void)static_cast<Dog*>(c)->notifier.watchdog(); }
 
   static void task_handle(void* c, std::int64_t now_us) {
     Dog& x = *static_cast<Dog*>(c);
@@ -483,25 +493,40 @@ int run_dog(const DogOptions& o) {
   // takes the newest frame); budgets are what the board allows at 20 Hz.
   const std::int64_t period_us = static_cast<std::int64_t>(1e6 / o.tick_hz);
   const std::int64_t vision_us = period_us * std::max<std::int64_t>(1, static_cast<std::int64_t>(std::llround(o.tick_hz / o.vision_hz)));
-  const std::array<TaskSpec, 4> tasks{{
+  const std::int64_t watchdog_us = period_us * std::max<std::int64_t>(1, static_cast<std::int64_t>(std::llround(o.tick_hz)));  // 1 Hz
+  const std::array<TaskSpec, 5> tasks{{
       {"link", period_us, 2000, &Dog::task_link, &dog},
       {"handle", period_us, 1000, &Dog::task_handle, &dog},
       {"vision", vision_us, 40000, &Dog::task_vision, &dog},
       {"control", period_us, 5000, &Dog::task_control, &dog},
+      {"watchdog", watchdog_us, 500, &Dog::task_watchdog, &dog},
   }};
   g_board = board.get();
-  TaskLoop<4> loop(clock, tasks, period_us, &work_us);
+  TaskLoop<5> loop(clock, tasks, period_us, &work_us);
   const std::int64_t t_end = clock.now_us() + static_cast<std::int64_t>(o.max_time_s * 1e6);
   const char* mode = o.mode == Mode::teach ? "teach" : o.mode == Mode::repeat ? "repeat" : "scripted drive";
   std::printf("guidedog: board %s, %s, output %s\n", board->name(), mode, o.out_dir.c_str());
   std::fflush(stdout);
+  struct sigaction sa {};
+  sa.sa_handler = &on_terminate;
+  sigemptyset(&sa.sa_mask);
+  struct sigaction old_term {}, old_int {};
+  sigaction(SIGTERM, &sa, &old_term);
+  sigaction(SIGINT, &sa, &old_int);
+  g_terminate = 0;
   sm.start(clock.now_us() / 1000);
+  (void)dog.notifier.ready();
   if (o.on_loop_start) o.on_loop_start();
   loop.start();
   // ---- the loop ----
-  while (!dog.finished && clock.now_us() < t_end) loop.tick();
+  while (!dog.finished && !g_terminate && clock.now_us() < t_end) loop.tick();
   if (o.on_loop_end) o.on_loop_end();
+  const bool terminated = g_terminate != 0;
+  (void)dog.notifier.stopping();
+  if (terminated) std::printf("guidedog: %s: stopping the base, then the files\n", "terminated by a signal");
   g_board = nullptr;
+  sigaction(SIGTERM, &old_term, nullptr);
+  sigaction(SIGINT, &old_int, nullptr);
   // ---- shutdown: stop the base first, then the files ----
   link.stop();
   std::int64_t deadline = clock.now_us();
@@ -520,6 +545,7 @@ int run_dog(const DogOptions& o) {
   j["final_state"] = mission::to_string(sm.state());
   j["fault"] = mission::to_string(sm.fault());
   j["time_s"] = clock.now_us() * 1e-6;
+  j["terminated"] = terminated;
   j["loop"] = {{"ticks", loop.ticks()}, {"late_ticks", loop.late_ticks()}, {"overruns", loop.overruns()}, {"worst_cycle_ms", loop.worst_cycle_us() / 1000.0}};
   for (std::size_t i = 0; i < tasks.size(); ++i)
     j["loop"]["tasks"][tasks[i].name] = {{"runs", loop.stats(i).runs}, {"overruns", loop.stats(i).overruns}, {"worst_ms", loop.stats(i).worst_us / 1000.0},
@@ -566,6 +592,7 @@ int run_dog(const DogOptions& o) {
     rc = fault ? 4 : sm.state() == mission::State::arrived ? 0 : 3;
   }
   if (o.mode == Mode::scripted) rc = fault ? 4 : (dog.finished && sm.state() == mission::State::arrived) ? 0 : 3;
+  if (terminated && !fault && o.mode != Mode::teach) rc = 0;  // a stop the service manager asked for is a clean exit
   if (log) {
     nlohmann::json ev = nlohmann::json::array();
     for (const mission::MissionEvent& e : log->events)

@@ -16,3 +16,5 @@ target_link_libraries(sil_teach_repeat PRIVATE gd_mission nlohmann_json::nlohman
 gd_test(sil_dog_no_alloc sil test_dog_no_alloc.cpp)
 target_link_libraries(sil_dog_no_alloc PRIVATE gd_firmware gd_firmware_sim gd_board)
 target_compile_options(sil_dog_no_alloc PRIVATE -Wno-mismatched-new-delete)
+gd_test(sil_service sil test_service.cpp)
+add_dependencies(sil_service guidedog)

@@ -1,0 +1,157 @@
+// The service: flash.sh --root installs the tree a dog needs, the systemd unit passes systemd-analyze
+// verify, the firmware tells systemd it is ready, pings the watchdog from its loop and says it is stopping,
+// and SIGTERM stops the base before anything else.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/un.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "../test_files.hpp"
+
+namespace gd {
+namespace {
+namespace fs = std::filesystem;
+
+const std::string kBin = std::string(GUIDEDOG_BINARY_DIR) + "/firmware/guidedog";
+const std::string kSrc = GUIDEDOG_SOURCE_DIR;
+const std::string kPlan = kSrc + "/hal/sim/scenes/default.plan.yaml --no-dynamic --odometry-scale 0.02 --width 160";
+
+int sh(const std::string& cmd) {
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+TEST(Service, FlashRootInstallsTheTreeFileByFile) {
+  const fs::path root = test::temp_path("gd_flash_root");
+  fs::remove_all(root);
+  ASSERT_EQ(sh("GUIDEDOG_BIN=" + kBin + " " + kSrc + "/flash.sh --root " + root.string() + " > /dev/null"), 0);
+  struct Want { const char* path; unsigned mode; };
+  for (const Want& w : {Want{"usr/bin/guidedog", 0755}, Want{"lib/systemd/system/guidedog.service", 0644}, Want{"usr/share/guidedog/scenes/default.yaml", 0644},
+                        Want{"usr/share/guidedog/scenes/calibration.yaml", 0644}, Want{"usr/share/doc/guidedog/README.md", 0644}}) {
+    struct stat st {};
+    ASSERT_EQ(::stat((root / w.path).c_str(), &st), 0) << w.path;
+    EXPECT_EQ(st.st_mode & 0777, w.mode) << w.path;
+  }
+  EXPECT_EQ(test::slurp((root / "usr/bin/guidedog").string()), test::slurp(kBin));
+  // Nothing of the dog's state is installed (its maps and calibration are never overwritten).
+  EXPECT_FALSE(fs::exists(root / "var"));
+  const std::string unit = test::slurp((root / "lib/systemd/system/guidedog.service").string());
+  for (const char* k : {"Type=notify", "WatchdogSec=", "Restart=on-failure", "User=guidedog", "SupplementaryGroups=video dialout gpio", "NoNewPrivileges=yes",
+                        "ProtectSystem=strict", "ProtectHome=yes", "PrivateTmp=yes", "StateDirectory=guidedog", "DevicePolicy=closed",
+                        "DeviceAllow=char-video4linux rw", "DeviceAllow=char-gpiochip rw"})
+    EXPECT_NE(unit.find(k), std::string::npos) << k;
+}
+
+TEST(Service, TheUnitPassesSystemdAnalyzeVerify) {
+  if (sh("command -v systemd-analyze > /dev/null 2>&1") != 0) {
+    std::fprintf(stderr, "SKIP: systemd-analyze is not installed\n");
+    std::exit(77);
+  }
+  const fs::path dir = test::temp_path("gd_unit_verify");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  // The host has no /usr/bin/guidedog: the unit's ExecStart points at this build's binary for the check.
+  std::string unit = test::slurp(kSrc + "/hal/linux/systemd/guidedog.service");
+  const std::string exec = "ExecStart=/usr/bin/guidedog";
+  ASSERT_NE(unit.find(exec), std::string::npos);
+  unit.replace(unit.find(exec), exec.size(), "ExecStart=" + kBin);
+  { std::ofstream(dir / "guidedog.service") << unit; }
+  const std::string err = (dir / "verify.txt").string();
+  EXPECT_EQ(sh("systemd-analyze verify " + (dir / "guidedog.service").string() + " > " + err + " 2>&1"), 0);
+  EXPECT_EQ(test::slurp(err), "") << test::slurp(err);
+  // And the check can fail: a misspelt type is reported.
+  std::string bad = unit;
+  bad.replace(bad.find("Type=notify"), 11, "Type=notiffy");
+  { std::ofstream(dir / "bad.service") << bad; }
+  sh("systemd-analyze verify " + (dir / "bad.service").string() + " > " + err + " 2>&1");
+  EXPECT_NE(test::slurp(err).find("notiffy"), std::string::npos);
+}
+
+TEST(Service, ReadyThenWatchdogPingsFromTheLoopThenStopping) {
+  const fs::path dir = test::temp_path("gd_notify");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string sock = (dir / "notify.sock").string();
+  const int fd = ::socket(AF_UNIX, SOCK_DGRAM, 0);
+  ASSERT_GE(fd, 0);
+  sockaddr_un a{};
+  a.sun_family = AF_UNIX;
+  std::strncpy(a.sun_path, sock.c_str(), sizeof(a.sun_path) - 1);
+  ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+  // 6 s of the loop on the stepped clock: a watchdog ping every second of it.
+  EXPECT_EQ(sh("NOTIFY_SOCKET=" + sock + " " + kBin + " run --plan " + kPlan + " --max-time 6 --out " + (dir / "run").string() + " > /dev/null 2>&1"), 3);
+  std::vector<std::string> got;
+  char buf[256];
+  for (;;) {
+    const ssize_t n = ::recv(fd, buf, sizeof buf, MSG_DONTWAIT);
+    if (n <= 0) break;
+    got.emplace_back(buf, static_cast<std::size_t>(n));
+  }
+  ::close(fd);
+  ASSERT_GE(got.size(), 3u);
+  EXPECT_EQ(got.front(), "READY=1");
+  EXPECT_EQ(got.back(), "STOPPING=1");
+  int pings = 0;
+  for (const auto& m : got) pings += m == "WATCHDOG=1";
+  EXPECT_GE(pings, 5);
+  EXPECT_LE(pings, 7);
+}
+
+TEST(Service, SigtermStopsTheBaseAndEndsCleanly) {
+  const fs::path dir = test::temp_path("gd_sigterm");
+  fs::remove_all(dir);
+  const std::string out = (dir / "run").string();
+  fs::create_directories(out);
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string log = (dir / "log.txt").string();
+    std::freopen(log.c_str(), "w", stdout);
+    std::freopen(log.c_str(), "a", stderr);
+    const std::string cmd = "exec " + kBin + " run --realtime --plan " + kPlan + " --out " + out;
+    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    std::_Exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(4500));  // driving by now (the first move is at 1.3 s)
+  ASSERT_EQ(::kill(pid, SIGTERM), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  const std::string log = test::slurp((dir / "log.txt").string());
+  EXPECT_NE(log.find("terminated by a signal"), std::string::npos) << log;
+  EXPECT_NE(test::slurp(out + "/mission.json").find("\"terminated\": true"), std::string::npos);
+  // The base was moving and is at rest at the end: the truth's last samples stand still.
+  std::ifstream f(out + "/truth.csv");
+  std::string line, last, before;
+  std::getline(f, line);
+  double max_x = 0;
+  while (std::getline(f, line)) {
+    before = last;
+    last = line;
+    double t, x;
+    if (std::sscanf(line.c_str(), "%lf,%lf", &t, &x) == 2) max_x = std::max(max_x, x);
+  }
+  EXPECT_GT(max_x, 0.5);
+  double t1, x1, y1, t2, x2, y2;
+  ASSERT_EQ(std::sscanf(before.c_str(), "%lf,%lf,%lf", &t1, &x1, &y1), 3);
+  ASSERT_EQ(std::sscanf(last.c_str(), "%lf,%lf,%lf", &t2, &x2, &y2), 3);
+  EXPECT_NEAR(x1, x2, 1e-6);
+  EXPECT_NEAR(y1, y2, 1e-6);
+}
+
+}  // namespace
+}  // namespace gd
