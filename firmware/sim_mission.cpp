@@ -22,6 +22,7 @@
 
 #include "commands.hpp"
 #include "map_report.hpp"
+#include "mission/localization.hpp"
 #include "mission/route_file.hpp"
 #include "renderer.hpp"
 #include "scene.hpp"
@@ -188,15 +189,34 @@ std::string mission_report(const ReportOptions& o) {
   std::vector<cv::Point2d> tp;
   for (const TruthRow& r : taught)
     if (tp.empty() || cv::norm(cv::Point2d(r.x, r.y) - tp.back()) > 0.02) tp.emplace_back(r.x, r.y);
+  // Route-frame points (the firmware's map and its estimate) into the world: the route frame is the
+  // teaching's odometry, which turns away from the truth as it goes, so a point is placed through the pose
+  // the firmware believed at that moment and the true pose at the same moment.
+  auto truth_at = [](const std::vector<TruthRow>& rows, double t) {
+    const TruthRow* best = &rows.front();
+    for (const TruthRow& r : rows)
+      if (r.t <= t) best = &r;
+    return *best;
+  };
+  auto to_world = [&](const std::vector<TruthRow>& rows, double t, const nlohmann::json& est, double px, double py) {
+    const mission::Pose2 e{est[0].get<double>(), est[1].get<double>(), est[2].get<double>()};
+    const mission::Vec2 v = mission::to_vehicle(e, {px, py});
+    const TruthRow q = truth_at(rows, t);
+    const mission::Vec2 w = mission::to_parent({q.x, q.y, q.h}, v);
+    return cv::Point2d(w.x, w.y);
+  };
   // Obstacles the repeat stepped around: deviation there is the avoidance, reported apart.
-  std::vector<cv::Point2d> avoided, corrections_from, corrections_to, detour_nodes;
+  std::vector<cv::Point2d> avoided, fixes, detour_nodes;
+  std::vector<double> fix_m;
   for (const auto& e : m.value("events", nlohmann::json::array())) {
     const std::string k = e["kind"];
-    if (k == "obstacle" || k == "blocked") avoided.push_back(to_gcs(e["point"][0], e["point"][1]));
-    if (k == "avoidance_node") detour_nodes.push_back(to_gcs(e["point"][0], e["point"][1]));
+    const double t = e["t_s"];
+    if (k == "obstacle" || k == "blocked") avoided.push_back(to_world(rep, t, e["before"], e["point"][0], e["point"][1]));
+    if (k == "avoidance_node") detour_nodes.push_back(to_world(rep, t, e["before"], e["point"][0], e["point"][1]));
     if (k == "position_fix" || k == "curb_fix") {
-      corrections_from.push_back(to_gcs(e["before"][0], e["before"][1]));
-      corrections_to.push_back(to_gcs(e["after"][0], e["after"][1]));
+      const TruthRow q = truth_at(rep, t);
+      fixes.emplace_back(q.x, q.y);
+      fix_m.push_back(std::hypot(e["after"][0].get<double>() - e["before"][0].get<double>(), e["after"][1].get<double>() - e["before"][1].get<double>()));
     }
   }
   double sum2 = 0, sum2_all = 0, lat_max = 0, lat_max_all = 0, min_curb = 1e9;
@@ -264,36 +284,41 @@ std::string mission_report(const ReportOptions& o) {
     if (v.size() > 1) cv::polylines(img, v, false, col, th, cv::LINE_AA);
   };
   poly(tp, {0, 220, 255}, 5);
-  std::vector<cv::Point2d> rp, op, ep;
+  std::vector<cv::Point2d> rp, op;
   for (const TruthRow& r : rep) {
     rp.emplace_back(r.x, r.y);
     op.emplace_back(r.ox, r.oy);
   }
-  {
-    std::ifstream f(o.repeat_dir + "/track.csv");
-    std::string line;
-    std::getline(f, line);
-    while (std::getline(f, line)) {
-      double t, ox, oy, oh, ex, ey, eh;
-      if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf", &t, &ox, &oy, &oh, &ex, &ey, &eh) == 7) ep.push_back(to_gcs(ex, ey));
+  poly(op, {40, 40, 230}, 2);
+  poly(rp, {40, 200, 40}, 2);
+  // The map's nodes where the teaching put them in the world (through the pose it learned each from).
+  std::vector<cv::Point2d> node_world(route.nodes.size());
+  for (std::size_t i = 0; i < route.nodes.size(); ++i) node_world[i] = to_gcs(route.nodes[i].pose.x_m, route.nodes[i].pose.y_m);
+  if (fs::exists(o.teach_dir + "/mission.json")) {
+    const nlohmann::json tm = read_json(o.teach_dir + "/mission.json");
+    for (const auto& e : tm.value("events", nlohmann::json::array())) {
+      if (e["kind"] != "node_learned") continue;
+      const int i = e["node"];
+      if (i >= 0 && static_cast<std::size_t>(i) < route.nodes.size())
+        node_world[static_cast<std::size_t>(i)] = to_world(taught, e["t_s"], e["before"], route.nodes[static_cast<std::size_t>(i)].pose.x_m,
+                                                           route.nodes[static_cast<std::size_t>(i)].pose.y_m);
     }
   }
-  poly(op, {40, 40, 230}, 2);
-  poly(ep, {230, 120, 20}, 2);
-  poly(rp, {40, 200, 40}, 2);
-  for (const mission::Node& nd : route.nodes) {
-    const cv::Point q = P(to_gcs(nd.pose.x_m, nd.pose.y_m));
+  for (std::size_t i = 0; i < route.nodes.size(); ++i) {
+    const mission::Node& nd = route.nodes[i];
+    const cv::Point q = P(node_world[i]);
     const int r = std::max(3, static_cast<int>(nd.radius_m * c.scale));
     if (nd.type == mission::NodeType::hydrant || nd.type == mission::NodeType::light_pole) cv::circle(img, q, r + 3, {255, 0, 255}, 2, cv::LINE_AA);
     else if (nd.type == mission::NodeType::fixed_obstacle) cv::circle(img, q, r, {0, 140, 255}, 2, cv::LINE_AA);
     else cv::circle(img, q, 3, {0, 220, 255}, cv::FILLED, cv::LINE_AA);
   }
-  for (std::size_t i = 0; i < corrections_from.size(); ++i) cv::line(img, P(corrections_from[i]), P(corrections_to[i]), {255, 255, 0}, 2, cv::LINE_AA);
+  for (std::size_t i = 0; i < fixes.size(); ++i)
+    cv::circle(img, P(fixes[i]), std::max(3, static_cast<int>(fix_m[i] * c.scale)), {255, 255, 0}, 2, cv::LINE_AA);
   for (const auto& q : detour_nodes) cv::circle(img, P(q), 4, {255, 255, 255}, cv::FILLED, cv::LINE_AA);
   for (const auto& q : avoided) cv::drawMarker(img, P(q), {0, 0, 255}, cv::MARKER_CROSS, 12, 2);
   const int H = img.rows, W = img.cols;
   cv::rectangle(img, cv::Point(0, H - 60), cv::Point(W, H), {30, 30, 30}, cv::FILLED);
-  cv::putText(img, "yellow: taught path (true)  green: repeated (true)  red: odometry alone  blue: firmware estimate  cyan: corrections",
+  cv::putText(img, "yellow: taught path (true)  green: repeated (true)  red: odometry alone  cyan circles: position fixes (radius: the fix)",
               {10, H - 38}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {240, 240, 240}, 1, cv::LINE_AA);
   char line[256];
   std::snprintf(line, sizeof line, "magenta: landmarks  orange: fixed obstacles  white: avoidance nodes  red x: obstacles  | arrival %.3f m  lateral rms %.3f m  collisions %u",
@@ -368,7 +393,9 @@ int eval_mission(const EvalMissionOptions& o) {
       const bool taught = fs::exists(d / "state" / "routes" / (o.scene + ".route.json")) && fs::exists(d / "teach" / "truth.csv");
       int rc = taught ? 0 : std::system(teach.c_str());
       int rr = -1;
-      if (rc == 0) rr = std::system(rep.c_str());
+      // A world already repeated (an interrupted or earlier evaluation in the same folder) is only
+      // reported again: the runs are kept, the report is recomputed.
+      if (rc == 0) rr = fs::exists(fs::path(rep_dir) / "mission.json") ? 0 : std::system(rep.c_str());
       nlohmann::json s;
       if (rc == 0 && WIFEXITED(rr)) {
         try {
