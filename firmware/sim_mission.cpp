@@ -390,8 +390,10 @@ int eval_mission(const EvalMissionOptions& o) {
       }
       teach += " > " + (d / "teach.log").string() + " 2>&1";
       rep += " > " + rep_dir + ".log 2>&1";
-      const bool taught = fs::exists(d / "state" / "routes" / (o.scene + ".route.json")) && fs::exists(d / "teach" / "truth.csv");
+      // taught.ok marks a teaching that ended without an error (a failed one is taught again).
+      const bool taught = fs::exists(d / "taught.ok");
       int rc = taught ? 0 : std::system(teach.c_str());
+      if (rc == 0 && !taught) std::ofstream(d / "taught.ok") << "ok\n";
       int rr = -1;
       // A world already repeated (an interrupted or earlier evaluation in the same folder) is only
       // reported again: the runs are kept, the report is recomputed.

@@ -305,7 +305,7 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
     phase_ = RepeatPhase::blocked;
     phase_ms_ = now_ms;
     backoff_from_ = odometry;
-    backing_off_ = true;  // off the thing it touched first, then wait
+    backing_off_ = true;  // off the thing it touched first, then around it (or wait)
     ++stats_.bumps;
     ++stats_.blocked;
     t.cue = Cue::blocked_waiting;
@@ -431,6 +431,15 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
         }
         backing_off_ = false;
         phase_ms_ = now_ms;
+        // What it touched is just ahead of where the body was: step around that as around anything seen.
+        const Pose2 e = pe_.estimate(odometry);
+        const double back = std::hypot(odometry.x_m - backoff_from_.x_m, odometry.y_m - backoff_from_.y_m);
+        if (k_ < wps_.size() && plan_detour(e, {cfg_.half_length_m + 0.05 + back, 0.0})) {
+          phase_ = RepeatPhase::avoid;
+          t.cue = Cue::obstacle_avoiding;
+          for (const Vec2& p : detour_) log_.add({EventKind::avoidance_node, now_ms, e, e, p, -1});
+          break;
+        }
       }
       // Stopped; after the wait, look again from here (the detector decides whether the way is clear).
       if (now_ms - phase_ms_ >= cfg_.blocked_wait_ms) {

@@ -18,7 +18,8 @@ struct RepeatConfig {
   SteerParams steer;
   ArrivalParams arrival;
   double lookahead_m = 1.0;          // cross-track error is taken out over about this distance
-  double half_width_m = 0.19;        // the base's body (Pioneer 3: 38 cm wide)
+  double half_width_m = 0.19;        // the base's body (Pioneer 3: 38 cm wide, 44 cm long)
+  double half_length_m = 0.22;
   double corridor_margin_m = 0.25;   // an obstacle counts when it is this close to the body's path
   double obstacle_react_m = 1.9;     // ahead of the vehicle centre: plan a way around
   double obstacle_blocked_m = 1.1;   // this close while avoiding: stop and wait (the window starts at 0.8 m)

@@ -278,3 +278,41 @@ TEST(Repeat, ARouteThatCannotBeRepeatedIsRefusedWithAReason) {
 
 }  // namespace
 }  // namespace gd::mission
+
+namespace gd::mission {
+namespace {
+
+TEST(Repeat, ABumpIntoSomethingTheCameraMissedBacksOffAndGoesAroundIt) {
+  const Route route = straight_route(false);
+  Repeat rep;
+  std::string why;
+  ASSERT_TRUE(rep.begin(route, why)) << why;
+  Truth t;  // the box is there, but the camera does not see it (t.box stays false for see())
+  const Vec2 box{6.0, 0.0};
+  const double box_r = 0.2;
+  bool arrived = false;
+  int contacts = 0;
+  std::uint32_t frame = 0;
+  for (int k = 0; k < 200 * 20 && !arrived; ++k) {
+    PerceptionResult r;
+    const bool fresh = k % 5 == 0;
+    if (fresh) r = t.see(rep.request(), frame++);
+    const MissionTick mt = rep.update(k * 50, t.odo, fresh ? &r : nullptr);
+    if (rep.phase() == RepeatPhase::ready) rep.go(k * 50);
+    arrived = rep.phase() == RepeatPhase::arrived;
+    // The base stalls against the box: it does not move into it, and says so.
+    Truth next = t;
+    next.step(mt.cmd, 0.05);
+    const bool touching = std::hypot(next.pose.x_m - box.x, next.pose.y_m - box.y) < box_r + 0.22 && mt.cmd.v_m_s > 0;
+    contacts += touching;
+    rep.set_bumped(touching);
+    if (!touching) t = next;
+  }
+  ASSERT_TRUE(arrived);
+  EXPECT_GE(rep.stats().bumps, 1);
+  EXPECT_LE(rep.stats().bumps, 3);  // around it after the first touch, not into it again and again
+  EXPECT_LT(std::hypot(t.pose.x_m - 22, t.pose.y_m), 0.25);
+}
+
+}  // namespace
+}  // namespace gd::mission
