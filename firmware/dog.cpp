@@ -176,6 +176,8 @@ struct Dog {
       // The user's stop is an emergency stop (the motors at once); other faults decelerate to rest.
       if (d->sm->fault() == mission::Fault::stop_button) d->link.emergency_stop();
       else d->link.stop();
+      // Stopped, the camera is not needed: its silence must not overwrite the reason the dog stopped.
+      d->sm->set_camera_needed(false);
       d->cues.play(mission::Cue::fault, now_ms);
       d->finish_at_ms = now_ms + 1000;
       std::printf("  %7.2f s  SAFE STOP: %s\n", now_ms * 1e-3, mission::to_string(d->sm->fault()));

@@ -341,6 +341,7 @@ struct EvalMissionOptions {
   int width_px = 1600;
   std::string out_dir = "out/eval_mission";
   bool keep = false;
+  bool only_taught = false;  // worlds whose teaching failed before count as failed, not taught again
 };
 
 std::string self_exe() {
@@ -392,7 +393,7 @@ int eval_mission(const EvalMissionOptions& o) {
       rep += " > " + rep_dir + ".log 2>&1";
       // taught.ok marks a teaching that ended without an error (a failed one is taught again).
       const bool taught = fs::exists(d / "taught.ok");
-      int rc = taught ? 0 : std::system(teach.c_str());
+      int rc = taught ? 0 : o.only_taught ? 100 : std::system(teach.c_str());
       if (rc == 0 && !taught) std::ofstream(d / "taught.ok") << "ok\n";
       int rr = -1;
       // A world already repeated (an interrupted or earlier evaluation in the same folder) is only
@@ -501,6 +502,7 @@ void add_mission_tools(CLI::App& app, CLI::App* eval, std::vector<std::pair<CLI:
     sub->add_flag("--no-landmarks", o->no_landmarks, "repeat without position fixes from landmarks");
     sub->add_option("--odometry-scale", o->odometry_scale, "odometry errors times this (2: twice the issue's)")->capture_default_str();
     sub->add_option("--jobs", o->jobs, "runs at once")->capture_default_str();
+    sub->add_flag("--only-taught", o->only_taught, "repeat only the worlds an earlier evaluation in --out taught (others count as failed)");
     sub->add_option("--width", o->width_px, "camera width")->capture_default_str();
     sub->add_option("--out", o->out_dir, "work folder (one sub-folder per run)")->capture_default_str();
     out.emplace_back(sub, [o]() { return eval_mission(*o); });
