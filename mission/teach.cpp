@@ -174,6 +174,19 @@ void Teacher::begin(Route& route, std::int64_t now_ms) {
   req_ = {};
 }
 
+// A node at the odometry pose holding the followed curb line as seen from there.
+Node Teacher::curb_node(NodeType type, const Pose2& odo) const {
+  Node n;
+  n.type = type;
+  n.pose = odo;
+  double th = 0, d = 0;
+  measure_line(line_, odo, route_->curb_side, th, d);
+  n.curb_heading_rad = static_cast<float>(th);
+  n.curb_distance_m = static_cast<float>(d);
+  n.params = curb_params_;
+  return n;
+}
+
 bool Teacher::add_node(const Node& n, std::int64_t now_ms) {
   if (!route_->nodes.push_back(n)) return false;
   ++stats_.nodes;
@@ -280,15 +293,7 @@ MissionTick Teacher::step_follow(std::int64_t now_ms, const Pose2& odo, const Pe
     // slowly away from the truth, so the line is only valid in the route's frame near where it was taken.
     if (follow && travelled_ >= next_node_m_ && dist - travelled_ > 0.5 * cfg_.curb_node_spacing_m) {
       next_node_m_ += cfg_.curb_node_spacing_m;
-      Node n;
-      n.type = NodeType::curb_following;
-      n.pose = odo;
-      double th = 0, d = 0;
-      measure_line(line_, odo, side, th, d);
-      n.curb_heading_rad = static_cast<float>(th);
-      n.curb_distance_m = static_cast<float>(d);
-      n.params = curb_params_;
-      if (!add_node(n, now_ms)) { fail(now_ms, "the route is full"); return t; }
+      if (!add_node(curb_node(NodeType::curb_following, odo), now_ms)) { fail(now_ms, "the route is full"); return t; }
     }
     double desired = hold_heading_;
     if (follow) {
@@ -307,14 +312,11 @@ MissionTick Teacher::step_follow(std::int64_t now_ms, const Pose2& odo, const Pe
   // Stopped: the node once the base has come to rest.
   if (now_ms - sub_ms_ < 800) return t;
   Node n;
-  n.type = follow ? NodeType::curb_following : NodeType::blind;
-  n.pose = odo;
   if (follow) {
-    double th = 0, d = 0;
-    measure_line(line_, odo, side, th, d);
-    n.curb_heading_rad = static_cast<float>(th);
-    n.curb_distance_m = static_cast<float>(d);
-    n.params = curb_params_;
+    n = curb_node(NodeType::curb_following, odo);
+  } else {
+    n.type = NodeType::blind;
+    n.pose = odo;
   }
   if (!add_node(n, now_ms)) { fail(now_ms, "the route is full"); return t; }
   say("node %zu: %s at (%.2f, %.2f) m, %.1f deg%s", route_->nodes.size() - 1, to_string(n.type), n.pose.x_m, n.pose.y_m,

@@ -78,6 +78,7 @@ class Teacher {
   void say(const char* fmt, ...) __attribute__((format(printf, 2, 3)));
   void fail(std::int64_t now_ms, const char* what);
   void finish_command();
+  Node curb_node(NodeType type, const Pose2& odo) const;
   bool add_node(const Node& n, std::int64_t now_ms);  // logs it with the odometry pose at that moment
   MissionTick step_follow(std::int64_t now_ms, const Pose2& odo, const PerceptionResult* fresh, bool follow);
   MissionTick step_landmark(std::int64_t now_ms, const Pose2& odo, const PerceptionResult* fresh);
