@@ -2,7 +2,10 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <chrono>
 #include <cmath>
+#include <csignal>
+#include <thread>
 #include <cstdio>
 #include <memory>
 
@@ -10,6 +13,8 @@
 #include "eval_perception.hpp"
 #include "sim_mission.hpp"
 #include "omni_optics.hpp"
+#include "pioneer_sim.hpp"
+#include "pty_robot.hpp"
 #include "renderer.hpp"
 #include "scene.hpp"
 #include "sim_dog.hpp"
@@ -65,6 +70,53 @@ int render(const RenderOptions& o) {
   return 0;
 }
 
+// The simulated Pioneer alone on a pseudo-terminal, in real time: a peer for base-check and for the VM
+// test, where QEMU joins the guest's UART to this pty. The robot drives in an empty world.
+struct SimBaseOptions {
+  std::string scene = "default";  // for its odometry errors
+  std::string link;               // write the pty's path here (a test waits for it)
+  double seconds = 0;             // 0: until SIGTERM/SIGINT
+  double odometry_scale = 1.0;
+};
+
+volatile std::sig_atomic_t g_sim_base_stop = 0;
+
+int sim_base(const SimBaseOptions& o) {
+  const sim::Scene scene = sim::load_scene(sim::resolve_scene_path(o.scene));
+  sim::Odometry err = scene.odometry;
+  err.wheel_diameter_ratio = 1.0 + (err.wheel_diameter_ratio - 1.0) * o.odometry_scale;
+  err.wheelbase_ratio = 1.0 + (err.wheelbase_ratio - 1.0) * o.odometry_scale;
+  err.slip_sigma_per_sqrt_m *= o.odometry_scale;
+  sim::PioneerSim robot(nullptr, sim::BaseParams{}, err, scene.seed, sim::Pose2{});
+  sim::PtyRobot pty(robot);
+  if (pty.open() != hal::Status::ok) throw std::runtime_error("sim-base: cannot open a pseudo-terminal");
+  std::printf("sim-base: Pioneer simulator on %s\n", pty.device_path().c_str());
+  std::fflush(stdout);
+  if (!o.link.empty()) {
+    const std::string tmp = o.link + ".tmp";
+    std::FILE* f = std::fopen(tmp.c_str(), "w");
+    if (!f) throw std::runtime_error(o.link + ": cannot write");
+    std::fprintf(f, "%s\n", pty.device_path().c_str());
+    std::fclose(f);
+    std::rename(tmp.c_str(), o.link.c_str());
+  }
+  std::signal(SIGTERM, [](int) { g_sim_base_stop = 1; });
+  std::signal(SIGINT, [](int) { g_sim_base_stop = 1; });
+  const auto t0 = std::chrono::steady_clock::now();
+  for (;;) {
+    const std::int64_t now_us = std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - t0).count();
+    if (g_sim_base_stop || (o.seconds > 0 && now_us > o.seconds * 1e6)) break;
+    pty.service(now_us);
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  const sim::Pose2 t = robot.true_pose(), od = robot.odometry_pose();
+  std::printf("sim-base: true pose x %.3f m, y %.3f m, heading %.1f deg; robot odometry x %.3f, y %.3f, %.1f deg; travelled %.3f m; "
+              "%u commands, %u SIPs, %u bad packets\n",
+              t.x_m, t.y_m, t.heading_rad * 180 / M_PI, od.x_m, od.y_m, od.heading_rad * 180 / M_PI, robot.distance_travelled_m(),
+              robot.commands_handled(), robot.sips_sent(), robot.bad_packets());
+  return 0;
+}
+
 }  // namespace
 
 void add_board_tools(CLI::App& app, std::vector<std::pair<CLI::App*, CommandFn>>& out) {
@@ -95,6 +147,15 @@ void add_board_tools(CLI::App& app, std::vector<std::pair<CLI::App*, CommandFn>>
     sub->add_option("--out", opt->out, "output PNG")->capture_default_str();
     sub->add_option("--truth", opt->truth_out, "also write a false-colour PNG of the ground-truth object classes");
     out.emplace_back(sub, [opt]() { return render(*opt); });
+  }
+  {
+    auto opt = std::make_shared<SimBaseOptions>();
+    CLI::App* sub = app.add_subcommand("sim-base", "sim: the simulated Pioneer alone on a pseudo-terminal, in real time (a peer for base-check)");
+    sub->add_option("--scene", opt->scene, "scene whose odometry errors the robot has")->capture_default_str();
+    sub->add_option("--link", opt->link, "write the pseudo-terminal's path to this file");
+    sub->add_option("--seconds", opt->seconds, "stop after this long (0: at SIGTERM)")->capture_default_str();
+    sub->add_option("--odometry-scale", opt->odometry_scale, "multiply the scene's odometry errors")->capture_default_str();
+    out.emplace_back(sub, [opt]() { return sim_base(*opt); });
   }
   {
     auto path = std::make_shared<std::string>();

@@ -3,7 +3,7 @@ add_library(gd_hal_iface INTERFACE)
 target_include_directories(gd_hal_iface INTERFACE ${PROJECT_SOURCE_DIR}/hal/include ${PROJECT_SOURCE_DIR})
 
 # ARCOS packet codec and the host-side base link: pure code over a SerialPort.
-add_library(gd_pioneer STATIC pioneer/arcos_packet.cpp pioneer/sip.cpp pioneer/arcos_base_link.cpp)
+add_library(gd_pioneer STATIC pioneer/arcos_packet.cpp pioneer/sip.cpp pioneer/robot_info.cpp pioneer/arcos_base_link.cpp)
 target_link_libraries(gd_pioneer PUBLIC gd_hal_iface PRIVATE gd_warnings)
 
 # termios serial port: shared by the real dog (UART) and the simulated one (pty).
@@ -19,10 +19,18 @@ target_compile_definitions(gd_sim PRIVATE GUIDEDOG_SCENE_DIR="${PROJECT_SOURCE_D
 target_link_libraries(gd_sim PUBLIC gd_hal_iface gd_pioneer gd_serial yaml-cpp ${OpenCV_LIBS} util PRIVATE gd_warnings)
 target_include_directories(gd_sim SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
-# Board selected at link time.
-if(GUIDEDOG_BOARD STREQUAL "sim")
-  add_library(gd_board STATIC sim/sim_board_factory.cpp)
-  target_link_libraries(gd_board PUBLIC gd_sim PRIVATE gd_warnings)
-else()
-  message(FATAL_ERROR "GUIDEDOG_BOARD=${GUIDEDOG_BOARD}: only 'sim' exists so far (the linux board is issue 6)")
+# The real dog's devices: V4L2 camera, libgpiod 1.6 handle, the device configuration file.
+pkg_check_modules(GPIOD REQUIRED IMPORTED_TARGET libgpiod>=1.6)
+add_library(gd_linux STATIC linux/device_config.cpp linux/v4l2_camera.cpp linux/gpiod_handle.cpp linux/linux_board.cpp)
+target_link_libraries(gd_linux PUBLIC gd_hal_iface gd_serial PkgConfig::GPIOD PRIVATE yaml-cpp gd_warnings)
+
+# Boards (object libraries: Board::create is what gd_firmware asks of the link), one of which is linked
+# into guidedog (GUIDEDOG_BOARD); the other exists for the tests (the VM
+# test runs the linux board's build of the same firmware against real drivers).
+add_library(gd_board_sim OBJECT sim/sim_board_factory.cpp)
+target_link_libraries(gd_board_sim PUBLIC gd_sim PRIVATE gd_warnings)
+add_library(gd_board_linux OBJECT linux/linux_board_factory.cpp)
+target_link_libraries(gd_board_linux PUBLIC gd_linux PRIVATE gd_warnings)
+if(NOT GUIDEDOG_BOARD STREQUAL "sim" AND NOT GUIDEDOG_BOARD STREQUAL "linux")
+  message(FATAL_ERROR "GUIDEDOG_BOARD=${GUIDEDOG_BOARD}: sim or linux")
 endif()

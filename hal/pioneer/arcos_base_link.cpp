@@ -92,6 +92,10 @@ Status ArcosBaseLink::poll_once(std::int64_t now_us) {
         phase_start_us_ = now_us;
         return Status::timeout;
       }
+      if (config_requested_) {
+        send(arcos::command_int(arcos::CONFIG, 1));
+        config_requested_ = false;
+      }
       if (estop_requested_) {
         send(arcos::command(arcos::ESTOP));
         estop_requested_ = false;
@@ -127,6 +131,7 @@ void ArcosBaseLink::on_packet(const arcos::Packet& p, std::int64_t now_us) {
       return;
     case Phase::sync2:
       if (t != arcos::SYNC2) { phase_ = Phase::sync0; phase_start_us_ = now_us; send(arcos::command(arcos::SYNC0)); return; }
+      (void)arcos::decode_identity(p, identity_);  // names are for the log; a robot without them still drives
       send(arcos::command_int(arcos::OPEN, 1));
       send(arcos::command_int(arcos::ENABLE, 1));
       send(arcos::command_int(arcos::SETV, static_cast<int>(cfg_.max_vel_m_s * 1000)));
@@ -139,6 +144,10 @@ void ArcosBaseLink::on_packet(const arcos::Packet& p, std::int64_t now_us) {
       last_send_us_ = now_us;
       return;
     case Phase::running:
+      if (t == arcos::kConfigPac) {
+        if (!arcos::decode_config(p, config_)) ++counters_.bad_sips;  // malformed robot packets are counted together
+        return;
+      }
       if (t == arcos::kSipStopped || t == arcos::kSipMoving) {
         arcos::Sip s;
         if (!arcos::decode_sip(p, s)) { ++counters_.bad_sips; return; }

@@ -5,6 +5,7 @@
 #include "arcos_packet.hpp"
 #include "hal/base_link.hpp"
 #include "hal/serial_port.hpp"
+#include "robot_info.hpp"
 #include "sip.hpp"
 
 namespace gd::hal {
@@ -30,6 +31,11 @@ class ArcosBaseLink final : public BaseLink {
   void reconnect() { shut_down_ = false; phase_ = Phase::closed; }
   const BaseState& state() const override { return state_; }
   const BaseLinkCounters& counters() const override { return counters_; }
+  // What the robot said of itself in the handshake (SYNC2), and its CONFIGpac once request_config() was
+  // answered (commissioning: base-check). request_config() is ignored until the link runs.
+  const arcos::RobotIdentity& identity() const { return identity_; }
+  void request_config() { config_requested_ = true; }
+  const arcos::RobotConfig& robot_config() const { return config_; }
 
  private:
   Status poll_once(std::int64_t now_us);
@@ -51,6 +57,9 @@ class ArcosBaseLink final : public BaseLink {
   bool shut_down_ = false;  // after disconnect(): poll() does nothing until reconnect()
   bool have_last_ = false;
   arcos::Sip last_sip_{};
+  arcos::RobotIdentity identity_{};
+  arcos::RobotConfig config_{};
+  bool config_requested_ = false;
 };
 
 }  // namespace gd::hal

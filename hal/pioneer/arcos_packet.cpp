@@ -1,6 +1,8 @@
 // ARCOS/P2OS packet framing: checksum, command encoders and the streaming receiver.
 #include "arcos_packet.hpp"
 
+#include <algorithm>
+
 #include <cassert>
 #include <cstdlib>
 
@@ -108,6 +110,21 @@ bool Receiver::push(std::uint8_t b, Packet& out) {
 void Writer::put(std::uint8_t v) {
   assert(n_ < buf_.size());
   buf_[n_++] = v;
+}
+
+bool Reader::cstr(char* out, std::size_t capacity) {
+  std::size_t n = 0;
+  while (pos_ < d_.size()) {
+    const std::uint8_t c = d_[pos_++];
+    if (c == 0) {
+      if (capacity) out[std::min(n, capacity - 1)] = 0;
+      return true;
+    }
+    if (n + 1 < capacity) out[n] = static_cast<char>(c);
+    ++n;
+  }
+  if (capacity) out[std::min(n, capacity - 1)] = 0;
+  return false;
 }
 
 bool Reader::u8(std::uint8_t& v) {

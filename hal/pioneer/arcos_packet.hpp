@@ -106,6 +106,8 @@ class Reader {
   bool u16(std::uint16_t& v);
   bool i16(std::int16_t& v);
   bool u32(std::uint32_t& v);
+  // A NUL-terminated string into out (truncated to fit, always terminated); false if no NUL is left.
+  bool cstr(char* out, std::size_t capacity);
 
  private:
   std::span<const std::uint8_t> d_;

@@ -14,7 +14,7 @@ add_dependencies(sil_teach_repeat guidedog)
 target_link_libraries(sil_teach_repeat PRIVATE gd_mission nlohmann_json::nlohmann_json)
 # The whole firmware in-process with a counting operator new (see tests/alloc_counter.hpp).
 gd_test(sil_dog_no_alloc sil test_dog_no_alloc.cpp)
-target_link_libraries(sil_dog_no_alloc PRIVATE gd_firmware gd_firmware_sim gd_board)
+target_link_libraries(sil_dog_no_alloc PRIVATE gd_firmware gd_firmware_sim gd_board_sim)
 target_compile_options(sil_dog_no_alloc PRIVATE -Wno-mismatched-new-delete)
 gd_test(sil_service sil test_service.cpp)
 add_dependencies(sil_service guidedog)

@@ -5,7 +5,11 @@
 
 #include "../golden_bytes.hpp"
 #include "hal/pioneer/arcos_packet.hpp"
+#include "hal/pioneer/robot_info.hpp"
 #include "hal/pioneer/sip.hpp"
+
+#include <cstdio>
+#include <vector>
 
 namespace gd {
 namespace {
@@ -152,6 +156,75 @@ TEST(Sip, FifteenBitOdometryWrapFollowsAria) {
   EXPECT_EQ(arcos::wrap_delta_15bit(0x7FBD, 0x0021), -0x64);
   EXPECT_EQ(arcos::wrap_delta_15bit(1000, 900), 100);
   EXPECT_EQ(arcos::wrap_delta_angle(-2040, 2040), 16);
+}
+
+}  // namespace
+}  // namespace gd
+
+// The robot's self-description: AMRISim's CONFIG reply (golden bytes of the protocol document, §6.2) and
+// the SYNC2 strings; a truncated CONFIGpac is refused.
+namespace gd {
+namespace {
+
+arcos::Packet packet_from_hex(const char* hex) {
+  arcos::Packet p;
+  unsigned v = 0;
+  int n = 0;
+  while (std::sscanf(hex, "%2x%n", &v, &n) == 1) {
+    p.bytes[p.size++] = static_cast<std::uint8_t>(v);
+    hex += n;
+    while (*hex == ' ' || *hex == '\n') ++hex;
+  }
+  return p;
+}
+
+constexpr const char* kAmrisimConfig =
+    "FA FB 7C 20 50 69 6F 6E 65 65 72 00 70 33 64 78 2D 73 68 00 53 49 4D 00 00 0F 27 0F 27 0F 27 0F 27 90 01 "
+    "41 4D 52 49 53 69 6D 00 64 00 00 00 00 01 00 01 00 00 00 00 D0 07 00 00 00 00 00 00 00 00 00 96 00 B8 0B "
+    "64 00 64 00 00 00 00 00 00 00 2C 01 2C 01 00 00 00 00 00 00 00 00 00 00 02 00 00 00 00 00 00 00 00 00 53 "
+    "2E 30 00 00 00 00 00 00 0F 27 0F 27 00 00 00 00 00 00 00 00 77 85";
+
+TEST(RobotInfo, DecodesAmrisimsConfigReply) {
+  const arcos::Packet p = packet_from_hex(kAmrisimConfig);
+  ASSERT_EQ(p.size, 127u);
+  arcos::RobotConfig c;
+  ASSERT_TRUE(arcos::decode_config(p, c));
+  EXPECT_STREQ(c.type.data(), "Pioneer");
+  EXPECT_STREQ(c.subtype.data(), "p3dx-sh");
+  EXPECT_STREQ(c.serial.data(), "SIM");
+  EXPECT_STREQ(c.name.data(), "AMRISim");
+  EXPECT_EQ(c.sip_cycle_ms, 100);
+  EXPECT_EQ(c.watchdog_ms, 2000);
+  EXPECT_EQ(c.rotvel_max_deg_s, 150);
+  EXPECT_EQ(c.transvel_max_mm_s, 3000);
+  EXPECT_EQ(c.rot_accel, 100);
+  EXPECT_EQ(c.rot_decel, 100);
+  EXPECT_EQ(c.trans_accel, 300);
+  EXPECT_EQ(c.trans_decel, 300);
+  ASSERT_TRUE(c.has_firmware);
+  EXPECT_STREQ(c.firmware.data(), "S.0");
+}
+
+TEST(RobotInfo, TruncatedConfigIsRefusedWhole) {
+  const arcos::Packet full = packet_from_hex(kAmrisimConfig);
+  // Re-frame the first 40 data bytes (a valid packet whose CONFIG body stops in the middle).
+  std::vector<std::uint8_t> td(full.bytes.begin() + 3, full.bytes.begin() + 3 + 40);
+  const arcos::Packet cut = arcos::frame(td);
+  arcos::RobotConfig c;
+  EXPECT_FALSE(arcos::decode_config(cut, c));
+  EXPECT_FALSE(c.valid);
+}
+
+TEST(RobotInfo, DecodesTheSync2Strings) {
+  const std::uint8_t td[] = {arcos::SYNC2, 'A', 'M', 'R', 'I', 'S', 'i', 'm', 0, 'P', 'i', 'o', 'n', 'e', 'e', 'r', 0, 'p', '3', 'd', 'x', '-', 's', 'h', 0};
+  const arcos::Packet p = arcos::frame(td);
+  arcos::RobotIdentity id;
+  ASSERT_TRUE(arcos::decode_identity(p, id));
+  EXPECT_STREQ(id.name.data(), "AMRISim");
+  EXPECT_STREQ(id.robot_class.data(), "Pioneer");
+  EXPECT_STREQ(id.subclass.data(), "p3dx-sh");
+  const std::uint8_t bad[] = {arcos::SYNC2, 'A', 'M', 0, 'P'};
+  EXPECT_FALSE(arcos::decode_identity(arcos::frame(bad), id));
 }
 
 }  // namespace
