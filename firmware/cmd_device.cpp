@@ -137,8 +137,9 @@ int camera_check(CameraCheckArgs a) {
   std::printf("  streaming %dx%d %s, exposure through %s, range %.2f..%.2f ms\n", cam.width_px(), cam.height_px(), cam.pixel_format(),
               hal::to_string(cam.exposure_control()), range.min_ms, range.max_ms);
   hal::FrameView f;
+  hal::MonotonicClock wall;
   int got = 0;
-  std::int64_t first_us = 0, last_us = 0;
+  std::int64_t first_us = 0, last_us = 0, wall_first_us = 0, wall_last_us = 0;
   double last_mean = 0;
   for (int i = 0; i < a.frames * 3 && got < a.frames; ++i) {
     const hal::Status s = cam.acquire(f, 2000);
@@ -146,8 +147,9 @@ int camera_check(CameraCheckArgs a) {
       std::fprintf(stderr, "camera-check: FAIL no frame (%s) %s\n", hal::to_string(s), cam.last_error().c_str());
       return 1;
     }
-    if (got == 0) first_us = f.timestamp_us;
+    if (got == 0) { first_us = f.timestamp_us; wall_first_us = wall.now_us(); }
     last_us = f.timestamp_us;
+    wall_last_us = wall.now_us();
     last_mean = mean_intensity(f);
     if (++got == a.frames && !a.out.empty()) {
       cv::Mat rgb(f.height_px, f.width_px, CV_8UC3, const_cast<std::uint8_t*>(f.rgb), static_cast<std::size_t>(f.stride_bytes)), bgr;
@@ -157,7 +159,9 @@ int camera_check(CameraCheckArgs a) {
     cam.release(f);
   }
   const double fps = got > 1 && last_us > first_us ? (got - 1) * 1e6 / static_cast<double>(last_us - first_us) : 0;
-  std::printf("  captured %d frames, %.1f fps, mean intensity %.1f%s%s\n", got, fps, last_mean, a.out.empty() ? "" : ", saved ", a.out.c_str());
+  const double wall_fps = got > 1 && wall_last_us > wall_first_us ? (got - 1) * 1e6 / static_cast<double>(wall_last_us - wall_first_us) : 0;
+  std::printf("  captured %d frames, %.1f fps by the device's timestamps, %.1f fps as received, mean intensity %.1f%s%s\n", got, fps, wall_fps,
+              last_mean, a.out.empty() ? "" : ", saved ", a.out.c_str());
   if (!a.sweep) return 0;
   // Sweep: set each exposure, then watch the frames until the picture settles; the frame where it moved
   // is the camera's exposure latency (what camera.exposure_latency_frames should say).

@@ -272,6 +272,8 @@ Status V4l2Camera::acquire(FrameView& out, int timeout_ms) {
   }
   out.sequence = b.sequence;
   out.timestamp_us = static_cast<std::int64_t>(b.timestamp.tv_sec) * 1000000 + b.timestamp.tv_usec;  // CLOCK_MONOTONIC
+  if (out.timestamp_us == 0 || (b.flags & V4L2_BUF_FLAG_TIMESTAMP_MASK) != V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC)
+    out.timestamp_us = now_us();  // a driver without monotonic timestamps: the time we got it is close enough
   out.exposure_ms = exposure_ms_;
   out.buffer_index = held_;
   ++counters_.frames;

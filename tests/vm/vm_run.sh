@@ -1,0 +1,85 @@
+#!/usr/bin/env bash
+# The real-driver test: boots Debian's kernel in QEMU (TCG, no KVM needed) and runs the linux board's
+# guidedog in it against vivid, gpio-sim and the guest's 8250 UART, which QEMU joins to the simulated
+# Pioneer (`guidedog sim-base`) on a host pseudo-terminal.
+#   vm_run.sh --firmware LINUX_GUIDEDOG --sim SIM_GUIDEDOG [--out DIR] [--break camera|gpio|uart]
+# Exit 0: every part passed (with --break X: X failed and the other parts passed, i.e. the test notices).
+# Exit 77: this machine cannot run it (no qemu, VM not prepared by vm_prepare.sh, no pseudo-terminals).
+set -uo pipefail
+HERE=$(cd "$(dirname "$0")" && pwd)
+CACHE=${GUIDEDOG_VM_CACHE:-/var/cache/guidedog-vm}
+FW="" SIM="" OUT="" BREAK="" TIMEOUT=${GUIDEDOG_VM_TIMEOUT:-420}
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --firmware) FW=$2; shift 2 ;;
+    --sim) SIM=$2; shift 2 ;;
+    --out) OUT=$2; shift 2 ;;
+    --break) BREAK=$2; shift 2 ;;
+    *) echo "vm_run: unknown argument $1" >&2; exit 2 ;;
+  esac
+done
+[ -x "$FW" ] && [ -x "$SIM" ] || { echo "vm_run: --firmware and --sim must be executables" >&2; exit 2; }
+case "$BREAK" in ""|camera|gpio|uart) ;; *) echo "vm_run: --break camera|gpio|uart" >&2; exit 2 ;; esac
+skip() { echo "vm_run: SKIP: $*"; exit 77; }
+command -v qemu-system-x86_64 >/dev/null || skip "qemu-system-x86_64 is not installed (tests/vm/vm_prepare.sh installs it)"
+[ -s "$CACHE/ready" ] || skip "the VM is not prepared in $CACHE (run tests/vm/vm_prepare.sh as root with Debian's mirrors)"
+KV=$(cat "$CACHE/ready"); W="$CACHE/$KV"
+[ -s "$W/vmlinux" ] && [ -s "$W/initramfs.gz" ] || skip "incomplete VM cache in $W"
+[ -c /dev/ptmx ] || skip "no pseudo-terminals"
+OUT=${OUT:-$(mktemp -d /tmp/guidedog-vm.XXXXXX)}
+rm -rf "$OUT" && mkdir -p "$OUT/share/lib"
+SHARE="$OUT/share"
+
+# The firmware and the libraries it links, by value (the guest has no Debian userland): run through the
+# host's own dynamic loader with --library-path.
+cp -L "$FW" "$SHARE/guidedog"
+ldd "$FW" | grep -o '/[^ ]*' | sort -u | while read -r lib; do cp -L "$lib" "$SHARE/lib/$(basename "$lib")"; done
+[ -e "$SHARE/lib/ld-linux-x86-64.so.2" ] || { echo "vm_run: no x86-64 loader among the libraries" >&2; exit 2; }
+install -m755 "$HERE/guest_test.sh" "$SHARE/guest_test.sh"
+
+# The simulated Pioneer on a host pty, joined to the guest's second UART (ttyS1).
+"$SIM" sim-base --link "$OUT/base.link" --seconds "$TIMEOUT" > "$OUT/sim_base.log" 2>&1 &
+SIM_PID=$!
+trap 'kill $SIM_PID 2>/dev/null' EXIT
+for _ in $(seq 50); do [ -s "$OUT/base.link" ] && break; sleep 0.1; done
+[ -s "$OUT/base.link" ] || { echo "vm_run: sim-base did not start:"; cat "$OUT/sim_base.log"; exit 1; }
+PTS=$(cat "$OUT/base.link")
+BASE_SERIAL="$PTS"
+[ "$BREAK" = uart ] && BASE_SERIAL=null  # the guest's ttyS1 exists but leads nowhere
+
+echo "vm_run: kernel $KV, base simulator on $PTS, break: ${BREAK:-none}"
+start=$(date +%s.%N)
+timeout "$TIMEOUT" qemu-system-x86_64 -accel tcg,thread=multi -smp 1 -m 1536 -cpu max \
+  -nodefaults -no-user-config -display none -no-reboot -monitor none \
+  -serial stdio -serial "$BASE_SERIAL" \
+  -kernel "$W/vmlinux" -initrd "$W/initramfs.gz" \
+  -append "console=ttyS0 panic=-1 quiet loglevel=4 rdinit=/init ${BREAK:+gd.break=$BREAK}" \
+  -device isa-debug-exit,iobase=0xf4,iosize=0x04 \
+  -virtfs local,path="$SHARE",mount_tag=host,security_model=none,id=host \
+  < /dev/null > "$OUT/serial.log" 2>&1
+qrc=$?
+wall=$(awk "BEGIN{printf \"%.1f\", $(date +%s.%N) - $start}")
+kill -TERM $SIM_PID 2>/dev/null; wait $SIM_PID 2>/dev/null
+tr -d '\r' < "$OUT/serial.log" | sed 's/^/  vm| /'
+sed 's/^/  host| /' "$OUT/sim_base.log"
+echo "vm_run: qemu exit $qrc after $wall s"
+grep -q "GD_RESULT=" "$OUT/serial.log" || { echo "vm_run: FAIL no result from the guest (crash or timeout)"; exit 1; }
+
+status() { tr -d '\r' < "$OUT/serial.log" | sed -n "s/^GD_PART $1 \([a-zA-Z]*\).*/\1/p" | tail -1; }
+ok=1
+for p in camera handle uart; do
+  s=$(status $p)
+  want=ok
+  { [ "$p" = "$BREAK" ] || { [ "$BREAK" = gpio ] && [ "$p" = handle ]; }; } && want=FAIL
+  if [ "$s" != "$want" ]; then echo "vm_run: part $p is '${s:-missing}', expected $want"; ok=0; fi
+done
+# The host's ground truth of the drive base-check made across the UART: forward 1 m, left 90 deg, 1 m back
+# ends at (1, -1) facing +y; the odometry errors of the default scene are inside these bounds.
+if [ -z "$BREAK" ] || [ "$BREAK" != uart ]; then
+  read -r tx ty th < <(sed -n 's/.*true pose x \([-0-9.]*\) m, y \([-0-9.]*\) m, heading \([-0-9.]*\) deg.*/\1 \2 \3/p' "$OUT/sim_base.log")
+  if ! awk -v x="${tx:-99}" -v y="${ty:-99}" -v h="${th:-999}" 'BEGIN{exit !((x-1)^2 < 0.05^2 && (y+1)^2 < 0.05^2 && (h-90)^2 < 3^2)}'; then
+    echo "vm_run: the simulated base did not end at (1, -1, 90 deg): (${tx:-?}, ${ty:-?}, ${th:-?})"; ok=0
+  fi
+fi
+[ $ok = 1 ] && echo "vm_run: PASS${BREAK:+ (the broken $BREAK was noticed, the rest passed)}" || echo "vm_run: FAIL"
+[ $ok = 1 ]
