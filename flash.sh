@@ -3,7 +3,11 @@
 #   ./flash.sh sim             runs the firmware on the simulated dog (the embedded default): the main job
 #   ./flash.sh --root DIR      installs into a staging root: the binary (GUIDEDOG_BIN, default the Release
 #                              build), the systemd unit, the scenes, the docs
-#   TARGET=user@host ./flash.sh   the real dog over ssh (needs the linux board and the aarch64 build: issue 6)
+#   TARGET=user@host ./flash.sh   the real dog over ssh: cross-builds for aarch64 (linux board), copies the
+#                              binary, unit and default configuration, keeps the dog's maps, calibration and
+#                              changed configuration, restarts the service, checks it came up, rolls back if not
+#   GUIDEDOG_BIN=FILE          install this binary instead of building one
+#   GUIDEDOG_SSH="ssh -p 2222" the ssh command (tests put a local stand-in here)
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -14,6 +18,7 @@ install_tree() {  # $1: root, $2: the guidedog binary
   install -d -m 0755 "$root/usr/share/guidedog/scenes"
   install -m 0644 hal/sim/scenes/*.yaml "$root/usr/share/guidedog/scenes/"
   install -D -m 0644 README.md "$root/usr/share/doc/guidedog/README.md"
+  install -D -m 0644 hal/linux/config/device.yaml "$root/etc/guidedog/device.yaml"
   # The dog's maps and calibration live in /var/lib/guidedog (the unit's StateDirectory): never touched here.
 }
 
@@ -38,14 +43,30 @@ case "${1:-}" in
       echo "usage: ./flash.sh sim | ./flash.sh --root DIR | TARGET=user@host ./flash.sh" >&2
       exit 2
     fi
-    # The linux board (V4L2 camera, termios Pioneer, libgpiod handle) is issue 6: refuse rather than
-    # install a firmware that would drive the simulated dog on the real one.
-    if [ ! -f hal/linux/linux_board_factory.cpp ]; then
-      echo "flash.sh: the real-device board (hal/linux) is not built yet (issue 6); nothing to flash" >&2
+    bin=${GUIDEDOG_BIN:-}
+    if [ -z "$bin" ]; then
+      # The dog's build: aarch64, the linux board linked in (never the simulated one).
+      ./toolchain/aarch64_sysroot.sh
+      cmake -S . -B build/aarch64 -DCMAKE_TOOLCHAIN_FILE=toolchain/aarch64-linux-gnu.cmake -DCMAKE_BUILD_TYPE=Release \
+        -DGUIDEDOG_TESTS=OFF -DGUIDEDOG_BENCH=OFF >/dev/null
+      cmake --build build/aarch64 -j"$(nproc)" --target guidedog
+      bin=build/aarch64/firmware/guidedog
+    fi
+    ssh_cmd=${GUIDEDOG_SSH:-ssh}
+    sudo=${GUIDEDOG_REMOTE_SUDO-sudo}
+    stage=$(mktemp -d)
+    trap 'rm -rf "$stage"' EXIT
+    install_tree "$stage/root" "$bin"
+    tar -C "$stage/root" -czf "$stage/guidedog.tgz" .
+    echo "flash.sh: copying to $host"
+    $ssh_cmd "$host" "cat > /tmp/guidedog-flash.tgz" < "$stage/guidedog.tgz"
+    echo "flash.sh: installing and restarting guidedog on $host"
+    if $ssh_cmd "$host" "$sudo sh -s -- /tmp/guidedog-flash.tgz; rc=\$?; rm -f /tmp/guidedog-flash.tgz; exit \$rc" < toolchain/remote_install.sh; then
+      echo "flash.sh: $host runs the new firmware"
+    else
+      echo "flash.sh: the new firmware did not come up on $host (rolled back where it could)" >&2
       exit 1
     fi
-    echo "flash.sh: deployment to $host is issue 6" >&2
-    exit 1
     ;;
   *)
     echo "usage: ./flash.sh sim | ./flash.sh --root DIR | TARGET=user@host ./flash.sh" >&2

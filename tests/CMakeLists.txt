@@ -16,3 +16,10 @@ add_subdirectory(vm)
 if(GUIDEDOG_BENCH)
   add_subdirectory(bench)
 endif()
+
+# The cross build (aarch64, linux board) runs the unit tier under qemu-aarch64-static, and the device's
+# binary itself once: it starts and validates the shipped device configuration.
+if(CMAKE_CROSSCOMPILING)
+  add_test(NAME unit.guidedog_aarch64_check_config COMMAND guidedog check-config ${PROJECT_SOURCE_DIR}/hal/linux/config/device.yaml)
+  set_tests_properties(unit.guidedog_aarch64_check_config PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "device.yaml: OK")
+endif()

@@ -22,3 +22,6 @@ echo "== release build =="
 cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DGUIDEDOG_WERROR=ON >/dev/null
 cmake --build build/release -j"$jobs"
 (cd build/release && ctest -j"$jobs" --output-on-failure --timeout 600)
+
+echo "== aarch64 cross build, unit tests under qemu-user =="
+./toolchain/cross_test.sh

@@ -163,5 +163,46 @@ TEST(ParentFaults, AGarbledByteNowAndThenIsNotAFault) {
   EXPECT_GT(r.link->counters().bad_packets + r.link->counters().bad_sips + r.link->counters().junk_bytes, 0u);
 }
 
+// A pulled camera or serial line stops the dog (above); when the device comes back the fault goes, the
+// user's go clears the safe stop (refused while the device is still away) and the dog can go again.
+TEST(ParentFaults, APulledDeviceRecoversWhenItReturns) {
+  struct Pull {
+    const char* name;
+    mission::Fault fault;
+    std::function<void(Rig&, bool)> set_away;
+  };
+  const Pull pulls[] = {
+      {"serial line", mission::Fault::link_lost, [](Rig& r, bool away) { r.dog->pty().set_unplugged(away); }},
+      {"camera", mission::Fault::camera_stalled, [](Rig& r, bool away) { r.dog->sim_camera().set_stalled(away); }},
+  };
+  for (const Pull& p : pulls) {
+    SCOPED_TRACE(p.name);
+    Rig r;
+    r.start_navigating();
+    p.set_away(r, true);
+    for (int k = 0; k < 60 && r.sm->state() != mission::State::safe_stop; ++k) r.tick();
+    ASSERT_EQ(r.sm->state(), mission::State::safe_stop);
+    EXPECT_EQ(r.sm->fault(), p.fault);
+    for (int k = 0; k < 20; ++k) r.tick();
+    const std::int64_t now = r.dog->clock().now_us() / 1000;
+    EXPECT_FALSE(r.sm->fire(mission::Trigger::clear, now)) << "cleared while the device is still away";
+    EXPECT_EQ(r.sm->state(), mission::State::safe_stop);
+    p.set_away(r, false);
+    // The link re-handshakes after its retry pause; frames flow again at once.
+    bool cleared = false;
+    for (int k = 0; k < 100 && !cleared; ++k) {
+      r.tick();
+      cleared = r.sm->fire(mission::Trigger::clear, r.dog->clock().now_us() / 1000);
+    }
+    ASSERT_TRUE(cleared);
+    EXPECT_EQ(r.sm->state(), mission::State::idle);
+    EXPECT_TRUE(r.link->state().connected);
+    ASSERT_TRUE(r.sm->fire(mission::Trigger::go, r.dog->clock().now_us() / 1000));
+    for (int k = 0; k < 30; ++k) r.tick();
+    EXPECT_EQ(r.sm->state(), mission::State::navigate);
+    EXPECT_GT(r.dog->base().velocity_m_s(), 0.1);  // moving again
+  }
+}
+
 }  // namespace
 }  // namespace gd

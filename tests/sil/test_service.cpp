@@ -39,13 +39,15 @@ TEST(Service, FlashRootInstallsTheTreeFileByFile) {
   fs::remove_all(root);
   ASSERT_EQ(sh("GUIDEDOG_BIN=" + kBin + " " + kSrc + "/flash.sh --root " + root.string() + " > /dev/null"), 0);
   struct Want { const char* path; unsigned mode; };
-  for (const Want& w : {Want{"usr/bin/guidedog", 0755}, Want{"lib/systemd/system/guidedog.service", 0644}, Want{"usr/share/guidedog/scenes/default.yaml", 0644},
+  for (const Want& w : {Want{"usr/bin/guidedog", 0755}, Want{"lib/systemd/system/guidedog.service", 0644}, Want{"etc/guidedog/device.yaml", 0644}, Want{"usr/share/guidedog/scenes/default.yaml", 0644},
                         Want{"usr/share/guidedog/scenes/calibration.yaml", 0644}, Want{"usr/share/doc/guidedog/README.md", 0644}}) {
     struct stat st {};
     ASSERT_EQ(::stat((root / w.path).c_str(), &st), 0) << w.path;
     EXPECT_EQ(st.st_mode & 0777, w.mode) << w.path;
   }
   EXPECT_EQ(test::slurp((root / "usr/bin/guidedog").string()), test::slurp(kBin));
+  // The installed configuration is one the firmware accepts.
+  EXPECT_EQ(sh(kBin + " check-config " + (root / "etc/guidedog/device.yaml").string() + " > /dev/null"), 0);
   // Nothing of the dog's state is installed (its maps and calibration are never overwritten).
   EXPECT_FALSE(fs::exists(root / "var"));
   const std::string unit = test::slurp((root / "lib/systemd/system/guidedog.service").string());
@@ -151,6 +153,70 @@ TEST(Service, SigtermStopsTheBaseAndEndsCleanly) {
   ASSERT_EQ(std::sscanf(last.c_str(), "%lf,%lf,%lf", &t2, &x2, &y2), 3);
   EXPECT_NEAR(x1, x2, 1e-6);
   EXPECT_NEAR(y1, y2, 1e-6);
+}
+
+// TARGET=user@host flash.sh against a stand-in dog: ssh runs the command here, systemctl "starts" the
+// installed binary (its check-config must pass) and journalctl reports what that printed at error priority.
+struct FakeDog {
+  fs::path dir, root, bin;
+  explicit FakeDog(const char* name) : dir(test::temp_path(name)), root(dir / "root"), bin(dir / "bin") {
+    fs::remove_all(dir);
+    fs::create_directories(bin);
+    fs::create_directories(root / "var/lib/guidedog/routes");
+    { std::ofstream(root / "var/lib/guidedog/routes/home.route") << "the trainer's route\n"; }
+    write("ssh", "#!/bin/sh\nshift\nexec sh -c \"$*\"\n");
+    write("systemctl",
+          "#!/bin/sh\nS=\"$GUIDEDOG_ROOT/../systemd_state\"\ncase \"$1\" in\n"
+          "  restart) if \"$GUIDEDOG_ROOT/usr/bin/guidedog\" check-config \"$GUIDEDOG_ROOT/etc/guidedog/device.yaml\" > \"$S.out\" 2> \"$S.err\"; then echo active > \"$S\"; else echo failed > \"$S\"; fi ;;\n"
+          "  is-active) cat \"$S\" ;;\n"
+          "  show) case \"$4\" in ExecMainStartTimestampMonotonic) echo 100 ;; *) grep -q active \"$S\" && echo 200 || echo 0 ;; esac ;;\n"
+          "  *) ;;\nesac\n");
+    write("journalctl", "#!/bin/sh\nS=\"$GUIDEDOG_ROOT/../systemd_state\"\ncase \"$*\" in *\"-p err\"*) cat \"$S.err\" ;; *) cat \"$S.err\" \"$S.out\" ;; esac\n");
+  }
+  void write(const char* name, const std::string& text) {
+    { std::ofstream(bin / name) << text; }
+    fs::permissions(bin / name, fs::perms::owner_all | fs::perms::group_read | fs::perms::others_read);
+  }
+  int flash(const std::string& binary, const std::string& log) {
+    return sh("PATH=" + bin.string() + ":$PATH GUIDEDOG_ROOT=" + root.string() + " GUIDEDOG_CHECK_S=2 GUIDEDOG_REMOTE_SUDO= GUIDEDOG_SSH=ssh GUIDEDOG_BIN=" +
+              binary + " TARGET=dog@guidedog " + kSrc + "/flash.sh > " + log + " 2>&1");
+  }
+};
+
+TEST(Flash, TargetInstallsKeepsTheDogsStateAndItsChangedConfiguration) {
+  FakeDog dog("gd_flash_target");
+  const std::string log = (dog.dir / "flash.log").string();
+  ASSERT_EQ(dog.flash(kBin, log), 0) << test::slurp(log);
+  EXPECT_NE(test::slurp(log).find("guidedog is up"), std::string::npos) << test::slurp(log);
+  EXPECT_EQ(test::slurp((dog.root / "usr/bin/guidedog").string()), test::slurp(kBin));
+  EXPECT_TRUE(fs::exists(dog.root / "lib/systemd/system/guidedog.service"));
+  EXPECT_EQ(test::slurp((dog.root / "etc/guidedog/device.yaml").string()), test::slurp(kSrc + "/hal/linux/config/device.yaml"));
+  EXPECT_EQ(test::slurp((dog.root / "var/lib/guidedog/routes/home.route").string()), "the trainer's route\n");
+  // The engineer changes the dog's configuration; the next flash keeps it and puts the default beside it.
+  std::string changed = test::slurp((dog.root / "etc/guidedog/device.yaml").string());
+  changed.replace(changed.find("port: /dev/ttyS0"), 16, "port: /dev/ttyUSB0");
+  { std::ofstream(dog.root / "etc/guidedog/device.yaml") << changed; }
+  ASSERT_EQ(dog.flash(kBin, log), 0) << test::slurp(log);
+  EXPECT_EQ(test::slurp((dog.root / "etc/guidedog/device.yaml").string()), changed);
+  EXPECT_TRUE(fs::exists(dog.root / "etc/guidedog/device.yaml.default"));
+  EXPECT_EQ(test::slurp((dog.root / "var/lib/guidedog/routes/home.route").string()), "the trainer's route\n");
+}
+
+TEST(Flash, ANewBinaryThatDoesNotComeUpIsRolledBack) {
+  FakeDog dog("gd_flash_rollback");
+  const std::string log = (dog.dir / "flash.log").string();
+  ASSERT_EQ(dog.flash(kBin, log), 0) << test::slurp(log);
+  // A broken build: it starts and dies at once, saying so at error priority.
+  const fs::path broken = dog.dir / "broken_guidedog";
+  { std::ofstream(broken) << "#!/bin/sh\necho 'guidedog: cannot open /dev/video0' >&2\nexit 1\n"; }
+  fs::permissions(broken, fs::perms::owner_all);
+  EXPECT_EQ(dog.flash(broken.string(), log), 1) << test::slurp(log);
+  const std::string out = test::slurp(log);
+  EXPECT_NE(out.find("did not come up"), std::string::npos) << out;
+  EXPECT_NE(out.find("cannot open /dev/video0"), std::string::npos) << out;  // the journal is shown
+  EXPECT_NE(out.find("the previous firmware runs again"), std::string::npos) << out;
+  EXPECT_EQ(test::slurp((dog.root / "usr/bin/guidedog").string()), test::slurp(kBin));  // the old binary is back
+  EXPECT_EQ(test::slurp((dog.root / "var/lib/guidedog/routes/home.route").string()), "the trainer's route\n");
 }
 
 }  // namespace

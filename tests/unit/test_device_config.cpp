@@ -4,6 +4,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <cctype>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -85,7 +86,12 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCase{"missing line", "    vibration: { offset: 24 }\n", "", "gpio.outputs.vibration: missing"},
                       BadCase{"speed", "max_speed_m_s: 0.6", "max_speed_m_s: 3", "base.max_speed_m_s"},
                       BadCase{"relative state dir", "state_dir: /var/lib/guidedog", "state_dir: state", "state_dir: must be an absolute"},
-                      BadCase{"not yaml", "camera:\n", "camera: [\n", "not valid YAML"}));
+                      BadCase{"not yaml", "camera:\n", "camera: [\n", "not valid YAML"}),
+    [](const ::testing::TestParamInfo<BadCase>& i) {
+      std::string n = i.param.what;
+      for (char& c : n) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+      return n;
+    });
 
 TEST(DeviceConfig, TruncatedOrMissingFilesAreRefused) {
   const std::string full = shipped_text();
