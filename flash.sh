@@ -19,6 +19,8 @@ install_tree() {  # $1: root, $2: the guidedog binary
   install -m 0644 hal/sim/scenes/*.yaml "$root/usr/share/guidedog/scenes/"
   install -D -m 0644 README.md "$root/usr/share/doc/guidedog/README.md"
   install -D -m 0644 hal/linux/config/device.yaml "$root/etc/guidedog/device.yaml"
+  install -D -m 0644 hal/linux/systemd/guidedog.sysusers "$root/usr/lib/sysusers.d/guidedog.conf"
+  install -D -m 0644 hal/linux/systemd/60-guidedog-gpio.rules "$root/usr/lib/udev/rules.d/60-guidedog-gpio.rules"
   # The dog's maps and calibration live in /var/lib/guidedog (the unit's StateDirectory): never touched here.
 }
 

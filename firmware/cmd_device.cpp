@@ -62,6 +62,7 @@ struct CameraCheckArgs {
   int frames = 10;
   std::string out = "camera-check.png";
   bool sweep = true;
+  double survive_s = 0;  // wait this long for a lost camera to come back
 };
 
 void list_device(int fd) {
@@ -136,16 +137,38 @@ int camera_check(CameraCheckArgs a) {
   const auto range = cam.exposure_range();
   std::printf("  streaming %dx%d %s, exposure through %s, range %.2f..%.2f ms\n", cam.width_px(), cam.height_px(), cam.pixel_format(),
               hal::to_string(cam.exposure_control()), range.min_ms, range.max_ms);
+  std::fflush(stdout);  // a supervising script waits for this line
   hal::FrameView f;
   hal::MonotonicClock wall;
   int got = 0;
   std::int64_t first_us = 0, last_us = 0, wall_first_us = 0, wall_last_us = 0;
   double last_mean = 0;
-  for (int i = 0; i < a.frames * 3 && got < a.frames; ++i) {
+  std::int64_t lost_at_us = -1;
+  int losses = 0;
+  for (int i = 0; i < a.frames * 3 + 1000 && got < a.frames; ++i) {
     const hal::Status s = cam.acquire(f, 2000);
     if (s != hal::Status::ok) {
+      // A camera that goes away: with --survive, wait for it to come back (the camera reopens it once a
+      // second), as the firmware does; else it is a failure.
+      if (a.survive_s > 0 && s == hal::Status::fault) {
+        if (lost_at_us < 0) {
+          lost_at_us = wall.now_us();
+          ++losses;
+          std::printf("  camera lost: %s\n", cam.last_error().c_str());
+          std::fflush(stdout);
+        }
+        if (wall.now_us() - lost_at_us < static_cast<std::int64_t>(a.survive_s * 1e6)) {
+          wall.sleep_until(wall.now_us() + 100000);
+          continue;
+        }
+      }
       std::fprintf(stderr, "camera-check: FAIL no frame (%s) %s\n", hal::to_string(s), cam.last_error().c_str());
       return 1;
+    }
+    if (lost_at_us >= 0) {
+      std::printf("  camera back after %.1f s (reopened %u times)\n", (wall.now_us() - lost_at_us) * 1e-6, cam.counters().reopens);
+      std::fflush(stdout);
+      lost_at_us = -1;
     }
     if (got == 0) { first_us = f.timestamp_us; wall_first_us = wall.now_us(); }
     last_us = f.timestamp_us;
@@ -162,6 +185,7 @@ int camera_check(CameraCheckArgs a) {
   const double wall_fps = got > 1 && wall_last_us > wall_first_us ? (got - 1) * 1e6 / static_cast<double>(wall_last_us - wall_first_us) : 0;
   std::printf("  captured %d frames, %.1f fps by the device's timestamps, %.1f fps as received, mean intensity %.1f%s%s\n", got, fps, wall_fps,
               last_mean, a.out.empty() ? "" : ", saved ", a.out.c_str());
+  if (losses) std::printf("  the camera was lost %d times and came back each time\n", losses);
   if (!a.sweep) return 0;
   // Sweep: set each exposure, then watch the frames until the picture settles; the frame where it moved
   // is the camera's exposure latency (what camera.exposure_latency_frames should say).
@@ -297,6 +321,7 @@ void add_device_commands(CLI::App& app, std::vector<std::pair<CLI::App*, Command
     sub->add_option("--frames", a->frames, "frames to capture")->capture_default_str();
     sub->add_option("--out", a->out, "PNG of the last frame (\"\": none)")->capture_default_str();
     sub->add_flag("!--no-sweep", a->sweep, "skip the exposure sweep");
+    sub->add_option("--survive", a->survive_s, "a camera that goes away mid-capture may come back within this many seconds");
     out.emplace_back(sub, [a] { return camera_check(*a); });
   }
   {

@@ -27,7 +27,12 @@ if [ -f "$ROOT/etc/guidedog/device.yaml" ]; then
 else
   install -m 0644 "$stage/etc/guidedog/device.yaml" "$ROOT/etc/guidedog/device.yaml"
 fi
+install -D -m 0644 "$stage/usr/lib/sysusers.d/guidedog.conf" "$ROOT/usr/lib/sysusers.d/guidedog.conf"
+install -D -m 0644 "$stage/usr/lib/udev/rules.d/60-guidedog-gpio.rules" "$ROOT/usr/lib/udev/rules.d/60-guidedog-gpio.rules"
 # /var/lib/guidedog (routes, calibration) is never touched.
+# The user and the GPIO group, and the chips' group applied now (not only at the next boot).
+if [ -z "$ROOT" ] && command -v systemd-sysusers >/dev/null; then systemd-sysusers guidedog.conf; fi
+if [ -z "$ROOT" ] && command -v udevadm >/dev/null; then udevadm control --reload && udevadm trigger --subsystem-match=gpio; fi
 
 healthy() {  # the unit is active, its watchdog was fed after the start, no error lines since the start
   since=$1

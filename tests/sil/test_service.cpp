@@ -39,7 +39,8 @@ TEST(Service, FlashRootInstallsTheTreeFileByFile) {
   fs::remove_all(root);
   ASSERT_EQ(sh("GUIDEDOG_BIN=" + kBin + " " + kSrc + "/flash.sh --root " + root.string() + " > /dev/null"), 0);
   struct Want { const char* path; unsigned mode; };
-  for (const Want& w : {Want{"usr/bin/guidedog", 0755}, Want{"lib/systemd/system/guidedog.service", 0644}, Want{"etc/guidedog/device.yaml", 0644}, Want{"usr/share/guidedog/scenes/default.yaml", 0644},
+  for (const Want& w : {Want{"usr/bin/guidedog", 0755}, Want{"lib/systemd/system/guidedog.service", 0644}, Want{"etc/guidedog/device.yaml", 0644},
+                        Want{"usr/lib/sysusers.d/guidedog.conf", 0644}, Want{"usr/lib/udev/rules.d/60-guidedog-gpio.rules", 0644}, Want{"usr/share/guidedog/scenes/default.yaml", 0644},
                         Want{"usr/share/guidedog/scenes/calibration.yaml", 0644}, Want{"usr/share/doc/guidedog/README.md", 0644}}) {
     struct stat st {};
     ASSERT_EQ(::stat((root / w.path).c_str(), &st), 0) << w.path;
@@ -48,6 +49,19 @@ TEST(Service, FlashRootInstallsTheTreeFileByFile) {
   EXPECT_EQ(test::slurp((root / "usr/bin/guidedog").string()), test::slurp(kBin));
   // The installed configuration is one the firmware accepts.
   EXPECT_EQ(sh(kBin + " check-config " + (root / "etc/guidedog/device.yaml").string() + " > /dev/null"), 0);
+  // The firmware's user comes with the groups of its devices (checked with systemd-sysusers where it exists).
+  if (sh("command -v systemd-sysusers > /dev/null 2>&1") == 0) {
+    const fs::path conf = root / "usr/lib/sysusers.d/guidedog.conf";
+    ASSERT_EQ(sh("systemd-sysusers --root=" + root.string() + " " + conf.string() + " > /dev/null 2>&1"), 0);
+    EXPECT_NE(test::slurp((root / "etc/passwd").string()).find("guidedog:x:"), std::string::npos);
+    const std::string groups = test::slurp((root / "etc/group").string());
+    for (const char* g : {"video:x:", "dialout:x:", "gpio:x:"}) {
+      const auto at = groups.find(g);
+      ASSERT_NE(at, std::string::npos) << g;
+      EXPECT_NE(groups.substr(at, groups.find('\n', at) - at).find("guidedog"), std::string::npos) << g;
+    }
+    fs::remove_all(root / "etc/passwd"), fs::remove_all(root / "etc/group"), fs::remove_all(root / "etc/shadow"), fs::remove_all(root / "etc/gshadow");
+  }
   // Nothing of the dog's state is installed (its maps and calibration are never overwritten).
   EXPECT_FALSE(fs::exists(root / "var"));
   const std::string unit = test::slurp((root / "lib/systemd/system/guidedog.service").string());

@@ -26,6 +26,19 @@ if [ -e /dev/video0 ]; then
   has $OUT/camera_1600.log "streaming 1600x1200 RGB3" || rc=1
   has $OUT/camera_640.log "intensity rises with exposure" || rc=1
   v4l2-ctl -d /dev/video0 -i 0 > /dev/null 2>&1
+  # The camera pulled in the middle of a capture (the driver unbound, as a USB camera unplugged), then back.
+  $GD camera-check --device /dev/video0 --width 640 --height 480 --format YUYV --fps 25 --exposure brightness \
+      --frames 100 --no-sweep --survive 20 --out "" > $OUT/camera_pull.log 2>&1 &
+  pid=$!
+  k=0; while ! grep -q "streaming" $OUT/camera_pull.log 2>/dev/null && [ $k -lt 300 ]; do usleep 100000; k=$((k + 1)); done
+  sleep 1
+  echo vivid.0 > /sys/bus/platform/drivers/vivid/unbind
+  sleep 2
+  echo vivid.0 > /sys/bus/platform/drivers/vivid/bind
+  wait $pid || rc=1
+  grep -v "format \|control " $OUT/camera_pull.log | sed 's/^/  camera-pull| /'
+  has $OUT/camera_pull.log "camera lost" || rc=1
+  has $OUT/camera_pull.log "camera back after" || rc=1
 else
   echo "  no /dev/video0"; rc=1
 fi

@@ -35,7 +35,7 @@ SHARE="$OUT/share"
 cp -L "$FW" "$SHARE/guidedog"
 ldd "$FW" | grep -o '/[^ ]*' | sort -u | while read -r lib; do cp -L "$lib" "$SHARE/lib/$(basename "$lib")"; done
 [ -e "$SHARE/lib/ld-linux-x86-64.so.2" ] || { echo "vm_run: no x86-64 loader among the libraries" >&2; exit 2; }
-install -m755 "$HERE/guest_test.sh" "$SHARE/guest_test.sh"
+install -m755 "${GUIDEDOG_GUEST_TEST:-$HERE/guest_test.sh}" "$SHARE/guest_test.sh"  # override: experiments
 
 # The simulated Pioneer on a host pty, joined to the guest's second UART (ttyS1).
 "$SIM" sim-base --link "$OUT/base.link" --seconds "$TIMEOUT" > "$OUT/sim_base.log" 2>&1 &
