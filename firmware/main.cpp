@@ -4,8 +4,10 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "hal/linux/journal_stream.hpp"
 
 int main(int argc, char** argv) {
+  (void)gd::hal::journal_priorities_for_stderr();  // under systemd: stderr lines at error priority
   CLI::App app{"guidedog: firmware of the machine guide dog (Pioneer 3 base, two-mirror omni-camera).\n"
                "The board (simulated dog or real hardware) is chosen when the binary is linked."};
   app.require_subcommand(1);

@@ -7,7 +7,7 @@ add_library(gd_pioneer STATIC pioneer/arcos_packet.cpp pioneer/sip.cpp pioneer/r
 target_link_libraries(gd_pioneer PUBLIC gd_hal_iface PRIVATE gd_warnings)
 
 # termios serial port: shared by the real dog (UART) and the simulated one (pty).
-add_library(gd_serial STATIC linux/serial_termios.cpp linux/service_notify.cpp)
+add_library(gd_serial STATIC linux/serial_termios.cpp linux/service_notify.cpp linux/journal_stream.cpp)
 target_link_libraries(gd_serial PUBLIC gd_hal_iface PRIVATE gd_warnings)
 
 # The simulated guide dog.

@@ -169,6 +169,23 @@ TEST(Service, SigtermStopsTheBaseAndEndsCleanly) {
   EXPECT_NEAR(y1, y2, 1e-6);
 }
 
+TEST(Service, StderrLinesGoToTheJournalAtErrorPriority) {
+  const fs::path dir = test::temp_path("gd_journal");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string err = (dir / "stderr.txt").string();
+  // As systemd does: JOURNAL_STREAM names the device and inode of the stream on stderr.
+  const std::string run = kBin + " check-config " + (dir / "missing.yaml").string();
+  EXPECT_EQ(sh("touch " + err + " && JOURNAL_STREAM=$(stat -c %d:%i " + err + ") " + run + " 2>> " + err), 2);
+  EXPECT_EQ(test::slurp(err).rfind("<3>guidedog: ", 0), 0u) << test::slurp(err);
+  // Not the journal (stderr is somewhere else than JOURNAL_STREAM says, or it is unset): no prefix.
+  const std::string other = (dir / "other.txt").string();
+  EXPECT_EQ(sh("touch " + other + " && JOURNAL_STREAM=$(stat -c %d:%i " + err + ") " + run + " 2> " + other), 2);
+  EXPECT_EQ(test::slurp(other).rfind("guidedog: ", 0), 0u) << test::slurp(other);
+  EXPECT_EQ(sh(run + " 2> " + other), 2);
+  EXPECT_EQ(test::slurp(other).rfind("guidedog: ", 0), 0u) << test::slurp(other);
+}
+
 // TARGET=user@host flash.sh against a stand-in dog: ssh runs the command here, systemctl "starts" the
 // installed binary (its check-config must pass) and journalctl reports what that printed at error priority.
 struct FakeDog {
