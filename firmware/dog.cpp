@@ -421,7 +421,11 @@ int run_dog(const DogOptions& o) {
       route_names.push_back(n);
     }
     if (routes.empty()) {
-      std::fprintf(stderr, "guidedog: no route to repeat in %s/routes (teach one first: guidedog teach)\n", o.state_dir.c_str());
+      // A dog fresh from flashing has no route yet: that is nothing to do (info), not a fault; routes that
+      // exist but were all refused are a fault (their reasons went to stderr above).
+      std::FILE* to = names.empty() ? stdout : stderr;
+      std::fprintf(to, "guidedog: no %s route to repeat in %s/routes (teach one first: guidedog teach)\n", names.empty() ? "taught" : "usable",
+                   o.state_dir.c_str());
       return 6;
     }
   }

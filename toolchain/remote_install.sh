@@ -40,7 +40,16 @@ healthy() {  # the unit is active, its watchdog was fed after the start, no erro
   while [ $i -lt "$CHECK_S" ]; do
     sleep 1
     i=$((i + 1))
-    [ "$(systemctl is-active guidedog 2>/dev/null)" = active ] || continue
+    state=$(systemctl is-active guidedog 2>/dev/null)
+    if [ "$state" != active ]; then
+      # A dog without a route yet: the firmware started, found nothing to repeat and exited 6 cleanly.
+      if [ "$(systemctl show guidedog -p ExecMainStatus --value 2>/dev/null)" = 6 ] &&
+         [ -z "$(journalctl -u guidedog -p err -q --no-pager --since "@$since" 2>/dev/null)" ]; then
+        NO_ROUTE=1
+        return 0
+      fi
+      continue
+    fi
     wd=$(systemctl show guidedog -p WatchdogTimestampMonotonic --value 2>/dev/null)
     st=$(systemctl show guidedog -p ExecMainStartTimestampMonotonic --value 2>/dev/null)
     [ -n "$wd" ] && [ -n "$st" ] && [ "$wd" -gt "$st" ] 2>/dev/null || continue
@@ -53,8 +62,13 @@ healthy() {  # the unit is active, its watchdog was fed after the start, no erro
 systemctl daemon-reload
 since=$(date +%s)
 systemctl restart guidedog
+NO_ROUTE=0
 if healthy "$since"; then
-  say "guidedog is up: active, watchdog fed, no errors in the journal"
+  if [ "$NO_ROUTE" = 1 ]; then
+    say "guidedog started and has no route yet (exit 6): teach one (guidedog teach), then systemctl restart guidedog"
+  else
+    say "guidedog is up: active, watchdog fed, no errors in the journal"
+  fi
   exit 0
 fi
 say "guidedog did not come up; journal:"

@@ -198,9 +198,10 @@ struct FakeDog {
     write("ssh", "#!/bin/sh\nshift\nexec sh -c \"$*\"\n");
     write("systemctl",
           "#!/bin/sh\nS=\"$GUIDEDOG_ROOT/../systemd_state\"\ncase \"$1\" in\n"
-          "  restart) if \"$GUIDEDOG_ROOT/usr/bin/guidedog\" check-config \"$GUIDEDOG_ROOT/etc/guidedog/device.yaml\" > \"$S.out\" 2> \"$S.err\"; then echo active > \"$S\"; else echo failed > \"$S\"; fi ;;\n"
+          "  restart) \"$GUIDEDOG_ROOT/usr/bin/guidedog\" check-config \"$GUIDEDOG_ROOT/etc/guidedog/device.yaml\" > \"$S.out\" 2> \"$S.err\"; rc=$?\n"
+          "    echo $rc > \"$S.rc\"; if [ $rc = 0 ]; then echo active > \"$S\"; elif [ $rc = 6 ]; then echo inactive > \"$S\"; else echo failed > \"$S\"; fi ;;\n"
           "  is-active) cat \"$S\" ;;\n"
-          "  show) case \"$4\" in ExecMainStartTimestampMonotonic) echo 100 ;; *) grep -q active \"$S\" && echo 200 || echo 0 ;; esac ;;\n"
+          "  show) case \"$4\" in ExecMainStartTimestampMonotonic) echo 100 ;; ExecMainStatus) cat \"$S.rc\" ;; *) grep -qx active \"$S\" && echo 200 || echo 0 ;; esac ;;\n"
           "  *) ;;\nesac\n");
     write("journalctl", "#!/bin/sh\nS=\"$GUIDEDOG_ROOT/../systemd_state\"\ncase \"$*\" in *\"-p err\"*) cat \"$S.err\" ;; *) cat \"$S.err\" \"$S.out\" ;; esac\n");
   }
@@ -248,6 +249,19 @@ TEST(Flash, ANewBinaryThatDoesNotComeUpIsRolledBack) {
   EXPECT_NE(out.find("the previous firmware runs again"), std::string::npos) << out;
   EXPECT_EQ(test::slurp((dog.root / "usr/bin/guidedog").string()), test::slurp(kBin));  // the old binary is back
   EXPECT_EQ(test::slurp((dog.root / "var/lib/guidedog/routes/home.route").string()), "the trainer's route\n");
+}
+
+TEST(Flash, ADogWithoutARouteYetIsNotRolledBack) {
+  FakeDog dog("gd_flash_noroute");
+  const std::string log = (dog.dir / "flash.log").string();
+  ASSERT_EQ(dog.flash(kBin, log), 0) << test::slurp(log);
+  // The firmware on a fresh dog: nothing taught, it says so at info priority and exits 6.
+  const fs::path fresh = dog.dir / "fresh_guidedog";
+  { std::ofstream(fresh) << "#!/bin/sh\necho 'guidedog: no taught route to repeat in /var/lib/guidedog/routes'\nexit 6\n"; }
+  fs::permissions(fresh, fs::perms::owner_all);
+  EXPECT_EQ(dog.flash(fresh.string(), log), 0) << test::slurp(log);
+  EXPECT_NE(test::slurp(log).find("has no route yet"), std::string::npos) << test::slurp(log);
+  EXPECT_EQ(test::slurp((dog.root / "usr/bin/guidedog").string()), test::slurp(fresh.string()));  // kept, not rolled back
 }
 
 }  // namespace
