@@ -21,6 +21,9 @@ install_tree() {  # $1: root, $2: the guidedog binary
   install -D -m 0644 hal/linux/config/device.yaml "$root/etc/guidedog/device.yaml"
   install -D -m 0644 hal/linux/systemd/guidedog.sysusers "$root/usr/lib/sysusers.d/guidedog.conf"
   install -D -m 0644 hal/linux/systemd/60-guidedog-gpio.rules "$root/usr/lib/udev/rules.d/60-guidedog-gpio.rules"
+  # Enabled: the dog starts its firmware at boot (what `systemctl enable guidedog` makes).
+  install -d "$root/etc/systemd/system/multi-user.target.wants"
+  ln -sfn /lib/systemd/system/guidedog.service "$root/etc/systemd/system/multi-user.target.wants/guidedog.service"
   # The dog's maps and calibration live in /var/lib/guidedog (the unit's StateDirectory): never touched here.
 }
 

@@ -60,6 +60,7 @@ healthy() {  # the unit is active, its watchdog was fed after the start, no erro
 }
 
 systemctl daemon-reload
+systemctl enable guidedog 2>/dev/null  # started at boot from now on
 since=$(date +%s)
 systemctl restart guidedog
 NO_ROUTE=0

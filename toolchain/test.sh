@@ -17,7 +17,7 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 echo "== release build =="
 # The real-driver VM (kernel, vivid, gpio-sim built from linux-source): the vm tests skip, saying why, if
 # this machine cannot prepare it.
-./tests/vm/vm_prepare.sh || echo "test.sh: the VM could not be prepared: the vm tests will skip"
+./tests/vm/vm_prepare.sh --systemd || echo "test.sh: the VM could not be prepared: the vm tests will skip"
 
 cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DGUIDEDOG_WERROR=ON >/dev/null
 cmake --build build/release -j"$jobs"

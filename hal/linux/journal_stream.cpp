@@ -49,6 +49,9 @@ ssize_t prefixed_write(void* cookie, const char* buf, std::size_t size) {
 bool journal_priorities_for_stderr() {
   const char* js = std::getenv("JOURNAL_STREAM");
   if (!js) return false;
+  // The journal is a socket: without this, stdout would be block-buffered and progress lines would reach
+  // the journal only kilobytes later (or at exit).
+  setvbuf(stdout, nullptr, _IOLBF, 0);
   unsigned long long dev = 0, ino = 0;
   if (std::sscanf(js, "%llu:%llu", &dev, &ino) != 2) return false;
   struct stat st {};

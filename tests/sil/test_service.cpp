@@ -47,6 +47,8 @@ TEST(Service, FlashRootInstallsTheTreeFileByFile) {
     EXPECT_EQ(st.st_mode & 0777, w.mode) << w.path;
   }
   EXPECT_EQ(test::slurp((root / "usr/bin/guidedog").string()), test::slurp(kBin));
+  // Enabled at boot.
+  EXPECT_EQ(fs::read_symlink(root / "etc/systemd/system/multi-user.target.wants/guidedog.service"), "/lib/systemd/system/guidedog.service");
   // The installed configuration is one the firmware accepts.
   EXPECT_EQ(sh(kBin + " check-config " + (root / "etc/guidedog/device.yaml").string() + " > /dev/null"), 0);
   // The firmware's user comes with the groups of its devices (checked with systemd-sysusers where it exists).

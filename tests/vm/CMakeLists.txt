@@ -13,4 +13,9 @@ if(NOT GUIDEDOG_SANITIZE AND TARGET guidedog_linux_board)
                      --sim $<TARGET_FILE:guidedog> --out ${CMAKE_CURRENT_BINARY_DIR}/${case} ${extra})
     set_tests_properties(vm.${case} PROPERTIES LABELS vm SKIP_RETURN_CODE 77 TIMEOUT 600)
   endforeach()
+  # The stretch: Debian with systemd in the VM, flash.sh --root installing, the unit starting it at boot.
+  add_test(NAME vm.systemd_boot
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/vm_systemd.sh --firmware $<TARGET_FILE:guidedog_linux_board>
+                   --sim $<TARGET_FILE:guidedog> --out ${CMAKE_CURRENT_BINARY_DIR}/systemd_boot)
+  set_tests_properties(vm.systemd_boot PROPERTIES LABELS vm SKIP_RETURN_CODE 77 TIMEOUT 600)
 endif()

@@ -5,6 +5,15 @@
 export PATH=/bin:/sbin
 mount -t proc proc /proc; mount -t sysfs sysfs /sys; mount -t devtmpfs devtmpfs /dev; mount -t tmpfs tmpfs /tmp
 BREAK=$(sed -n 's/.*gd\.break=\([a-z]*\).*/\1/p' /proc/cmdline)
+# gd.root=/dev/vda: stage 1 of the systemd image (vm_systemd.sh): mount it and hand over to its systemd.
+ROOT=$(sed -n 's/.*gd\.root=\([^ ]*\).*/\1/p' /proc/cmdline)
+if [ -n "$ROOT" ]; then
+  modprobe virtio_pci; modprobe virtio_blk; modprobe crc32c_generic; modprobe ext4
+  mkdir -p /newroot
+  mount -t ext4 -o rw "$ROOT" /newroot || { echo "GD: cannot mount $ROOT"; poweroff -f; }
+  umount /tmp; mount --move /dev /newroot/dev; umount /sys /proc
+  exec switch_root /newroot /sbin/init
+fi
 modprobe configfs && mount -t configfs configfs /sys/kernel/config
 modprobe virtio_pci; modprobe 9pnet_virtio; modprobe 9p
 mount -t 9p -o trans=virtio,version=9p2000.L,msize=262144 host /host || echo "GD: no 9p share"

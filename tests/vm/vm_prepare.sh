@@ -4,7 +4,10 @@
 # whose /init loads the drivers, makes the handle's GPIO chip and runs the test from the 9p share.
 # Idempotent; everything goes under $GUIDEDOG_VM_CACHE (default /var/cache/guidedog-vm), keyed on the kernel
 # ABI that linux-image-amd64 points to now. Needs root for apt; exits non-zero with the reason otherwise.
+#   vm_prepare.sh [--systemd]   --systemd: also debootstrap the Debian with systemd of vm_systemd.sh
 set -euo pipefail
+SYSTEMD=0
+[ "${1:-}" = --systemd ] && SYSTEMD=1
 HERE=$(cd "$(dirname "$0")" && pwd)
 CACHE=${GUIDEDOG_VM_CACHE:-/var/cache/guidedog-vm}
 APT="apt-get -o DPkg::Lock::Timeout=600 -o Acquire::Retries=3 -qq"
@@ -12,6 +15,7 @@ export DEBIAN_FRONTEND=noninteractive
 log() { printf 'vm_prepare: %s\n' "$*" >&2; }
 
 HOST_PKGS=(qemu-system-x86 busybox-static v4l-utils gpiod kmod cpio xz-utils)
+[ $SYSTEMD = 1 ] && HOST_PKGS+=(debootstrap e2fsprogs)
 missing=()
 for p in "${HOST_PKGS[@]}"; do dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p"); done
 if [ ${#missing[@]} -gt 0 ]; then
@@ -69,7 +73,8 @@ fi
 
 # 3. The initramfs: busybox, the module subset, Debian's v4l2-ctl and gpio tools, and our /init. Rebuilt
 # when /init changes.
-INIT_SUM=$(sha256sum "$HERE/vm_init.sh" | cut -c1-16)
+MODS="vivid configfs 9p 9pnet_virtio virtio_pci virtio_blk ext4 crc32c_generic"
+INIT_SUM=$( (cat "$HERE/vm_init.sh"; echo "$MODS") | sha256sum | cut -c1-16)
 if [ ! -s initramfs.gz ] || [ "$(cat initramfs.sum 2>/dev/null)" != "$INIT_SUM" ]; then
   R="$W/rootfs"
   rm -rf "$R" && mkdir -p "$R"/{bin,etc,proc,sys,dev,tmp,run,host,root,usr,lib/modules/"$KV"}
@@ -78,7 +83,7 @@ if [ ! -s initramfs.gz ] || [ "$(cat initramfs.sum 2>/dev/null)" != "$INIT_SUM" 
   for a in $(/bin/busybox --list); do [ -e "$R/bin/$a" ] || ln -s busybox "$R/bin/$a"; done
   KM="$W/kpkg/lib/modules/$KV"
   [ -e "$KM/modules.dep" ] || depmod -b "$W/kpkg" "$KV"
-  for m in vivid configfs 9p 9pnet_virtio virtio_pci; do
+  for m in $MODS; do
     modprobe -d "$W/kpkg" -S "$KV" --show-depends "$m" | awk '$1=="insmod"{print $2}'
   done | sort -u | while read -r ko; do install -D -m644 "$ko" "$R/lib/modules/$KV/${ko#"$KM"/}"; done
   cp "$KM"/modules.order "$KM"/modules.builtin "$KM"/modules.builtin.modinfo "$R/lib/modules/$KV/"
@@ -97,6 +102,28 @@ if [ ! -s initramfs.gz ] || [ "$(cat initramfs.sum 2>/dev/null)" != "$INIT_SUM" 
   echo "$INIT_SUM" > initramfs.sum
   rm -rf "$R"
   log "initramfs $(du -h initramfs.gz | cut -f1)"
+fi
+# 4. (--systemd) Debian 12 with systemd and the firmware's runtime libraries, debootstrapped once; each
+# run copies it and lets flash.sh install the firmware into the copy.
+if [ $SYSTEMD = 1 ] && [ ! -e sdroot/.ok ]; then
+  [ "$(id -u)" -eq 0 ] || { log "debootstrap needs root"; exit 1; }
+  log "debootstrap bookworm (minbase, systemd, the firmware's libraries): a few minutes"
+  rm -rf sdroot
+  debootstrap --variant=minbase \
+    --include=systemd,systemd-sysv,udev,kmod,libgpiod2,libyaml-cpp0.7,libopencv-core406,libopencv-imgproc406,libopencv-imgcodecs406,libopencv-calib3d406 \
+    bookworm sdroot http://deb.debian.org/debian > debootstrap.log 2>&1 || { log "debootstrap failed (debootstrap.log)"; exit 1; }
+  rm -rf sdroot/var/cache/apt/archives/*.deb sdroot/var/lib/apt/lists/*
+  # The kernel modules of the VM (vivid and what it needs, configfs, gpio-sim) inside the image.
+  KM="$W/kpkg/lib/modules/$KV"
+  mkdir -p "sdroot/lib/modules/$KV"
+  for m in vivid configfs; do modprobe -d "$W/kpkg" -S "$KV" --show-depends "$m" | awk '$1=="insmod"{print $2}'; done | sort -u |
+    while read -r ko; do install -D -m644 "$ko" "sdroot/lib/modules/$KV/${ko#"$KM"/}"; done
+  cp "$KM"/modules.order "$KM"/modules.builtin "$KM"/modules.builtin.modinfo "sdroot/lib/modules/$KV/"
+  [ -e oot/gpio-sim.ko ] && install -D -m644 oot/irq_sim.ko "sdroot/lib/modules/$KV/extra/irq_sim.ko" &&
+    install -D -m644 oot/gpio-sim.ko "sdroot/lib/modules/$KV/extra/gpio-sim.ko"
+  depmod -b sdroot "$KV"
+  touch sdroot/.ok
+  log "sdroot $(du -sh sdroot | cut -f1)"
 fi
 echo "$KV" > "$CACHE/ready"
 log "ready"
