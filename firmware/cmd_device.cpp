@@ -79,7 +79,7 @@ void list_device(int fd) {
     const std::uint32_t f = fd_desc.pixelformat;
     const char cc[5] = {static_cast<char>(f & 0xFF), static_cast<char>((f >> 8) & 0xFF), static_cast<char>((f >> 16) & 0xFF),
                         static_cast<char>((f >> 24) & 0xFF), 0};
-    const bool ours = f == V4L2_PIX_FMT_RGB24 || f == V4L2_PIX_FMT_YUYV;
+    const bool ours = f == V4L2_PIX_FMT_RGB24 || f == V4L2_PIX_FMT_YUYV || f == V4L2_PIX_FMT_MJPEG || f == V4L2_PIX_FMT_JPEG;
     if (!ours && shown >= 12) continue;  // vivid offers 80-odd: list ours and a dozen others
     ++shown;
     std::printf("  format %s (%s)%s:", cc, reinterpret_cast<const char*>(fd_desc.description), ours ? " [usable]" : "");
@@ -314,7 +314,7 @@ void add_device_commands(CLI::App& app, std::vector<std::pair<CLI::App*, Command
     sub->add_option("--config", a->config, "take the camera settings from this device configuration instead");
     sub->add_option("--width", a->cam.width_px, "width, px")->capture_default_str();
     sub->add_option("--height", a->cam.height_px, "height, px")->capture_default_str();
-    sub->add_option("--format", a->cam.pixel_format, "auto, RGB3 or YUYV")->capture_default_str();
+    sub->add_option("--format", a->cam.pixel_format, "auto, RGB3, YUYV or MJPG")->capture_default_str();
     sub->add_option("--input", a->cam.input, "V4L2 input to select (-1: as is)")->capture_default_str();
     sub->add_option("--fps", a->cam.fps, "frame rate asked for")->capture_default_str();
     sub->add_option("--exposure", a->exposure, "auto, exposure_absolute, gain or brightness")->capture_default_str();

@@ -21,8 +21,9 @@ target_include_directories(gd_sim SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 # The real dog's devices: V4L2 camera, libgpiod 1.6 handle, the device configuration file.
 pkg_check_modules(GPIOD REQUIRED IMPORTED_TARGET libgpiod>=1.6)
-add_library(gd_linux STATIC linux/device_config.cpp linux/v4l2_camera.cpp linux/gpiod_handle.cpp linux/linux_board.cpp)
-target_link_libraries(gd_linux PUBLIC gd_hal_iface gd_serial PkgConfig::GPIOD PRIVATE yaml-cpp gd_warnings)
+find_package(JPEG REQUIRED)
+add_library(gd_linux STATIC linux/device_config.cpp linux/v4l2_camera.cpp linux/mjpeg_decoder.cpp linux/gpiod_handle.cpp linux/linux_board.cpp)
+target_link_libraries(gd_linux PUBLIC gd_hal_iface gd_serial PkgConfig::GPIOD PRIVATE yaml-cpp JPEG::JPEG gd_warnings)
 
 # Boards (object libraries: Board::create is what gd_firmware asks of the link), one of which is linked
 # into guidedog (GUIDEDOG_BOARD); the other exists for the tests (the VM

@@ -21,7 +21,7 @@ if [ ${#missing[@]} -gt 0 ]; then
   apt-get -o DPkg::Lock::Timeout=600 -qq install -y --no-install-recommends "${missing[@]}" >/dev/null
 fi
 PKGS=(libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-calib3d-dev libyaml-cpp-dev
-      libgpiod-dev libgtest-dev libgmock-dev nlohmann-json3-dev libeigen3-dev libcli11-dev)
+      libgpiod-dev libjpeg62-turbo-dev libgtest-dev libgmock-dev nlohmann-json3-dev libeigen3-dev libcli11-dev)
 STAMP="$S/.packages"
 want=$(printf '%s\n' "${PKGS[@]}" | sha256sum | cut -c1-16)
 if [ -f "$STAMP" ] && [ "$(cat "$STAMP")" = "$want" ]; then log "up to date in $S"; exit 0; fi

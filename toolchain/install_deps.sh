@@ -4,7 +4,7 @@ set -euo pipefail
 PKGS=(
   build-essential cmake pkg-config git ca-certificates
   libopencv-dev libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
-  libgtest-dev libgmock-dev libbenchmark-dev libgpiod-dev linux-libc-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libgpiod-dev libjpeg-dev linux-libc-dev
 )
 missing=()
 for p in "${PKGS[@]}"; do

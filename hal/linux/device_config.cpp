@@ -113,8 +113,8 @@ DeviceConfig parse_device_config(const std::string& yaml_text, const std::string
     if (k.device.empty()) r.fail("camera.device", "empty");
     r.range("camera.width_px", k.width_px, 160, 4096);
     r.range("camera.height_px", k.height_px, 120, 4096);
-    if (k.pixel_format != "auto" && k.pixel_format != "RGB3" && k.pixel_format != "YUYV")
-      r.fail("camera.pixel_format", "\"" + k.pixel_format + "\": auto, RGB3 or YUYV");
+    if (k.pixel_format != "auto" && k.pixel_format != "RGB3" && k.pixel_format != "YUYV" && k.pixel_format != "MJPG")
+      r.fail("camera.pixel_format", "\"" + k.pixel_format + "\": auto, RGB3, YUYV or MJPG");
     r.range("camera.input", k.input, -1, 63);
     r.range("camera.fps", k.fps, 1.0, 120.0);
     if (exp == "auto") k.exposure = ExposureControl::automatic;

@@ -29,7 +29,7 @@ struct DeviceConfig {
   struct Camera {
     std::string device = "/dev/video0";
     int width_px = 1600, height_px = 1200;
-    std::string pixel_format = "auto";  // auto (RGB3, then YUYV), RGB3 or YUYV
+    std::string pixel_format = "auto";  // auto (RGB3, then YUYV, then MJPG), RGB3, YUYV or MJPG
     int input = -1;                     // V4L2 input to select, -1: leave as is
     double fps = 10.0;
     ExposureControl exposure = ExposureControl::automatic;

@@ -96,19 +96,21 @@ Status V4l2Camera::open_and_stream() {
   }
 
   // Which of our formats the device offers: RGB24 needs no conversion, YUYV is converted once per frame.
-  bool has_rgb = false, has_yuyv = false;
+  bool has_rgb = false, has_yuyv = false, has_mjpeg = false;
   v4l2_fmtdesc fd{};
   fd.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
   for (fd.index = 0; xioctl(fd_, VIDIOC_ENUM_FMT, &fd) == 0; ++fd.index) {
     has_rgb = has_rgb || fd.pixelformat == V4L2_PIX_FMT_RGB24;
     has_yuyv = has_yuyv || fd.pixelformat == V4L2_PIX_FMT_YUYV;
+    has_mjpeg = has_mjpeg || fd.pixelformat == V4L2_PIX_FMT_MJPEG || fd.pixelformat == V4L2_PIX_FMT_JPEG;
   }
   errno = 0;
   std::uint32_t want = 0;
   if (cfg_.pixel_format == "RGB3") want = has_rgb ? V4L2_PIX_FMT_RGB24 : 0;
   else if (cfg_.pixel_format == "YUYV") want = has_yuyv ? V4L2_PIX_FMT_YUYV : 0;
-  else want = has_rgb ? V4L2_PIX_FMT_RGB24 : has_yuyv ? V4L2_PIX_FMT_YUYV : 0;
-  if (want == 0) return fail("offers neither RGB3 nor YUYV" + std::string(cfg_.pixel_format == "auto" ? "" : " as configured (" + cfg_.pixel_format + ")"));
+  else if (cfg_.pixel_format == "MJPG") want = has_mjpeg ? V4L2_PIX_FMT_MJPEG : 0;
+  else want = has_rgb ? V4L2_PIX_FMT_RGB24 : has_yuyv ? V4L2_PIX_FMT_YUYV : has_mjpeg ? V4L2_PIX_FMT_MJPEG : 0;
+  if (want == 0) return fail("offers none of RGB3, YUYV, MJPG" + std::string(cfg_.pixel_format == "auto" ? "" : " as configured (" + cfg_.pixel_format + ")"));
 
   v4l2_format fmt{};
   fmt.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
@@ -122,10 +124,12 @@ Status V4l2Camera::open_and_stream() {
   if (static_cast<int>(fmt.fmt.pix.width) != cfg_.width_px || static_cast<int>(fmt.fmt.pix.height) != cfg_.height_px)
     return fail("gives " + std::to_string(fmt.fmt.pix.width) + "x" + std::to_string(fmt.fmt.pix.height) + ", the configuration asks for " +
                 std::to_string(cfg_.width_px) + "x" + std::to_string(cfg_.height_px));
-  if (fmt.fmt.pix.pixelformat != want) return fail("changed the pixel format");
-  pixfmt_ = want;
+  if (fmt.fmt.pix.pixelformat != want && !(want == V4L2_PIX_FMT_MJPEG && fmt.fmt.pix.pixelformat == V4L2_PIX_FMT_JPEG))
+    return fail("changed the pixel format");
+  pixfmt_ = fmt.fmt.pix.pixelformat;
   fourcc_text(pixfmt_, fourcc_);
-  const int min_bpl = cfg_.width_px * (pixfmt_ == V4L2_PIX_FMT_RGB24 ? 3 : 2);
+  const bool compressed = pixfmt_ == V4L2_PIX_FMT_MJPEG || pixfmt_ == V4L2_PIX_FMT_JPEG;
+  const int min_bpl = compressed ? 0 : cfg_.width_px * (pixfmt_ == V4L2_PIX_FMT_RGB24 ? 3 : 2);
   bytes_per_line_ = std::max(min_bpl, static_cast<int>(fmt.fmt.pix.bytesperline));
 
   v4l2_streamparm parm{};
@@ -248,7 +252,8 @@ Status V4l2Camera::acquire(FrameView& out, int timeout_ms) {
     ++counters_.faults;
     return fail("stopped (DQBUF)");
   }
-  const auto need = static_cast<std::uint32_t>(bytes_per_line_ * cfg_.height_px);
+  const bool compressed = pixfmt_ == V4L2_PIX_FMT_MJPEG || pixfmt_ == V4L2_PIX_FMT_JPEG;
+  const auto need = compressed ? 4u : static_cast<std::uint32_t>(bytes_per_line_ * cfg_.height_px);
   if ((b.flags & V4L2_BUF_FLAG_ERROR) || b.bytesused < need) {
     ++counters_.short_frames;
     (void)xioctl(fd_, VIDIOC_QBUF, &b);
@@ -264,7 +269,15 @@ Status V4l2Camera::acquire(FrameView& out, int timeout_ms) {
     out.stride_bytes = bytes_per_line_;
     held_ = static_cast<int>(b.index);  // lent out until release()
   } else {
-    yuyv_to_rgb24(data, bytes_per_line_, cfg_.width_px, cfg_.height_px, rgb_.data());
+    if (compressed) {
+      if (!jpeg_.decode(data, b.bytesused, cfg_.width_px, cfg_.height_px, rgb_.data())) {
+        ++counters_.bad_jpeg;
+        (void)xioctl(fd_, VIDIOC_QBUF, &b);
+        return Status::timeout;  // a damaged frame is dropped; a camera that only sends damage stalls
+      }
+    } else {
+      yuyv_to_rgb24(data, bytes_per_line_, cfg_.width_px, cfg_.height_px, rgb_.data());
+    }
     out.rgb = rgb_.data();
     out.stride_bytes = cfg_.width_px * 3;
     (void)xioctl(fd_, VIDIOC_QBUF, &b);  // converted: the driver may refill it now

@@ -1,5 +1,5 @@
 // Camera on V4L2: format negotiated once, mmap buffers requested once and requeued, exposure through
-// EXPOSURE_ABSOLUTE (auto off) or a documented fallback, a vanished device reported and reopened.
+// EXPOSURE_ABSOLUTE (auto off) or a documented fallback; RGB3 as is, YUYV or MJPEG converted once per frame,, a vanished device reported and reopened.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -8,6 +8,7 @@
 
 #include "device_config.hpp"
 #include "hal/camera.hpp"
+#include "mjpeg_decoder.hpp"
 
 namespace gd::hal {
 
@@ -16,6 +17,7 @@ struct V4l2Counters {
   std::uint32_t faults = 0;        // the device vanished or an ioctl failed while streaming
   std::uint32_t reopens = 0;       // successful restarts after a fault
   std::uint32_t short_frames = 0;  // a buffer with fewer bytes than the format needs (dropped)
+  std::uint32_t bad_jpeg = 0;      // an MJPEG frame that did not decode (dropped)
 };
 
 class V4l2Camera final : public Camera {
@@ -63,7 +65,8 @@ class V4l2Camera final : public Camera {
   int bytes_per_line_ = 0;
   int n_buffers_ = 0;
   std::array<Mapped, kMaxBuffers> buf_{};
-  std::vector<std::uint8_t> rgb_;   // conversion target (YUYV), allocated once in the constructor
+  std::vector<std::uint8_t> rgb_;   // conversion target (YUYV, MJPEG), allocated once in the constructor
+  MjpegDecoder jpeg_;
   int held_ = -1;                   // the buffer lent to the caller (one at a time)
   bool streaming_wanted_ = false;
   std::int64_t next_retry_us_ = 0;

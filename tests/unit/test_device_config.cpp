@@ -2,6 +2,7 @@
 // message that names the key; the YUYV conversion agrees with OpenCV's (a real peer).
 #include <gtest/gtest.h>
 
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <cctype>
@@ -11,6 +12,7 @@
 #include <string>
 
 #include "hal/linux/device_config.hpp"
+#include "hal/linux/mjpeg_decoder.hpp"
 #include "hal/linux/v4l2_camera.hpp"
 #include "../test_files.hpp"
 
@@ -79,7 +81,7 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCase{"baud", "baud: 9600", "baud: 9601", "base.baud: 9601"},
                       BadCase{"width", "width_px: 1600", "width_px: 99999", "camera.width_px: 99999 is outside"},
                       BadCase{"type", "height_px: 1200", "height_px: tall", "camera.height_px: wrong type"},
-                      BadCase{"pixel format", "pixel_format: auto ", "pixel_format: MJPG ", "camera.pixel_format"},
+                      BadCase{"pixel format", "pixel_format: auto ", "pixel_format: H264 ", "camera.pixel_format"},
                       BadCase{"exposure", "exposure: auto ", "exposure: magic ", "camera.exposure"},
                       BadCase{"shared line", "buzzer:    { offset: 23 }", "buzzer:    { offset: 27 }", "share offset 27"},
                       BadCase{"offset and name", "buzzer:    { offset: 23 }", "buzzer:    { offset: 23, name: bz }", "exactly one of offset"},
@@ -119,6 +121,31 @@ TEST(Yuyv, AgreesWithOpenCv) {
   int worst = 0;
   for (int i = 0; i < w * h * 3; ++i) worst = std::max(worst, std::abs(int(ours[static_cast<std::size_t>(i)]) - int(ref.data[i])));
   EXPECT_LE(worst, 2);
+}
+
+TEST(Mjpeg, DecodesWhatOpenCvEncodedAndRefusesDamage) {
+  constexpr int w = 160, h = 120;
+  cv::Mat bgr(h, w, CV_8UC3);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) bgr.at<cv::Vec3b>(y, x) = cv::Vec3b(static_cast<std::uint8_t>(x), static_cast<std::uint8_t>(y * 2), static_cast<std::uint8_t>(200 - x));
+  std::vector<std::uint8_t> jpeg;
+  ASSERT_TRUE(cv::imencode(".jpg", bgr, jpeg, {cv::IMWRITE_JPEG_QUALITY, 95}));
+  hal::MjpegDecoder dec;
+  std::vector<std::uint8_t> rgb(static_cast<std::size_t>(w * h * 3));
+  for (int round = 0; round < 2; ++round) {  // the decoder is reused frame after frame
+    ASSERT_TRUE(dec.decode(jpeg.data(), jpeg.size(), w, h, rgb.data()));
+    double err = 0;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        for (int c = 0; c < 3; ++c) err += std::abs(int(rgb[static_cast<std::size_t>((y * w + x) * 3 + c)]) - int(bgr.at<cv::Vec3b>(y, x)[2 - c]));
+    EXPECT_LT(err / (w * h * 3), 3.0);  // JPEG at quality 95, RGB order
+  }
+  EXPECT_FALSE(dec.decode(jpeg.data(), jpeg.size(), w * 2, h, rgb.data()));  // another size than configured
+  std::vector<std::uint8_t> cut(jpeg.begin(), jpeg.begin() + 40);
+  EXPECT_FALSE(dec.decode(cut.data(), cut.size(), w, h, rgb.data()));  // a truncated frame
+  std::vector<std::uint8_t> junk(500, 0x5A);
+  EXPECT_FALSE(dec.decode(junk.data(), junk.size(), w, h, rgb.data()));
+  EXPECT_TRUE(dec.decode(jpeg.data(), jpeg.size(), w, h, rgb.data()));  // and it decodes again after damage
 }
 
 TEST(V4l2Camera, AMissingDeviceIsAFaultWithItsName) {

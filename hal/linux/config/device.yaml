@@ -5,7 +5,7 @@ camera:
   device: /dev/video0
   width_px: 1600
   height_px: 1200
-  pixel_format: auto          # auto (RGB3, else YUYV), RGB3 or YUYV
+  pixel_format: auto          # auto (RGB3, else YUYV, else MJPG), RGB3, YUYV or MJPG
   fps: 10
   exposure: auto              # auto, exposure_absolute, gain or brightness
   exposure_latency_frames: 2
