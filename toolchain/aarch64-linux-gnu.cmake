@@ -30,6 +30,10 @@ foreach(_d usr/lib/aarch64-linux-gnu lib/aarch64-linux-gnu usr/lib/aarch64-linux
   string(APPEND CMAKE_EXE_LINKER_FLAGS_INIT " -Wl,-rpath-link,${GUIDEDOG_SYSROOT}/${_d}")
 endforeach()
 set(CMAKE_SHARED_LINKER_FLAGS_INIT "${CMAKE_EXE_LINKER_FLAGS_INIT}")
+# The multiarch include directory (jconfig.h of libjpeg, ...), searched after the compiler's own, as a
+# native build has /usr/include/x86_64-linux-gnu.
+set(CMAKE_C_FLAGS_INIT "-idirafter ${GUIDEDOG_SYSROOT}/usr/include/aarch64-linux-gnu")
+set(CMAKE_CXX_FLAGS_INIT "-idirafter ${GUIDEDOG_SYSROOT}/usr/include/aarch64-linux-gnu")
 set(ENV{PKG_CONFIG_LIBDIR} "${GUIDEDOG_SYSROOT}/usr/lib/aarch64-linux-gnu/pkgconfig:${GUIDEDOG_SYSROOT}/usr/share/pkgconfig")
 set(ENV{PKG_CONFIG_SYSROOT_DIR} "${GUIDEDOG_SYSROOT}")
 set(CMAKE_CROSSCOMPILING_EMULATOR qemu-aarch64-static -L /usr/aarch64-linux-gnu -E "LD_LIBRARY_PATH=${_gd_libdirs}")
