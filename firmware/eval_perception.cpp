@@ -446,9 +446,11 @@ struct Evaluator {
         st.false_pos += r.status.found;
       }
       if (opt.verbose)
-        std::fprintf(stderr, "hydrant %d with=%d d=%.2f found=%d reason=%s err=%.3f omega=%.1f eta=%.2f s=%.2f height=%.2f\n", k, with,
-                     lm_v.norm(), r.status.found, vision::to_string(r.status.reason), with ? (r.center_v - lm_v).norm() : 0.0, r.omega_deg, r.eta,
-                     r.s_min_used, r.height_m);
+        std::fprintf(stderr, "hydrant %d with=%d d=%.2f found=%d reason=%s err=%.3f (range %+.3f, across %+.3f) omega=%.1f eta=%.2f s=%.2f height=%.2f\n",
+                     k, with, lm_v.norm(), r.status.found, vision::to_string(r.status.reason), with ? (r.center_v - lm_v).norm() : 0.0,
+                     with ? r.center_v.norm() - lm_v.norm() : 0.0,
+                     with ? lm_v.norm() * std::remainder(std::atan2(r.center_v.y(), r.center_v.x()) - std::atan2(lm_v.y(), lm_v.x()), 2 * M_PI) : 0.0,
+                     r.omega_deg, r.eta, r.s_min_used, r.height_m);
     }
     return st;
   }
