@@ -23,7 +23,8 @@ target_include_directories(gd_sim SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 pkg_check_modules(GPIOD REQUIRED IMPORTED_TARGET libgpiod>=1.6)
 find_package(JPEG REQUIRED)
 add_library(gd_linux STATIC linux/device_config.cpp linux/v4l2_camera.cpp linux/mjpeg_decoder.cpp linux/gpiod_handle.cpp linux/linux_board.cpp)
-target_link_libraries(gd_linux PUBLIC gd_hal_iface gd_serial PkgConfig::GPIOD PRIVATE yaml-cpp JPEG::JPEG gd_warnings)
+target_link_libraries(gd_linux PUBLIC gd_hal_iface gd_serial PkgConfig::GPIOD PRIVATE yaml-cpp JPEG::JPEG ${OpenCV_LIBS} gd_warnings)
+target_include_directories(gd_linux SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 # Boards (object libraries: Board::create is what gd_firmware asks of the link), one of which is linked
 # into guidedog (GUIDEDOG_BOARD); the other exists for the tests (the VM

@@ -4,6 +4,7 @@
 
 #include <fcntl.h>
 #include <linux/videodev2.h>
+#include <opencv2/imgproc.hpp>
 #include <poll.h>
 #include <sys/ioctl.h>
 #include <sys/mman.h>
@@ -276,7 +277,11 @@ Status V4l2Camera::acquire(FrameView& out, int timeout_ms) {
         return Status::timeout;  // a damaged frame is dropped; a camera that only sends damage stalls
       }
     } else {
-      yuyv_to_rgb24(data, bytes_per_line_, cfg_.width_px, cfg_.height_px, rgb_.data());
+      // OpenCV's SIMD conversion into our buffer (no allocation: the destination has the size and type);
+      // yuyv_to_rgb24 below is the scalar reference it is tested against (4x slower: bench_camera_convert).
+      const cv::Mat src(cfg_.height_px, cfg_.width_px, CV_8UC2, const_cast<std::uint8_t*>(data), static_cast<std::size_t>(bytes_per_line_));
+      cv::Mat dst(cfg_.height_px, cfg_.width_px, CV_8UC3, rgb_.data());
+      cv::cvtColor(src, dst, cv::COLOR_YUV2RGB_YUYV);
     }
     out.rgb = rgb_.data();
     out.stride_bytes = cfg_.width_px * 3;

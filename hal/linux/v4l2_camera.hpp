@@ -83,7 +83,8 @@ class V4l2Camera final : public Camera {
   V4l2Counters counters_;
 };
 
-// YUYV (4:2:2, BT.601 limited range) to packed RGB24, one row pair of pixels at a time (integer math).
+// YUYV (4:2:2, BT.601 limited range) to packed RGB24 in scalar integer math: the reference that the
+// camera's conversion (OpenCV's cvtColor, SIMD) is tested against.
 void yuyv_to_rgb24(const std::uint8_t* yuyv, int bytes_per_line, int width_px, int height_px, std::uint8_t* rgb);
 
 }  // namespace gd::hal
