@@ -22,7 +22,7 @@ void add_board_options(CLI::App* sub, DogOptions& o) {
   sub->add_flag("--realtime", o.board.realtime, "sim: run on the wall clock instead of the stepped clock");
   sub->add_option("--press", o.board.presses, "sim: the user's button presses, e.g. stop@20.5 or go@3,select@9:2500 (s, hold ms)");
   sub->add_option("--config", o.board.config_path, "linux board: the device configuration (default /etc/guidedog/device.yaml)");
-  sub->add_option("--state-dir", o.state_dir, "the dog's state: routes/ and calibration.json")->capture_default_str();
+  sub->add_option("--state-dir", o.state_dir, "the dog's state: routes/ and calibration.json (default: the board's: sim ./state, linux the configuration's)");
   sub->add_option("--calibration", o.calibration, "pano calibration file (default STATE_DIR/calibration.json; falls back to FILE.prev)");
   sub->add_option("--out", o.out_dir, "output folder for logs, images and the map")->capture_default_str();
   sub->add_option("--max-time", o.max_time_s, "stop after this many seconds")->capture_default_str();
@@ -33,6 +33,7 @@ void add_board_options(CLI::App* sub, DogOptions& o) {
 
 CommandFn add_run_command(CLI::App& app) {
   auto opt = std::make_shared<DogOptions>();
+  opt->state_dir.clear();  // the board's default unless --state-dir
   CLI::App* sub = app.add_subcommand("run", "Run the firmware on the board (default: the simulated guide dog): repeat a taught route");
   add_board_options(sub, *opt);
   sub->add_option("--route", opt->route, "the route to repeat (default: the first in STATE_DIR/routes; the select button steps through them)");
@@ -40,6 +41,7 @@ CommandFn add_run_command(CLI::App& app) {
   sub->add_flag("--auto-go", opt->auto_go, "go by itself once the start pose is confirmed (else the go button)");
   sub->add_flag("--no-landmarks", opt->no_landmarks, "no position fixes from landmarks (to compare)");
   return [opt]() {
+    if (opt->state_dir.empty()) opt->state_dir = hal::Board::default_state_dir(opt->board);
     opt->mode = opt->plan.empty() ? DogOptions::Mode::repeat : DogOptions::Mode::scripted;
     return run_dog(*opt);
   };
@@ -47,6 +49,7 @@ CommandFn add_run_command(CLI::App& app) {
 
 CommandFn add_teach_command(CLI::App& app) {
   auto opt = std::make_shared<DogOptions>();
+  opt->state_dir.clear();  // the board's default unless --state-dir
   opt->out_dir = "out/teach";
   CLI::App* sub = app.add_subcommand("teach", "Teach a route: the trainer's verbs from a plan file or the console (`help` lists them)");
   add_board_options(sub, *opt);
@@ -54,6 +57,7 @@ CommandFn add_teach_command(CLI::App& app) {
   sub->add_flag("--console", opt->console, "read the verbs from standard input (the trainer over ssh)");
   return [opt, sub]() {
     if (opt->teach_plan.empty() == !opt->console) throw CLI::ValidationError("teach", "give --plan FILE or --console");
+    if (opt->state_dir.empty()) opt->state_dir = hal::Board::default_state_dir(opt->board);
     (void)sub;
     opt->mode = DogOptions::Mode::teach;
     return run_dog(*opt);

@@ -456,7 +456,12 @@ int run_dog(const DogOptions& o) {
     std::printf("guidedog: calibration %dx%d (centre %.2f, %.2f), per-pixel table built\n", cal->width_px, cal->height_px, cal->center_col_px,
                 cal->center_row_px);
   }
-  hal::ArcosBaseLink link(board->base_serial());
+  // The board's speed limits bound the base link itself (a safety net under the guidance) and the guidance.
+  const hal::DeviceLimits lim = board->limits();
+  hal::ArcosLinkConfig link_cfg;
+  if (lim.max_speed_m_s > 0) link_cfg.max_vel_m_s = std::min(link_cfg.max_vel_m_s, lim.max_speed_m_s);
+  if (lim.max_turn_rad_s > 0) link_cfg.max_rotvel_rad_s = std::min(link_cfg.max_rotvel_rad_s, lim.max_turn_rad_s);
+  hal::ArcosBaseLink link(board->base_serial(), link_cfg);
   if (camera.start() != hal::Status::ok) throw std::runtime_error("camera failed to start");
 
   std::vector<TrackRow> track;
@@ -469,9 +474,15 @@ int run_dog(const DogOptions& o) {
     exec.emplace(*plan);
     dog.exec = &*exec;
   }
+  auto bound = [&lim](mission::SteerParams& sp) {
+    if (lim.max_speed_m_s > 0) { sp.cruise_m_s = std::min(sp.cruise_m_s, lim.max_speed_m_s); sp.slow_m_s = std::min(sp.slow_m_s, lim.max_speed_m_s); }
+    if (lim.max_turn_rad_s > 0) sp.max_w_rad_s = std::min(sp.max_w_rad_s, lim.max_turn_rad_s);
+  };
   mission::TeachConfig tcfg;
+  bound(tcfg.steer);
   mission::Teacher teacher(tcfg, cal.get());
   mission::RepeatConfig rcfg;
+  bound(rcfg.steer);
   rcfg.use_landmarks = !o.no_landmarks;
   mission::Repeat repeat(rcfg);
   if (o.mode == Mode::teach) {

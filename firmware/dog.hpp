@@ -17,7 +17,7 @@ struct DogOptions {
   std::string teach_plan;    // teach: the plan file of trainer's verbs ("" with console)
   bool console = false;      // teach: the verbs come from standard input (the trainer over ssh)
   std::string route;         // repeat: the route's name ("" : the user selects with the select button)
-  std::string state_dir = "state";
+  std::string state_dir = "state";  // the CLI leaves it empty for the board's default (Board::default_state_dir)
   std::string calibration;   // default: state_dir/calibration.json
   std::string out_dir = "out/run";
   bool auto_go = false;      // repeat: go by itself once the start is confirmed (sim demos); else the go button

@@ -25,6 +25,7 @@ class LinuxBoard final : public Board {
   Handle& handle() override { return handle_; }
   void write_report(const std::string&, std::span<const TrackPoint>) override {}
   const DeviceConfig& config() const { return cfg_; }
+  DeviceLimits limits() const override { return {cfg_.base.max_speed_m_s, cfg_.base.max_turn_deg_s * 3.14159265358979323846 / 180}; }
 
  private:
   DeviceConfig cfg_;

@@ -4,9 +4,11 @@
 
 namespace gd::hal {
 
-std::unique_ptr<Board> Board::create(const BoardOptions& options) {
-  const std::string path = options.config_path.empty() ? kDefaultDeviceConfig : options.config_path;
-  return std::make_unique<LinuxBoard>(load_device_config(path));
-}
+namespace {
+std::string config_path(const BoardOptions& o) { return o.config_path.empty() ? kDefaultDeviceConfig : o.config_path; }
+}  // namespace
+
+std::unique_ptr<Board> Board::create(const BoardOptions& options) { return std::make_unique<LinuxBoard>(load_device_config(config_path(options))); }
+std::string Board::default_state_dir(const BoardOptions& options) { return load_device_config(config_path(options)).state_dir; }
 
 }  // namespace gd::hal

@@ -5,5 +5,6 @@
 namespace gd::hal {
 
 std::unique_ptr<Board> Board::create(const BoardOptions& options) { return std::make_unique<sim::SimDog>(options); }
+std::string Board::default_state_dir(const BoardOptions&) { return "state"; }
 
 }  // namespace gd::hal

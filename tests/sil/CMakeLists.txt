@@ -18,3 +18,6 @@ target_link_libraries(sil_dog_no_alloc PRIVATE gd_firmware gd_firmware_sim gd_bo
 target_compile_options(sil_dog_no_alloc PRIVATE -Wno-mismatched-new-delete)
 gd_test(sil_service sil test_service.cpp)
 add_dependencies(sil_service guidedog)
+if(TARGET guidedog_linux_board)
+  add_dependencies(sil_service guidedog_linux_board)
+endif()

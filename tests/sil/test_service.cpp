@@ -188,6 +188,32 @@ TEST(Service, StderrLinesGoToTheJournalAtErrorPriority) {
   EXPECT_EQ(test::slurp(other).rfind("guidedog: ", 0), 0u) << test::slurp(other);
 }
 
+TEST(Service, TheLinuxBoardTakesItsStateDirectoryFromTheConfiguration) {
+  const std::string linux_bin = std::string(GUIDEDOG_BINARY_DIR) + "/firmware/linux/guidedog";
+  if (!fs::exists(linux_bin)) {
+    std::fprintf(stderr, "SKIP: no linux board build here\n");
+    std::exit(77);
+  }
+  const fs::path dir = test::temp_path("gd_linux_state");
+  fs::remove_all(dir);
+  fs::create_directories(dir / "dogstate/routes");
+  std::string cfg = test::slurp(kSrc + "/hal/linux/config/device.yaml");
+  cfg.replace(cfg.find("state_dir: /var/lib/guidedog"), 28, "state_dir: " + (dir / "dogstate").string());
+  { std::ofstream(dir / "device.yaml") << cfg; }
+  const std::string out = (dir / "out.txt").string();
+  // No route there yet: the firmware says where it looked (before it opens any device) and exits 6.
+  EXPECT_EQ(sh(linux_bin + " run --config " + (dir / "device.yaml").string() + " > " + out + " 2>&1"), 6);
+  EXPECT_NE(test::slurp(out).find((dir / "dogstate").string() + "/routes"), std::string::npos) << test::slurp(out);
+  // --state-dir still wins.
+  EXPECT_EQ(sh(linux_bin + " run --config " + (dir / "device.yaml").string() + " --state-dir " + (dir / "other").string() + " > " + out + " 2>&1"), 6);
+  EXPECT_NE(test::slurp(out).find((dir / "other").string() + "/routes"), std::string::npos) << test::slurp(out);
+  // A bad configuration is refused with its key before anything else.
+  cfg.replace(cfg.find("baud: 9600"), 10, "baud: 1234");
+  { std::ofstream(dir / "device.yaml") << cfg; }
+  EXPECT_EQ(sh(linux_bin + " run --config " + (dir / "device.yaml").string() + " > " + out + " 2>&1"), 2);
+  EXPECT_NE(test::slurp(out).find("base.baud: 1234"), std::string::npos) << test::slurp(out);
+}
+
 // TARGET=user@host flash.sh against a stand-in dog: ssh runs the command here, systemctl "starts" the
 // installed binary (its check-config must pass) and journalctl reports what that printed at error priority.
 struct FakeDog {

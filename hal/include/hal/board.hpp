@@ -34,6 +34,12 @@ struct TrackPoint {
   OdometryPose odometry;
 };
 
+// What the board's configuration limits (the real dog's device file; the sim sets none: 0 is no limit).
+struct DeviceLimits {
+  double max_speed_m_s = 0;
+  double max_turn_rad_s = 0;
+};
+
 class Board {
  public:
   virtual ~Board() = default;
@@ -47,10 +53,15 @@ class Board {
   // Host time spent simulating the world (rendering camera frames) so far, microseconds: the loop takes it
   // out of its task times, which are the firmware's own work. A real board spends none.
   virtual std::int64_t simulation_host_us() const { return 0; }
+  // Speed limits from the board's configuration, applied to the guidance and to the base link.
+  virtual DeviceLimits limits() const { return {}; }
 
   // Defined by the backend chosen at link time (hal/sim or hal/linux). Throws std::runtime_error with a
   // clear message when a device or file is missing or invalid.
   static std::unique_ptr<Board> create(const BoardOptions& options);
+  // The state directory when the command line names none (linux: the configuration's state_dir; sim:
+  // "state"). Throws like create() on a bad configuration.
+  static std::string default_state_dir(const BoardOptions& options);
 };
 
 }  // namespace gd::hal
