@@ -91,6 +91,8 @@ struct Dog {
   mission::ButtonDebouncer debouncer{30, 2000};
   hal::ServiceNotifier notifier;
   bool stop_down = false, go_pressed = false, finished = false, fresh = false;
+  bool trainer_handoff = false;  // the select button's long press in a repeat run: exit 7, devices free
+  bool select_suppressed = false;
   std::int64_t connected_ms = -1, finish_at_ms = -1, start_cue_ms = -1, last_frame_ms = 0, last_print_ms = 0;
   mission::PerceptionResult result;
   std::vector<TrackRow>& track;
@@ -126,10 +128,26 @@ struct Dog {
   struct Learn : mission::StateBehaviour {
     Dog* d = nullptr;
     void enter(std::int64_t now_ms) override {
+      if (!d->teacher) {
+        // The trainer mode from the handle (a long press of select while the dog waits): this run hands
+        // the dog over. The base stays at rest, the cue plays, then the firmware ends with exit 7 so that
+        // the trainer's `guidedog teach --console` (over ssh) gets the camera, the base and the handle.
+        d->sm->set_camera_needed(false);
+        d->link.stop();
+        d->trainer_handoff = true;
+        d->finish_at_ms = now_ms + 1000;
+        std::printf("  %7.2f s  trainer mode: handing the dog to the trainer (guidedog teach --console; then restart the firmware)\n", now_ms * 1e-3);
+        std::fflush(stdout);
+        return;
+      }
       d->sm->set_camera_needed(true);
       if (!d->o.quiet) std::printf("  %7.2f s  learn: teaching the route\n", now_ms * 1e-3);
     }
     bool update(std::int64_t now_ms, mission::Trigger& fire) override {
+      if (!d->teacher) {
+        d->link.set_velocity(0, 0);
+        return false;
+      }
       const mission::MissionTick t = d->teacher->update(now_ms, d->odometry(), d->take_fresh());
       d->apply(t, now_ms);
       if (d->teacher->message_seq() != d->last_msg) {
@@ -279,6 +297,11 @@ struct Dog {
     x.debouncer.sample(now_ms, raw, edges);
     for (const mission::ButtonEdge& e : edges) {
       if (e.button == hal::Button::stop && e.event == mission::ButtonEvent::down) x.stop_down = true;
+      if (e.button == hal::Button::select && e.event == mission::ButtonEvent::long_press && x.repeat && x.sm->state() == mission::State::idle) {
+        x.cues.play(mission::Cue::acknowledged, now_ms);
+        x.sm->fire(mission::Trigger::teach, now_ms);  // idle -> learn: the trainer mode
+        x.select_suppressed = true;                    // its release is not also a route step
+      }
       if (e.event != mission::ButtonEvent::press) continue;
       const mission::State s = x.sm->state();
       if (e.button == hal::Button::go) {
@@ -288,6 +311,7 @@ struct Dog {
         else if (s == mission::State::safe_stop) x.sm->fire(mission::Trigger::clear, now_ms);
         else x.go_pressed = true;
       }
+      if (e.button == hal::Button::select && x.select_suppressed) { x.select_suppressed = false; continue; }
       if (e.button == hal::Button::select && s == mission::State::idle && x.repeat) x.select_route(x.selected + 1, now_ms);
     }
     bool bz = false, vib = false;
@@ -610,6 +634,7 @@ int run_dog(const DogOptions& o) {
   }
   if (o.mode == Mode::scripted) rc = fault ? 4 : (dog.finished && sm.state() == mission::State::arrived) ? 0 : 3;
   if (terminated && !fault && o.mode != Mode::teach) rc = 0;  // a stop the service manager asked for is a clean exit
+  if (dog.trainer_handoff && !fault) rc = 7;
   if (log) {
     nlohmann::json ev = nlohmann::json::array();
     for (const mission::MissionEvent& e : log->events)

@@ -31,7 +31,8 @@ struct DogOptions {
 };
 
 // Exit codes: 0 done (arrived, or the route taught and saved), 3 time limit, 4 a fault (safe stop),
-// 5 teaching finished with errors (the route saved without what failed), 6 nothing to do (no route).
+// 5 teaching finished with errors (the route saved without what failed), 6 nothing to do (no route),
+// 7 handed to the trainer (the select button's long press while waiting).
 int run_dog(const DogOptions& o);
 
 }  // namespace gd::firmware

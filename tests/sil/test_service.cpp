@@ -214,6 +214,31 @@ TEST(Service, TheLinuxBoardTakesItsStateDirectoryFromTheConfiguration) {
   EXPECT_NE(test::slurp(out).find("base.baud: 1234"), std::string::npos) << test::slurp(out);
 }
 
+TEST(Service, ALongPressOfSelectHandsTheDogToTheTrainer) {
+  const fs::path dir = test::temp_path("gd_trainer_mode");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string state = (dir / "state").string(), log = (dir / "log.txt").string();
+  // A dog with a taught route (the short street at 640x480, to keep it quick).
+  ASSERT_EQ(sh(kBin + " sim-calibrate --state-dir " + state + " --width 640 > " + log + " 2>&1"), 0) << test::slurp(log);
+  ASSERT_EQ(sh(kBin + " teach-plan --scene short > " + (dir / "plan").string()), 0);
+  sh(kBin + " teach --scene short --width 640 --no-dynamic --plan " + (dir / "plan").string() + " --state-dir " + state + " --out " +
+     (dir / "teach").string() + " --quiet > " + log + " 2>&1");  // 5 is fine: a landmark it could not learn at this size
+  ASSERT_TRUE(fs::exists(dir / "state/routes/short.route.json")) << test::slurp(log);
+  // Waiting for go, the user holds select for 2.6 s: the trainer mode. The dog does not move, the firmware
+  // says so and ends with 7 (the unit neither fails nor restarts on it).
+  const std::string run = kBin + " run --scene short --width 640 --no-dynamic --state-dir " + state + " --out " + (dir / "run").string();
+  EXPECT_EQ(sh(run + " --press select@4:2600 --max-time 30 > " + log + " 2>&1"), 7) << test::slurp(log);
+  const std::string out = test::slurp(log);
+  EXPECT_NE(out.find("trainer mode: handing the dog to the trainer"), std::string::npos) << out;
+  EXPECT_NE(out.find("travelled 0.0 m"), std::string::npos) << out;
+  // A short press of select is a route step, not the trainer mode: the run goes on to its time limit.
+  EXPECT_EQ(sh(run + " --press select@4:300 --max-time 8 > " + log + " 2>&1"), 3) << test::slurp(log);
+  EXPECT_EQ(test::slurp(log).find("trainer mode"), std::string::npos);
+  const std::string unit = test::slurp(kSrc + "/hal/linux/systemd/guidedog.service");
+  EXPECT_NE(unit.find("RestartPreventExitStatus=6 7"), std::string::npos);
+}
+
 // TARGET=user@host flash.sh against a stand-in dog: ssh runs the command here, systemctl "starts" the
 // installed binary (its check-config must pass) and journalctl reports what that printed at error priority.
 struct FakeDog {
