@@ -2,7 +2,8 @@
 # Installs the guide dog's firmware.
 #   ./flash.sh sim             runs the firmware on the simulated dog (the embedded default): the main job
 #   ./flash.sh --root DIR      installs into a staging root: the binary (GUIDEDOG_BIN, default the Release
-#                              build), the systemd unit, the scenes, the docs
+#                              build), the systemd unit (enabled), its user and groups (sysusers.d), the GPIO
+#                              udev rule, the default configuration, the scenes, the docs
 #   TARGET=user@host ./flash.sh   the real dog over ssh: cross-builds for aarch64 (linux board), copies the
 #                              binary, unit and default configuration, keeps the dog's maps, calibration and
 #                              changed configuration, restarts the service, checks it came up, rolls back if not
