@@ -103,6 +103,8 @@ if [ ! -s initramfs.gz ] || [ "$(cat initramfs.sum 2>/dev/null)" != "$INIT_SUM" 
   rm -rf "$R"
   log "initramfs $(du -h initramfs.gz | cut -f1)"
 fi
+# The initramfs VM is ready now (vm_run.sh); the systemd image below is only for vm_systemd.sh.
+echo "$KV" > "$CACHE/ready"
 # 4. (--systemd) Debian 12 with systemd and the firmware's runtime libraries, debootstrapped once; each
 # run copies it and lets flash.sh install the firmware into the copy.
 if [ $SYSTEMD = 1 ] && [ ! -e sdroot/.ok ]; then
@@ -125,5 +127,4 @@ if [ $SYSTEMD = 1 ] && [ ! -e sdroot/.ok ]; then
   touch sdroot/.ok
   log "sdroot $(du -sh sdroot | cut -f1)"
 fi
-echo "$KV" > "$CACHE/ready"
 log "ready"
