@@ -134,7 +134,7 @@ TEST(TeachRepeat, ACorruptRouteFileIsRefusedAndThePreviousVersionIsRepeated) {
   // Without a previous version there is nothing to repeat: a clear message and exit 6, no move.
   fs::remove(file + ".prev");
   EXPECT_EQ(sh(bin() + " run --scene short --auto-go --state-dir " + state.string() + " --out " + (t.dir / "repeat3").string() + " > " + log + " 2>&1"), 6);
-  EXPECT_NE(test::slurp(log).find("no route to repeat"), std::string::npos);
+  EXPECT_NE(test::slurp(log).find("no usable route to repeat"), std::string::npos);
 }
 
 }  // namespace
