@@ -24,6 +24,12 @@ skip() { echo "vm_run: SKIP: $*"; exit 77; }
 command -v qemu-system-x86_64 >/dev/null || skip "qemu-system-x86_64 is not installed (tests/vm/vm_prepare.sh installs it)"
 [ -s "$CACHE/ready" ] || skip "the VM is not prepared in $CACHE (run tests/vm/vm_prepare.sh as root with Debian's mirrors)"
 KV=$(cat "$CACHE/ready"); W="$CACHE/$KV"
+# The cached initramfs must carry this checkout's /init (another version of the project may have built it).
+MODS_SUM=$( (cat "$HERE/vm_init.sh"; sed -n 's/^MODS="\(.*\)"$/\1/p' "$HERE/vm_prepare.sh") | sha256sum | cut -c1-16)
+if [ "$(cat "$W/initramfs.sum" 2>/dev/null)" != "$MODS_SUM" ]; then
+  echo "vm: the cached initramfs is another version's: rebuilding it (vm_prepare.sh)"
+  "$HERE/vm_prepare.sh" > /dev/null 2>&1 || skip "vm_prepare.sh could not rebuild the initramfs"
+fi
 [ -s "$W/vmlinux" ] && [ -s "$W/initramfs.gz" ] || skip "incomplete VM cache in $W"
 [ -c /dev/ptmx ] || skip "no pseudo-terminals"
 OUT=${OUT:-$(mktemp -d /tmp/guidedog-vm.XXXXXX)}

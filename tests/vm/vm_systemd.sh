@@ -26,6 +26,12 @@ command -v qemu-system-x86_64 >/dev/null || skip "qemu-system-x86_64 is not inst
 command -v mkfs.ext4 >/dev/null || skip "mkfs.ext4 is not installed"
 [ -s "$CACHE/ready" ] || skip "the VM is not prepared in $CACHE (tests/vm/vm_prepare.sh --systemd)"
 KV=$(cat "$CACHE/ready"); W="$CACHE/$KV"
+# The cached initramfs must carry this checkout's /init (another version of the project may have built it).
+MODS_SUM=$( (cat "$HERE/vm_init.sh"; sed -n 's/^MODS="\(.*\)"$/\1/p' "$HERE/vm_prepare.sh") | sha256sum | cut -c1-16)
+if [ "$(cat "$W/initramfs.sum" 2>/dev/null)" != "$MODS_SUM" ]; then
+  echo "vm: the cached initramfs is another version's: rebuilding it (vm_prepare.sh)"
+  "$HERE/vm_prepare.sh" > /dev/null 2>&1 || skip "vm_prepare.sh could not rebuild the initramfs"
+fi
 [ -e "$W/sdroot/.ok" ] || skip "no systemd image in $W (tests/vm/vm_prepare.sh --systemd)"
 OUT=${OUT:-$(mktemp -d /tmp/guidedog-vmsd.XXXXXX)}
 rm -rf "$OUT" && mkdir -p "$OUT"
