@@ -21,6 +21,18 @@ gpiod_line* GpiodHandle::find(const GpioLine& l, const char* what) {
   return line;
 }
 
+gpiod_line* GpiodHandle::request(const GpioLine& l, const char* what, int request_type, const char* consumer) {
+  gpiod_line* line = find(l, what);
+  gpiod_line_request_config rc{};
+  rc.consumer = consumer;
+  rc.request_type = request_type;
+  rc.flags = l.active_low ? GPIOD_LINE_REQUEST_FLAG_ACTIVE_LOW : 0;
+  if (gpiod_line_request(line, &rc, 0) < 0)
+    throw std::runtime_error("gpio: " + std::string(what) + " (" + line_text(l) + "): cannot request it " +
+                             (request_type == GPIOD_LINE_REQUEST_DIRECTION_OUTPUT ? "as an output" : "for edge events") + " (" + std::strerror(errno) + ")");
+  return line;
+}
+
 GpiodHandle::GpiodHandle(const DeviceConfig::Gpio& cfg, const char* consumer) {
   out_state_.fill(-1);
   chip_ = gpiod_chip_open_lookup(cfg.chip.c_str());
@@ -28,28 +40,12 @@ GpiodHandle::GpiodHandle(const DeviceConfig::Gpio& cfg, const char* consumer) {
   chip_name_ = gpiod_chip_name(chip_);
   try {
     for (int i = 0; i < kButtonCount; ++i) {
-      const GpioLine& l = cfg.buttons[static_cast<std::size_t>(i)];
-      gpiod_line* line = find(l, button_name(i));
-      gpiod_line_request_config rc{};
-      rc.consumer = consumer;
-      rc.request_type = GPIOD_LINE_REQUEST_EVENT_BOTH_EDGES;
-      rc.flags = l.active_low ? GPIOD_LINE_REQUEST_FLAG_ACTIVE_LOW : 0;
-      if (gpiod_line_request(line, &rc, 0) < 0)
-        throw std::runtime_error("gpio: " + std::string(button_name(i)) + " button (" + line_text(l) + "): cannot request edge events (" + std::strerror(errno) + ")");
+      gpiod_line* line = request(cfg.buttons[static_cast<std::size_t>(i)], button_name(i), GPIOD_LINE_REQUEST_EVENT_BOTH_EDGES, consumer);
       buttons_[static_cast<std::size_t>(i)] = line;
-      const int v = gpiod_line_get_value(line);  // logical: active_low already applied
-      level_[static_cast<std::size_t>(i)] = v == 1;
+      level_[static_cast<std::size_t>(i)] = gpiod_line_get_value(line) == 1;  // logical: active_low already applied
     }
     for (int i = 0; i < kOutputCount; ++i) {
-      const GpioLine& l = cfg.outputs[static_cast<std::size_t>(i)];
-      gpiod_line* line = find(l, output_name(i));
-      gpiod_line_request_config rc{};
-      rc.consumer = consumer;
-      rc.request_type = GPIOD_LINE_REQUEST_DIRECTION_OUTPUT;
-      rc.flags = l.active_low ? GPIOD_LINE_REQUEST_FLAG_ACTIVE_LOW : 0;
-      if (gpiod_line_request(line, &rc, 0) < 0)
-        throw std::runtime_error("gpio: " + std::string(output_name(i)) + " (" + line_text(l) + "): cannot request as output (" + std::strerror(errno) + ")");
-      outputs_[static_cast<std::size_t>(i)] = line;
+      outputs_[static_cast<std::size_t>(i)] = request(cfg.outputs[static_cast<std::size_t>(i)], output_name(i), GPIOD_LINE_REQUEST_DIRECTION_OUTPUT, consumer);
       out_state_[static_cast<std::size_t>(i)] = 0;
     }
   } catch (...) {

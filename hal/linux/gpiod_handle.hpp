@@ -37,6 +37,8 @@ class GpiodHandle final : public Handle {
 
  private:
   gpiod_line* find(const GpioLine& l, const char* what);
+  // Finds the line and requests it (an edge-event input or an output); throws naming it.
+  gpiod_line* request(const GpioLine& l, const char* what, int request_type, const char* consumer);
   gpiod_chip* chip_ = nullptr;
   std::string chip_name_;
   std::array<gpiod_line*, kButtonCount> buttons_{};

@@ -21,16 +21,9 @@ done
 [ -x "$FW" ] && [ -x "$SIM" ] || { echo "vm_run: --firmware and --sim must be executables" >&2; exit 2; }
 case "$BREAK" in ""|camera|gpio|uart) ;; *) echo "vm_run: --break camera|gpio|uart" >&2; exit 2 ;; esac
 skip() { echo "vm_run: SKIP: $*"; exit 77; }
-command -v qemu-system-x86_64 >/dev/null || skip "qemu-system-x86_64 is not installed (tests/vm/vm_prepare.sh installs it)"
-[ -s "$CACHE/ready" ] || skip "the VM is not prepared in $CACHE (run tests/vm/vm_prepare.sh as root with Debian's mirrors)"
-KV=$(cat "$CACHE/ready"); W="$CACHE/$KV"
-# The cached initramfs must carry this checkout's /init (another version of the project may have built it).
-MODS_SUM=$( (cat "$HERE/vm_init.sh"; sed -n 's/^MODS="\(.*\)"$/\1/p' "$HERE/vm_prepare.sh") | sha256sum | cut -c1-16)
-if [ "$(cat "$W/initramfs.sum" 2>/dev/null)" != "$MODS_SUM" ]; then
-  echo "vm: the cached initramfs is another version's: rebuilding it (vm_prepare.sh)"
-  "$HERE/vm_prepare.sh" > /dev/null 2>&1 || skip "vm_prepare.sh could not rebuild the initramfs"
-fi
-[ -s "$W/vmlinux" ] && [ -s "$W/initramfs.gz" ] || skip "incomplete VM cache in $W"
+# shellcheck source=vm_common.sh
+. "$HERE/vm_common.sh"
+vm_cache
 [ -c /dev/ptmx ] || skip "no pseudo-terminals"
 OUT=${OUT:-$(mktemp -d /tmp/guidedog-vm.XXXXXX)}
 rm -rf "$OUT" && mkdir -p "$OUT/share/lib"
@@ -44,31 +37,14 @@ ldd "$FW" | grep -o '/[^ ]*' | sort -u | while read -r lib; do cp -L "$lib" "$SH
 install -m755 "${GUIDEDOG_GUEST_TEST:-$HERE/guest_test.sh}" "$SHARE/guest_test.sh"  # override: experiments
 
 # The simulated Pioneer on a host pty, joined to the guest's second UART (ttyS1).
-"$SIM" sim-base --link "$OUT/base.link" --seconds "$TIMEOUT" > "$OUT/sim_base.log" 2>&1 &
-SIM_PID=$!
-trap 'kill $SIM_PID 2>/dev/null' EXIT
-for _ in $(seq 50); do [ -s "$OUT/base.link" ] && break; sleep 0.1; done
-[ -s "$OUT/base.link" ] || { echo "vm_run: sim-base did not start:"; cat "$OUT/sim_base.log"; exit 1; }
-PTS=$(cat "$OUT/base.link")
+start_sim_base "$SIM" "$OUT" "$TIMEOUT"
 BASE_SERIAL="$PTS"
 [ "$BREAK" = uart ] && BASE_SERIAL=null  # the guest's ttyS1 exists but leads nowhere
 
 echo "vm_run: kernel $KV, base simulator on $PTS, break: ${BREAK:-none}"
-start=$(date +%s.%N)
-timeout "$TIMEOUT" qemu-system-x86_64 -accel tcg,thread=multi -smp 1 -m 1536 -cpu max \
-  -nodefaults -no-user-config -display none -no-reboot -monitor none \
-  -serial stdio -serial "$BASE_SERIAL" \
-  -kernel "$W/vmlinux" -initrd "$W/initramfs.gz" \
-  -append "console=ttyS0 panic=-1 quiet loglevel=4 rdinit=/init ${BREAK:+gd.break=$BREAK}" \
-  -device isa-debug-exit,iobase=0xf4,iosize=0x04 \
-  -virtfs local,path="$SHARE",mount_tag=host,security_model=none,id=host \
-  < /dev/null > "$OUT/serial.log" 2>&1
-qrc=$?
-wall=$(awk "BEGIN{printf \"%.1f\", $(date +%s.%N) - $start}")
-kill -TERM $SIM_PID 2>/dev/null; wait $SIM_PID 2>/dev/null
-tr -d '\r' < "$OUT/serial.log" | sed 's/^/  vm| /'
-sed 's/^/  host| /' "$OUT/sim_base.log"
-echo "vm_run: qemu exit $qrc after $wall s"
+boot_vm "$OUT" "$BASE_SERIAL" "${BREAK:+gd.break=$BREAK}" \
+  -virtfs local,path="$SHARE",mount_tag=host,security_model=none,id=host
+echo "vm_run: qemu exit $QRC after $WALL s"
 grep -q "GD_RESULT=" "$OUT/serial.log" || { echo "vm_run: FAIL no result from the guest (crash or timeout)"; exit 1; }
 
 status() { tr -d '\r' < "$OUT/serial.log" | sed -n "s/^GD_PART $1 \([a-zA-Z]*\).*/\1/p" | tail -1; }

@@ -22,16 +22,10 @@ while [ $# -gt 0 ]; do
 done
 [ -x "$FW" ] && [ -x "$SIM" ] || { echo "vm_systemd: --firmware and --sim must be executables" >&2; exit 2; }
 skip() { echo "vm_systemd: SKIP: $*"; exit 77; }
-command -v qemu-system-x86_64 >/dev/null || skip "qemu-system-x86_64 is not installed"
 command -v mkfs.ext4 >/dev/null || skip "mkfs.ext4 is not installed"
-[ -s "$CACHE/ready" ] || skip "the VM is not prepared in $CACHE (tests/vm/vm_prepare.sh --systemd)"
-KV=$(cat "$CACHE/ready"); W="$CACHE/$KV"
-# The cached initramfs must carry this checkout's /init (another version of the project may have built it).
-MODS_SUM=$( (cat "$HERE/vm_init.sh"; sed -n 's/^MODS="\(.*\)"$/\1/p' "$HERE/vm_prepare.sh") | sha256sum | cut -c1-16)
-if [ "$(cat "$W/initramfs.sum" 2>/dev/null)" != "$MODS_SUM" ]; then
-  echo "vm: the cached initramfs is another version's: rebuilding it (vm_prepare.sh)"
-  "$HERE/vm_prepare.sh" > /dev/null 2>&1 || skip "vm_prepare.sh could not rebuild the initramfs"
-fi
+# shellcheck source=vm_common.sh
+. "$HERE/vm_common.sh"
+vm_cache
 [ -e "$W/sdroot/.ok" ] || skip "no systemd image in $W (tests/vm/vm_prepare.sh --systemd)"
 OUT=${OUT:-$(mktemp -d /tmp/guidedog-vmsd.XXXXXX)}
 rm -rf "$OUT" && mkdir -p "$OUT"
@@ -109,28 +103,10 @@ done
 mkfs.ext4 -q -F -L root -d "$R" "$OUT/root.img" 2G || { echo "vm_systemd: mkfs.ext4 failed"; exit 1; }
 rm -rf "$R"
 
-"$SIM" sim-base --link "$OUT/base.link" --seconds "$TIMEOUT" > "$OUT/sim_base.log" 2>&1 &
-SIM_PID=$!
-trap 'kill $SIM_PID 2>/dev/null' EXIT
-for _ in $(seq 50); do [ -s "$OUT/base.link" ] && break; sleep 0.1; done
-[ -s "$OUT/base.link" ] || { echo "vm_systemd: sim-base did not start"; exit 1; }
-PTS=$(cat "$OUT/base.link")
+start_sim_base "$SIM" "$OUT" "$TIMEOUT"
 echo "vm_systemd: booting (kernel $KV, base on $PTS)"
-start=$(date +%s.%N)
-timeout "$TIMEOUT" qemu-system-x86_64 -accel tcg,thread=multi -smp 1 -m 1536 -cpu max \
-  -nodefaults -no-user-config -display none -no-reboot -monitor none \
-  -serial stdio -serial "$PTS" \
-  -kernel "$W/vmlinux" -initrd "$W/initramfs.gz" \
-  -append "console=ttyS0 panic=-1 quiet loglevel=4 rdinit=/init gd.root=/dev/vda systemd.show_status=0" \
-  -device isa-debug-exit,iobase=0xf4,iosize=0x04 \
-  -drive file="$OUT/root.img",format=raw,if=virtio,cache=unsafe \
-  < /dev/null > "$OUT/serial.log" 2>&1
-qrc=$?
-wall=$(awk "BEGIN{printf \"%.1f\", $(date +%s.%N) - $start}")
-kill -TERM $SIM_PID 2>/dev/null; wait $SIM_PID 2>/dev/null
-tr -d '\r' < "$OUT/serial.log" | sed 's/^/  vm| /'
-sed 's/^/  host| /' "$OUT/sim_base.log"
-echo "vm_systemd: qemu exit $qrc after $wall s"
+boot_vm "$OUT" "$PTS" "gd.root=/dev/vda systemd.show_status=0" -drive file="$OUT/root.img",format=raw,if=virtio,cache=unsafe
+echo "vm_systemd: qemu exit $QRC after $WALL s"
 if tr -d '\r' < "$OUT/serial.log" | grep -q "^GD_RESULT=0"; then echo "vm_systemd: PASS"; exit 0; fi
 echo "vm_systemd: FAIL"
 exit 1
