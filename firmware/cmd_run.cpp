@@ -21,6 +21,7 @@ void add_board_options(CLI::App* sub, DogOptions& o) {
   sub->add_option("--odometry-scale", o.board.odometry_error_scale, "sim: multiply the scene's odometry errors")->capture_default_str();
   sub->add_flag("--realtime", o.board.realtime, "sim: run on the wall clock instead of the stepped clock");
   sub->add_option("--press", o.board.presses, "sim: the user's button presses, e.g. stop@20.5 or go@3,select@9:2500 (s, hold ms)");
+  sub->add_option("--unplug", o.board.unplug, "sim: pull a device and put it back, e.g. camera@30:5,serial@60:4 (at s, away s)");
   sub->add_option("--config", o.board.config_path, "linux board: the device configuration (default /etc/guidedog/device.yaml)");
   sub->add_option("--state-dir", o.state_dir, "the dog's state: routes/ and calibration.json (default: the board's: sim ./state, linux the configuration's)");
   sub->add_option("--calibration", o.calibration, "pano calibration file (default STATE_DIR/calibration.json; falls back to FILE.prev)");

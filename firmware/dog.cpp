@@ -94,6 +94,16 @@ struct Dog {
   bool trainer_handoff = false;  // the select button's long press in a repeat run: exit 7, devices free
   bool select_suppressed = false;
   std::int64_t connected_ms = -1, finish_at_ms = -1, start_cue_ms = -1, last_frame_ms = 0, last_print_ms = 0;
+  std::int64_t resume_at_ms = -1;  // the user's go after a safe stop: the starting cue plays first
+  // A safe stop in a teach or repeat run waits for the user (the fault gone, then go) instead of ending
+  // the run: the dog stands where it stopped and goes on from there. A commissioning drive ends.
+  bool waits_after_fault = false;
+  struct SafeStopRecord {
+    mission::Fault fault = mission::Fault::none;
+    std::int64_t stop_ms = -1, gone_ms = -1, go_ms = -1;  // stopped; the fault gone; the user's go
+  };
+  std::array<SafeStopRecord, 32> safe_stops{};
+  std::size_t safe_stop_count = 0;  // beyond the array's size only counted
   mission::PerceptionResult result;
   std::vector<TrackRow>& track;
   std::vector<hal::TrackPoint>& board_track;
@@ -194,15 +204,31 @@ struct Dog {
       // The user's stop is an emergency stop (the motors at once); other faults decelerate to rest.
       if (d->sm->fault() == mission::Fault::stop_button) d->link.emergency_stop();
       else d->link.stop();
-      // Stopped, the camera is not needed: its silence must not overwrite the reason the dog stopped.
-      d->sm->set_camera_needed(false);
-      d->cues.play(mission::Cue::fault, now_ms);
-      d->finish_at_ms = now_ms + 1000;
-      std::printf("  %7.2f s  SAFE STOP: %s\n", now_ms * 1e-3, mission::to_string(d->sm->fault()));
+      // A run that waits for the user keeps watching the camera (the vision task takes frames without
+      // processing them) so that a camera that comes back clears its fault; else the camera's silence
+      // must not overwrite the reason the dog stopped.
+      d->sm->set_camera_needed(d->waits_after_fault && d->vision != nullptr);
+      d->cues.play(mission::Cue::fault, now_ms);  // repeats until the user's go is taken
+      if (d->safe_stop_count < d->safe_stops.size()) d->safe_stops[d->safe_stop_count] = {d->sm->fault(), now_ms, -1, -1};
+      ++d->safe_stop_count;
+      if (!d->waits_after_fault) d->finish_at_ms = now_ms + 1000;
+      std::printf("  %7.2f s  SAFE STOP: %s%s\n", now_ms * 1e-3, mission::to_string(d->sm->fault()),
+                  d->waits_after_fault ? "; waiting (go goes on once the fault has gone)" : "");
+      std::fflush(stdout);
     }
-    bool update(std::int64_t, mission::Trigger&) override {
+    bool update(std::int64_t now_ms, mission::Trigger&) override {
       d->link.set_velocity(0, 0);
+      SafeStopRecord* r = d->safe_stop_count <= d->safe_stops.size() ? &d->safe_stops[d->safe_stop_count - 1] : nullptr;
+      if (r && r->gone_ms < 0 && d->sm->health() == mission::Fault::none) {
+        r->gone_ms = now_ms;
+        if (d->waits_after_fault) std::printf("  %7.2f s  %s: gone; the go button goes on\n", now_ms * 1e-3, mission::to_string(r->fault));
+        std::fflush(stdout);
+      }
       return false;
+    }
+    void exit(std::int64_t now_ms) override {
+      d->cues.stop();  // the fault pattern ends with the fault
+      if (d->safe_stop_count <= d->safe_stops.size()) d->safe_stops[d->safe_stop_count - 1].go_ms = now_ms;
     }
   } safe;
   struct Arrived : mission::StateBehaviour {
@@ -305,10 +331,19 @@ struct Dog {
       if (e.event != mission::ButtonEvent::press) continue;
       const mission::State s = x.sm->state();
       if (e.button == hal::Button::go) {
+        if (s == mission::State::safe_stop) {
+          // One press: clear and go on. Refused while the fault is still there: the fault pattern goes on.
+          if (x.sm->fire(mission::Trigger::clear, now_ms)) {
+            x.cues.play(mission::Cue::acknowledged, now_ms);
+            x.go_pressed = true;
+          } else {
+            std::printf("  %7.2f s  go refused: %s still\n", now_ms * 1e-3, mission::to_string(x.sm->fault()));
+          }
+          continue;
+        }
         x.cues.play(mission::Cue::acknowledged, now_ms);
         if (s == mission::State::navigate || s == mission::State::avoid || s == mission::State::localize) x.sm->fire(mission::Trigger::pause, now_ms);
         else if (s == mission::State::paused) x.sm->fire(mission::Trigger::resume, now_ms);
-        else if (s == mission::State::safe_stop) x.sm->fire(mission::Trigger::clear, now_ms);
         else x.go_pressed = true;
       }
       if (e.button == hal::Button::select && x.select_suppressed) { x.select_suppressed = false; continue; }
@@ -324,6 +359,14 @@ struct Dog {
     Dog& x = *static_cast<Dog*>(c);
     if (!x.vision) return;
     const mission::State s = x.sm->state();
+    if (s == mission::State::safe_stop && x.waits_after_fault) {
+      // Stopped: frames only show that the camera is there (its fault clears when they flow again).
+      hal::FrameView f;
+      if (x.camera.acquire(f, 0) != hal::Status::ok) return;
+      x.last_frame_ms = now_us / 1000;
+      x.camera.release(f);
+      return;
+    }
     const mission::PerceptionRequest* req = nullptr;
     if (x.teacher && s == mission::State::learn) req = &x.teacher->request();
     if (x.repeat && x.selected >= 0 && s != mission::State::safe_stop && s != mission::State::arrived) req = &x.repeat->request();
@@ -378,7 +421,24 @@ struct Dog {
         if (x.teacher->saved()) { x.finished = true; return; }
         x.sm->fire(mission::Trigger::teach, now_ms);  // `guidedog teach` is the trainer mode
       }
-      if (x.repeat && x.selected >= 0) {
+      if (x.repeat && x.repeat->underway()) {
+        // Back in idle after a safe stop in the middle of the route: the go the user gave (clearing the
+        // fault) goes on from where the dog stands, after the starting cue.
+        if (x.go_pressed && x.resume_at_ms < 0) {
+          x.resume_at_ms = now_ms + 1300;
+          x.cues.play(mission::Cue::starting, now_ms);
+          const mission::Pose2 e = x.repeat->estimate(x.odometry());
+          std::printf("  %7.2f s  going on from (%.2f, %.2f) after the safe stop\n", now_ms * 1e-3, e.x_m, e.y_m);
+          std::fflush(stdout);
+        }
+        x.go_pressed = false;
+        if (x.resume_at_ms >= 0 && now_ms >= x.resume_at_ms) {
+          x.resume_at_ms = -1;
+          const mission::MissionTick t = x.repeat->resume(now_ms);
+          x.sm->fire(mission::Trigger::go, now_ms);
+          if (t.fire) x.sm->fire(t.trigger, now_ms);
+        }
+      } else if (x.repeat && x.selected >= 0) {
         // Nothing moves until the start pose is confirmed; then the starting cue, and the first move after it.
         const mission::MissionTick t = x.repeat->update(now_ms, x.odometry(), x.take_fresh());
         if (t.cue != mission::Cue::none) x.cues.play(t.cue, now_ms);
@@ -493,6 +553,7 @@ int run_dog(const DogOptions& o) {
   std::vector<hal::TrackPoint> board_track;
   board_track.reserve(track.capacity());
   Dog dog(o, clock, camera, board->handle(), link, track, board_track);
+  dog.waits_after_fault = o.mode != Mode::scripted;
   std::optional<PlanExecutor> exec;
   if (plan) {
     exec.emplace(*plan);
@@ -592,7 +653,15 @@ int run_dog(const DogOptions& o) {
     j["loop"]["tasks"][tasks[i].name] = {{"runs", loop.stats(i).runs}, {"overruns", loop.stats(i).overruns}, {"worst_ms", loop.stats(i).worst_us / 1000.0},
                                          {"budget_ms", tasks[i].budget_us / 1000.0}};
   const auto& lc = link.counters();
-  j["link"] = {{"sips", link.state().sips}, {"bad_packets", lc.bad_packets}, {"link_losses", lc.link_losses}, {"write_faults", lc.write_faults}};
+  j["link"] = {{"sips", link.state().sips}, {"bad_packets", lc.bad_packets}, {"link_losses", lc.link_losses}, {"write_faults", lc.write_faults},
+               {"reconnects", lc.reconnects}, {"odometry_resets", lc.odometry_resets}};
+  j["safe_stops"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < std::min(dog.safe_stop_count, dog.safe_stops.size()); ++i) {
+    const Dog::SafeStopRecord& r = dog.safe_stops[i];
+    auto t = [](std::int64_t ms) { return ms < 0 ? nlohmann::json(nullptr) : nlohmann::json(ms * 1e-3); };
+    j["safe_stops"].push_back({{"fault", mission::to_string(r.fault)}, {"t_s", t(r.stop_ms)}, {"gone_t_s", t(r.gone_ms)}, {"go_t_s", t(r.go_ms)}});
+  }
+  j["safe_stop_count"] = dog.safe_stop_count;
   if (vision) {
     const PerceptionCounters& pc = vision->counters();
     j["vision"] = {{"frames", pc.frames}, {"curb_found", pc.curb_found}, {"obstacle_found", pc.obstacle_found}, {"landmark_looks", pc.landmark_looks},

@@ -17,6 +17,7 @@ const char* to_string(EventKind k) {
     case EventKind::arrived: return "arrived";
     case EventKind::node_learned: return "node_learned";
     case EventKind::teach_error: return "teach_error";
+    case EventKind::resumed: return "resumed";
   }
   return "?";
 }

@@ -13,6 +13,7 @@ namespace gd::mission {
 enum class EventKind : std::uint8_t {
   start_confirmed, node_reached, curb_fix, heading_fix, position_fix, landmark_missed, obstacle, avoidance_node, blocked, arrived,
   node_learned, teach_error,
+  resumed,  // the user's go after a safe stop in the middle of the route
 };
 const char* to_string(EventKind k);
 

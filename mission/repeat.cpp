@@ -134,6 +134,33 @@ void Repeat::go(std::int64_t now_ms) {
   set_request_for_drive();
 }
 
+MissionTick Repeat::resume(std::int64_t now_ms) {
+  MissionTick t;
+  if (!underway()) return t;
+  phase_ms_ = now_ms;
+  frames_ = found_ = 0;
+  look_first_ = true;
+  bumped_ = false;  // the base's stall flag is read again on the next tick
+  const Pose2 est = pe_.estimate(odo_);
+  log_.add({EventKind::resumed, now_ms, est, est, k_ < wps_.size() ? wps_[k_].pos : Vec2{}, k_ < wps_.size() ? wps_[k_].node : -1});
+  switch (phase_) {
+    case RepeatPhase::localize:
+      turning_ = true;  // turn to the look direction again: the pose may have changed while stopped
+      t.fire = true;
+      t.trigger = Trigger::landmark;
+      break;
+    case RepeatPhase::avoid:
+    case RepeatPhase::blocked:
+      backing_off_ = false;
+      t.fire = true;
+      t.trigger = Trigger::obstacle;
+      break;
+    default:
+      break;
+  }
+  return t;
+}
+
 Vec2 Repeat::segment_start() const { return k_ > 0 ? wps_[k_ - 1].pos : wps_[0].pos; }
 
 void Repeat::set_request_for_drive() {

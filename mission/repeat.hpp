@@ -53,6 +53,13 @@ class Repeat {
   bool begin(const Route& route, std::string& why);
   // The user's go once the start is confirmed: the first move.
   void go(std::int64_t now_ms);
+  // True once the route has begun and not ended: a safe stop in the middle of it goes on with resume().
+  bool underway() const { return phase_ != RepeatPhase::confirm_start && phase_ != RepeatPhase::ready && phase_ != RepeatPhase::arrived; }
+  // The user's go after a safe stop in the middle of the route: the same waypoint, from the estimate
+  // the dog still has; nothing moves before a new frame has looked at the way ahead. A landmark look
+  // starts over, a wait for a blocked way starts again. t.fire names the state machine's trigger that
+  // takes navigate to the phase the route is in (landmark: localize, obstacle: avoid).
+  MissionTick resume(std::int64_t now_ms);
   // One control tick: the odometry now and, when a frame was processed since the last tick, its result.
   MissionTick update(std::int64_t now_ms, const Pose2& odometry, const PerceptionResult* fresh);
   const PerceptionRequest& request() const { return req_; }

@@ -106,6 +106,8 @@ class StateMachine {
   bool fire(Trigger t, std::int64_t now_ms);
   State state() const { return state_; }
   Fault fault() const { return fault_; }
+  // The last tick's health check (the stop button's edge excluded): none once a fault has gone.
+  Fault health() const { return health_; }
   // The parent needs the camera only where a state uses it.
   void set_camera_needed(bool needed) { camera_needed_ = needed; }
   long rejected() const { return rejected_; }

@@ -51,6 +51,7 @@ Status ArcosBaseLink::poll_once(std::int64_t now_us) {
     const Status s = port_.read(buf, n);
     if (s == Status::fault) {
       port_.close();
+      cmd_v_mm_s_ = cmd_w_deg_s_ = 0;
       if (state_.connected) ++counters_.link_losses;
       state_.connected = false;
       phase_ = Phase::closed;
@@ -87,6 +88,7 @@ Status ArcosBaseLink::poll_once(std::int64_t now_us) {
     case Phase::running: {
       if (now_us - state_.last_sip_us > cfg_.link_timeout_ms * 1000LL) {
         ++counters_.link_losses;
+        cmd_v_mm_s_ = cmd_w_deg_s_ = 0;  // a returning line must not drive on the old command
         state_.connected = false;
         phase_ = Phase::backoff;
         phase_start_us_ = now_us;
@@ -139,7 +141,7 @@ void ArcosBaseLink::on_packet(const arcos::Packet& p, std::int64_t now_us) {
       phase_ = Phase::running;
       state_.last_sip_us = now_us;  // the first SIP is due within one SIP period
       have_last_ = false;
-      state_.odometry = {};
+      if (had_session_) ++counters_.reconnects;
       sent_v_ = sent_w_ = 1 << 20;
       last_send_us_ = now_us;
       return;
@@ -151,17 +153,28 @@ void ArcosBaseLink::on_packet(const arcos::Packet& p, std::int64_t now_us) {
       if (t == arcos::kSipStopped || t == arcos::kSipMoving) {
         arcos::Sip s;
         if (!arcos::decode_sip(p, s)) { ++counters_.bad_sips; return; }
-        if (have_last_) {
-          state_.odometry.x_m += arcos::wrap_delta_15bit(s.x_raw, last_sip_.x_raw) * 1e-3;
-          state_.odometry.y_m += arcos::wrap_delta_15bit(s.y_raw, last_sip_.y_raw) * 1e-3;
+        if (have_last_ || (had_session_ && !robot_reset_odometry(s))) {
+          // Within a session, or a reconnect to a robot that kept its counters: the motion since the last
+          // SIP (also what it coasted while the line was silent) unwraps from it, turned into our frame.
+          const double dx = arcos::wrap_delta_15bit(s.x_raw, last_sip_.x_raw) * 1e-3;
+          const double dy = arcos::wrap_delta_15bit(s.y_raw, last_sip_.y_raw) * 1e-3;
+          const double c = std::cos(frame_heading_rad_), sn = std::sin(frame_heading_rad_);
+          state_.odometry.x_m += c * dx - sn * dy;
+          state_.odometry.y_m += sn * dx + c * dy;
+        } else if (had_session_) {
+          // The robot reset its odometry at OPEN (AMRISim does; the protocol document, 3.11): its new
+          // origin is where we last knew it to be. What it moved while the line was silent is lost.
+          frame_heading_rad_ = state_.odometry.heading_rad;
+          ++counters_.odometry_resets;
         } else {
-          // First SIP after connect: start from the robot's own counters, read as signed 15-bit
+          // First SIP of the first session: start from the robot's own counters, read as signed 15-bit
           // values (+-16.4 m), so that our frame is the robot's odometry frame; deltas unwrap after it.
           auto signed15 = [](std::uint16_t raw) { const int v = raw & 0x7FFF; return (v >= 0x4000 ? v - 0x8000 : v) * 1e-3; };
           state_.odometry.x_m = signed15(s.x_raw);
           state_.odometry.y_m = signed15(s.y_raw);
         }
-        state_.odometry.heading_rad = std::remainder(s.th_raw * arcos::kAngleConvRad, 2 * kPi);
+        state_.odometry.heading_rad = std::remainder(s.th_raw * arcos::kAngleConvRad + frame_heading_rad_, 2 * kPi);
+        had_session_ = true;
         last_sip_ = s;
         have_last_ = true;
         state_.left_vel_m_s = s.left_vel_mm_s * 1e-3;
@@ -179,6 +192,17 @@ void ArcosBaseLink::on_packet(const arcos::Packet& p, std::int64_t now_us) {
     default:
       return;
   }
+}
+
+bool ArcosBaseLink::robot_reset_odometry(const arcos::Sip& s) const {
+  // A robot that resets at OPEN reports its origin at the first SIP (it was at rest: the command was
+  // zeroed at the loss). One that kept its counters reports about where it was; only a robot that was
+  // near its origin already is ambiguous, and there both readings agree within the margins.
+  auto signed15 = [](std::uint16_t raw) { const int v = raw & 0x7FFF; return (v >= 0x4000 ? v - 0x8000 : v) * 1e-3; };
+  const bool at_origin = std::abs(signed15(s.x_raw)) < 0.05 && std::abs(signed15(s.y_raw)) < 0.05 && std::abs(s.th_raw * arcos::kAngleConvRad) < 0.035;
+  const bool was_away = std::abs(signed15(last_sip_.x_raw)) > 0.2 || std::abs(signed15(last_sip_.y_raw)) > 0.2 ||
+                        std::abs(last_sip_.th_raw * arcos::kAngleConvRad) > 0.09;
+  return at_origin && was_away;
 }
 
 void ArcosBaseLink::set_velocity(double v_m_s, double w_rad_s) {

@@ -55,8 +55,11 @@ class ArcosBaseLink final : public BaseLink {
   int cmd_v_mm_s_ = 0, cmd_w_deg_s_ = 0, sent_v_ = 1 << 20, sent_w_ = 1 << 20;
   bool stop_requested_ = false, estop_requested_ = false;
   bool shut_down_ = false;  // after disconnect(): poll() does nothing until reconnect()
-  bool have_last_ = false;
-  arcos::Sip last_sip_{};
+  bool robot_reset_odometry(const arcos::Sip& first_of_session) const;
+  bool have_last_ = false;        // a SIP of this session came before (deltas unwrap from it)
+  bool had_session_ = false;      // a session was open before: the odometry goes on across a reconnect
+  double frame_heading_rad_ = 0;  // our odometry frame's heading minus the robot's (non-zero after a reset)
+  arcos::Sip last_sip_{};         // kept across sessions
   arcos::RobotIdentity identity_{};
   arcos::RobotConfig config_{};
   bool config_requested_ = false;

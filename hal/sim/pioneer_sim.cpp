@@ -99,6 +99,7 @@ void PioneerSim::handle(const arcos::Packet& p, std::int64_t now_us) {
     case LinkState::ready:
       if (t == arcos::OPEN) {
         state_ = LinkState::open;
+        if (params_.reset_odometry_on_open) odo_x_m_ = odo_y_m_ = odo_th_rad_ = 0;
         last_cmd_us_ = now_us;
         next_sip_us_ = now_us + params_.sip_period_ms * 1000;
         watchdog_tripped_ = false;

@@ -23,6 +23,7 @@ struct BaseParams {
   double clearance_m = 0.03;                          // objects lower than this pass under the body
   int sip_period_ms = 100;
   int watchdog_ms = 2000;
+  bool reset_odometry_on_open = false;  // AMRISim's way (protocol document 3.11); ARCOS keeps its counters
   double physics_step_s = 0.005;
   std::string name = "GuideDogSim", robot_class = "Pioneer", subclass = "p3dx-sh";
 };

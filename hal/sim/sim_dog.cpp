@@ -2,6 +2,7 @@
 #include "sim_dog.hpp"
 #include "scene_variant.hpp"
 
+#include <cstdio>
 #include <stdexcept>
 
 #include "map_report.hpp"
@@ -76,6 +77,37 @@ std::vector<ButtonPress> parse_presses(const std::string& spec) {
   return out;
 }
 
+std::vector<Unplug> parse_unplugs(const std::string& spec) {
+  std::vector<Unplug> out;
+  std::size_t i = 0;
+  while (i < spec.size()) {
+    const std::size_t j = std::min(spec.find(',', i), spec.size());
+    const std::string item = spec.substr(i, j - i);
+    i = j + 1;
+    if (item.empty()) continue;
+    const std::size_t at = item.find('@');
+    const std::size_t colon = item.find(':', at == std::string::npos ? 0 : at);
+    if (at == std::string::npos || colon == std::string::npos) throw std::runtime_error("--unplug " + item + ": expected DEVICE@SECONDS:AWAY_SECONDS");
+    const std::string name = item.substr(0, at);
+    Unplug u;
+    if (name == "camera") u.device = Unplug::Device::camera;
+    else if (name == "serial") u.device = Unplug::Device::serial;
+    else throw std::runtime_error("--unplug " + item + ": unknown device '" + name + "' (camera, serial)");
+    double from_s = 0, away_s = 0;
+    try {
+      from_s = std::stod(item.substr(at + 1, colon - at - 1));
+      away_s = std::stod(item.substr(colon + 1));
+    } catch (const std::exception&) {
+      throw std::runtime_error("--unplug " + item + ": bad time");
+    }
+    if (!(from_s >= 0) || !(away_s > 0)) throw std::runtime_error("--unplug " + item + ": times must be positive");
+    u.from_us = static_cast<std::int64_t>(from_s * 1e6);
+    u.to_us = u.from_us + static_cast<std::int64_t>(away_s * 1e6);
+    out.push_back(u);
+  }
+  return out;
+}
+
 SimDog::SimDog(const hal::BoardOptions& opt)
     : scene_(load_checked(opt)),
       world_(scene_),
@@ -93,11 +125,22 @@ SimDog::SimDog(const hal::BoardOptions& opt)
   realtime_.set_step_hook(&SimDog::step_hook, this);
   truth_.reserve(1 << 16);
   handle_.script(parse_presses(opt.presses));
+  unplugs_ = parse_unplugs(opt.unplug);
 }
 
 void SimDog::step_hook(void* self, std::int64_t now_us) { static_cast<SimDog*>(self)->step(now_us); }
 
 void SimDog::step(std::int64_t now_us) {
+  // A device is away while any of its pulls covers now (pulls may overlap).
+  bool camera_away = false, serial_away = false;
+  for (const Unplug& u : unplugs_) {
+    if (now_us < u.from_us || now_us >= u.to_us) continue;
+    (u.device == Unplug::Device::camera ? camera_away : serial_away) = true;
+  }
+  if (!unplugs_.empty()) {
+    camera_.set_stalled(camera_away);
+    pty_.set_unplugged(serial_away);
+  }
   pty_.service(now_us);
   if (now_us >= next_truth_us_ && truth_.size() < truth_.capacity()) {
     truth_.push_back({now_us, base_.true_pose(), base_.odometry_pose(), base_.collisions()});
@@ -107,6 +150,16 @@ void SimDog::step(std::int64_t now_us) {
 
 void SimDog::write_report(const std::string& out_dir, std::span<const hal::TrackPoint> track) {
   write_map_report(out_dir, world_, truth_, track);
+  // What the user heard and felt: every change of the buzzer and vibration lines (the handle's truth).
+  const std::string path = out_dir + "/outputs.csv";
+  if (std::FILE* f = std::fopen(path.c_str(), "w")) {
+    std::fprintf(f, "t_s,output,on\n");
+    for (const OutputEvent& e : handle_.recorded())
+      std::fprintf(f, "%.3f,%s,%d\n", e.t_us * 1e-6, e.output == hal::Output::buzzer ? "buzzer" : "vibration", e.on ? 1 : 0);
+    if (std::fclose(f) != 0) std::fprintf(stderr, "guidedog: cannot write %s\n", path.c_str());
+  } else {
+    std::fprintf(stderr, "guidedog: cannot write %s\n", path.c_str());
+  }
 }
 
 }  // namespace gd::sim

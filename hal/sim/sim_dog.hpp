@@ -30,6 +30,14 @@ OmniCameraSpec camera_spec_for_width(int width_px, double mount_height_m = 0.90,
 // "stop@20.5,go@31:800": button, press time in s, optional hold in ms. Throws with the item on an error.
 std::vector<ButtonPress> parse_presses(const std::string& spec);
 
+// A device pulled out at from_us and put back at to_us (the serial cable: the robot hears and says nothing).
+struct Unplug {
+  enum class Device { camera, serial } device = Device::camera;
+  std::int64_t from_us = 0, to_us = 0;
+};
+// "camera@30:5,serial@60:4": device, time pulled in s, time away in s. Throws with the item on an error.
+std::vector<Unplug> parse_unplugs(const std::string& spec);
+
 class SimDog final : public hal::Board {
  public:
   explicit SimDog(const hal::BoardOptions& opt);
@@ -68,6 +76,7 @@ class SimDog final : public hal::Board {
   hal::TermiosSerialPort serial_;
   std::vector<TruthSample> truth_;
   std::int64_t next_truth_us_ = 0;
+  std::vector<Unplug> unplugs_;
 };
 
 }  // namespace gd::sim

@@ -112,5 +112,62 @@ TEST_F(LinkOverPty, DisconnectStopsAndClosesTheSession) {
   EXPECT_FALSE(robot_.motors_enabled());
 }
 
+// A reconnect in the middle of a route must not move the firmware's odometry: the dog's position on its
+// map is built on it. Past 16.4 m the robot's 15-bit counters no longer read as the pose itself, and a
+// robot may keep its counters across sessions (ARCOS) or reset them at OPEN (AMRISim): both go on.
+TEST(LinkReconnect, TheOdometryGoesOnAcrossAReconnectWhetherOrNotTheRobotResetsIt) {
+  for (const bool resets : {false, true}) {
+    SCOPED_TRACE(resets ? "robot resets its odometry at OPEN" : "robot keeps its counters");
+    sim::BaseParams bp;
+    bp.reset_odometry_on_open = resets;
+    sim::PioneerSim robot(nullptr, bp, sim::Odometry{}, 1, sim::Pose2{});
+    sim::PtyRobot pty(robot);
+    if (pty.open() != hal::Status::ok) GTEST_SKIP() << "no pseudo-terminals on this machine";
+    hal::TermiosSerialPort port(pty.device_path(), 9600);
+    hal::ArcosBaseLink link(port);
+    std::int64_t now = 0;
+    auto run = [&](double seconds) {
+      const std::int64_t end = now + static_cast<std::int64_t>(seconds * 1e6);
+      while (now < end) {
+        for (int i = 0; i < 4; ++i) pty.service(now += 5000);
+        link.poll(now);
+      }
+    };
+    run(0.5);
+    link.set_velocity(1.2, 0.0);
+    run(16.0);  // 19 m: beyond +16.4 m the counters read negative as signed 15-bit values
+    link.set_velocity(0.4, 0.3);
+    run(2.0);
+    pty.set_unplugged(true);  // the cable is pulled while it drives: it coasts until its own watchdog stops it
+    run(5.0);
+    ASSERT_FALSE(link.state().connected);
+    const hal::OdometryPose before = link.state().odometry;  // frozen while the line is silent
+    pty.set_unplugged(false);
+    run(2.0);
+    ASSERT_TRUE(link.state().connected);
+    EXPECT_EQ(link.counters().reconnects, 1u);
+    EXPECT_EQ(link.counters().odometry_resets, resets ? 1u : 0u);
+    link.set_velocity(0.5, -0.2);
+    run(4.0);
+    link.stop();
+    run(4.0);
+    const hal::OdometryPose& o = link.state().odometry;
+    const sim::Pose2 r = robot.odometry_pose();
+    if (!resets) {
+      // The same frame as the robot's, the coasting included.
+      EXPECT_NEAR(o.x_m, r.x_m, 0.005);
+      EXPECT_NEAR(o.y_m, r.y_m, 0.005);
+      EXPECT_NEAR(std::remainder(o.heading_rad - r.heading_rad, 2 * M_PI), 0.0, 0.002);
+    } else {
+      // The robot's new origin is where the link last knew it: before (+) the robot's pose since OPEN.
+      const double c = std::cos(before.heading_rad), sn = std::sin(before.heading_rad);
+      EXPECT_NEAR(o.x_m, before.x_m + c * r.x_m - sn * r.y_m, 0.005);
+      EXPECT_NEAR(o.y_m, before.y_m + sn * r.x_m + c * r.y_m, 0.005);
+      EXPECT_NEAR(std::remainder(o.heading_rad - (before.heading_rad + r.heading_rad), 2 * M_PI), 0.0, 0.002);
+    }
+    EXPECT_GT(std::hypot(o.x_m, o.y_m), 19.0);  // not thrown back by a counter read as a pose
+  }
+}
+
 }  // namespace
 }  // namespace gd

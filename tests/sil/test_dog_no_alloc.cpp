@@ -48,14 +48,16 @@ TEST(DogNoAlloc, AWholeTeachAndRepeatAllocateNothingAfterStartUp) {
   rep.out_dir = (dir / "repeat").string();
   ASSERT_EQ(firmware::run_dog(rep), 0);
   EXPECT_EQ(g_allocations.load(), 0) << "heap allocations inside the repeat loop";
-  // The user's stop in the middle of the route: the emergency stop, safe_stop and the fault cue, still
-  // without the heap.
+  // The user's stop in the middle of the route, then go: the emergency stop, safe_stop and the fault cue,
+  // the clear and the way on to the end, still without the heap.
   firmware::DogOptions stop = rep;
-  stop.board.presses = "stop@25";
+  stop.board.presses = "stop@25,go@29";
   stop.out_dir = (dir / "stopped").string();
-  EXPECT_EQ(firmware::run_dog(stop), 4);
-  EXPECT_EQ(g_allocations.load(), 0) << "heap allocations inside the loop that ended in a safe stop";
-  EXPECT_NE(test::slurp((dir / "stopped" / "mission.json").string()).find("\"fault\": \"stop button\""), std::string::npos);
+  EXPECT_EQ(firmware::run_dog(stop), 0);
+  EXPECT_EQ(g_allocations.load(), 0) << "heap allocations inside the loop with a safe stop and the way on from it";
+  const std::string sm = test::slurp((dir / "stopped" / "mission.json").string());
+  EXPECT_NE(sm.find("\"fault\": \"stop button\""), std::string::npos) << sm;
+  EXPECT_NE(sm.find("\"final_state\": \"arrived\""), std::string::npos);
   EXPECT_EQ(loops, 3);
   // The repeat did the work that is being counted: it arrived, having fixed its position at a landmark.
   const std::string m = test::slurp((dir / "repeat" / "mission.json").string());

@@ -168,3 +168,103 @@ TEST(TeachRepeat, TheSelectButtonStepsThroughTheDogsRoutes) {
 
 }  // namespace
 }  // namespace gd
+
+namespace gd {
+namespace {
+
+// Rows of a CSV file of numbers after its header (non-numeric cells read as 0; outputs.csv's names are
+// turned into 0 buzzer / 1 vibration first).
+std::vector<std::vector<double>> read_rows(const fs::path& path) {
+  std::vector<std::vector<double>> rows;
+  std::ifstream f(path);
+  std::string line;
+  std::getline(f, line);
+  while (std::getline(f, line)) {
+    std::vector<double> r;
+    std::size_t i = 0;
+    while (i <= line.size()) {
+      const std::size_t j = std::min(line.find(',', i), line.size());
+      const std::string cell = line.substr(i, j - i);
+      r.push_back(cell == "buzzer" ? 0.0 : cell == "vibration" ? 1.0 : std::atof(cell.c_str()));
+      i = j + 1;
+    }
+    rows.push_back(r);
+  }
+  return rows;
+}
+// The true position (x, y) at time t_s (the last sample at or before it).
+std::array<double, 2> true_at(const std::vector<std::vector<double>>& truth, double t_s) {
+  std::array<double, 2> p{truth.front()[1], truth.front()[2]};
+  for (const auto& r : truth)
+    if (r[0] <= t_s) p = {r[1], r[2]};
+  return p;
+}
+
+// The whole firmware on the simulated dog: the camera, then the serial line, pulled in the middle of the
+// route and put back 5 s later. The dog must stop and stay stopped, tell the user by the fault pattern
+// until the user's go is taken, refuse a go while the device is away, and go on from where it stands
+// when it is back: to the end of the route, without a collision.
+TEST(TeachRepeat, APulledCameraOrSerialLineStopsTheDogAndItGoesOnWhenTheDeviceIsBack) {
+  const Taught& t = taught();
+  ASSERT_EQ(t.teach_rc, 0) << test::slurp((t.dir / "teach.log").string());
+  struct Pull {
+    const char* device;
+    const char* fault;
+    double max_stop_m;  // true travel from the pull to rest
+  };
+  // The camera: 1 s without frames, then the deceleration. The serial line: 1 s without a SIP on our side,
+  // while the robot drives on until its own 2 s watchdog, then decelerates (the base's safety, not ours).
+  const Pull pulls[] = {{"camera", "camera stopped delivering frames", 0.9}, {"serial", "base link lost", 1.8}};
+  const double pull_s = 17.0, away_s = 5.0;
+  for (const Pull& p : pulls) {
+    SCOPED_TRACE(p.device);
+    const fs::path out = t.dir / (std::string("pull_") + p.device);
+    const std::string log = out.string() + ".log";
+    // A go while it is still away (refused), then one after it is back.
+    const std::string presses = "go@" + std::to_string(pull_s + 3) + ",go@" + std::to_string(pull_s + away_s + 4);
+    ASSERT_EQ(sh(bin() + " run --scene short --auto-go --state-dir " + (t.dir / "state").string() + " --out " + out.string() + " --unplug " + p.device + "@" +
+                 std::to_string(pull_s) + ":" + std::to_string(away_s) + " --press " + presses + " > " + log + " 2>&1"),
+              0)
+        << test::slurp(log);
+    const std::string text = test::slurp(log);
+    EXPECT_NE(text.find(std::string("SAFE STOP: ") + p.fault), std::string::npos) << text;
+    EXPECT_NE(text.find("go refused"), std::string::npos) << text;
+    const nlohmann::json m = nlohmann::json::parse(test::slurp((out / "mission.json").string()));
+    EXPECT_EQ(m["final_state"], "arrived");
+    ASSERT_EQ(m["safe_stops"].size(), 1u) << m["safe_stops"].dump();
+    const nlohmann::json& ss = m["safe_stops"][0];
+    EXPECT_EQ(ss["fault"], p.fault);
+    const double stop_t = ss["t_s"], gone_t = ss["gone_t_s"], go_t = ss["go_t_s"];
+    EXPECT_GE(stop_t, pull_s);
+    EXPECT_LE(stop_t, pull_s + 1.5);                  // the parent's timeouts: camera 1 s, link 1 s
+    EXPECT_GE(gone_t, pull_s + away_s);               // not cleared while the device was away
+    EXPECT_LE(gone_t, pull_s + away_s + 3.0);         // the link re-handshakes after its retry pause
+    EXPECT_GE(go_t, pull_s + away_s + 4.0 - 0.1);     // the refused go did not count
+    // Stopped and stayed stopped until the go: the truth, not the firmware's belief.
+    const auto truth = read_rows(out / "truth.csv");
+    ASSERT_GT(truth.size(), 100u);
+    const auto at_pull = true_at(truth, pull_s), at_rest = true_at(truth, pull_s + 4.0), before_go = true_at(truth, go_t);
+    EXPECT_LT(std::hypot(at_rest[0] - at_pull[0], at_rest[1] - at_pull[1]), p.max_stop_m);
+    EXPECT_LT(std::hypot(before_go[0] - at_rest[0], before_go[1] - at_rest[1]), 0.01) << "moved while stopped";
+    // The fault pattern (pulses on both lines) while it stood, and not after the go was taken.
+    int buzz = 0, vib = 0, late = 0;
+    for (const auto& r : read_rows(out / "outputs.csv")) {
+      if (r[2] != 1.0) continue;
+      if (r[0] >= stop_t && r[0] < go_t) (r[1] == 0.0 ? buzz : vib) += 1;
+      if (r[0] >= go_t + 1.4 && r[0] < go_t + 4.0 && r[1] == 0.0) ++late;  // after the starting cue, driving
+    }
+    EXPECT_GE(buzz, 10);
+    EXPECT_GE(vib, 10);
+    EXPECT_LT(late, 3) << "the fault pattern went on after the go";
+    ASSERT_EQ(sh(bin() + " report --scene short --teach " + (t.dir / "teach").string() + " --repeat " + out.string() + " --out " + out.string() +
+                 " > /dev/null"),
+              0);
+    const nlohmann::json s = nlohmann::json::parse(test::slurp((out / "summary.json").string()));
+    EXPECT_TRUE(s["arrived"].get<bool>());
+    EXPECT_EQ(s["collisions"].get<int>(), 0);
+    EXPECT_LT(s["arrival_error_m"].get<double>(), 0.25) << s.dump();
+  }
+}
+
+}  // namespace
+}  // namespace gd

@@ -29,6 +29,8 @@ struct BaseLinkCounters {
   std::uint32_t handshake_failures = 0;
   std::uint32_t link_losses = 0;
   std::uint32_t write_faults = 0;
+  std::uint32_t reconnects = 0;        // sessions opened after the first
+  std::uint32_t odometry_resets = 0;   // reconnects where the robot had reset its odometry (AMRISim does)
 };
 
 class BaseLink {
