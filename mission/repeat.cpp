@@ -53,6 +53,8 @@ bool Repeat::begin(const Route& route, std::string& why) {
     if (n[i].type == NodeType::light_pole) (void)obs.push_back({pos_of(n[i].pose), n[i].radius_m + cfg_.avoid_margin_m});
   }
   map_obs_.clear();
+  touched_.clear();
+  touched_next_ = 0;
   for (std::size_t i = 0; i < n.size(); ++i)
     if (n[i].type == NodeType::fixed_obstacle || n[i].type == NodeType::light_pole || n[i].type == NodeType::hydrant)
       (void)map_obs_.push_back({pos_of(n[i].pose), n[i].radius_m});
@@ -237,16 +239,37 @@ bool Repeat::obstacle_in_way(const Pose2& est, const PerceptionResult& r, double
   return true;
 }
 
+void Repeat::remember_touch(const Pose2& est) {
+  // The body's front, where a stall against something the camera missed most likely touched it.
+  const MapObstacle m{to_parent(est, {cfg_.half_length_m + 0.05, 0.0}), cfg_.touch_radius_m};
+  if (!touched_.full()) (void)touched_.push_back(m);
+  else touched_[touched_next_++ % touched_.size()] = m;
+}
+
+bool Repeat::touched_in_way(const Pose2& est, double ahead_m, Vec2& nearest_v) const {
+  bool found = false;
+  for (const MapObstacle& m : touched_) {
+    const Vec2 v = to_vehicle(est, m.c);
+    if (v.x <= 0 || v.x - m.r > ahead_m || std::abs(v.y) > cfg_.half_width_m + m.r + cfg_.avoid_margin_m) continue;
+    const Vec2 near_v{std::max(0.05, v.x - m.r), v.y};
+    if (!found || near_v.x < nearest_v.x) nearest_v = near_v;
+    found = true;
+  }
+  return found;
+}
+
 double Repeat::map_clearance(const Vec2& p0, const Vec2& p1) const {
   // The smallest gap between the body swept along p0 -> p1 and the map's obstacles (hydrants, poles,
   // fixed obstacles with their avoidance distance).
   double best = 1e9;
   const Vec2 d = sub(p1, p0);
   const double len2 = dot(d, d);
-  for (const MapObstacle& m : map_obs_) {
+  auto gap = [&](const MapObstacle& m) {
     const double t = len2 > 0 ? std::clamp(dot(sub(m.c, p0), d) / len2, 0.0, 1.0) : 0.0;
     best = std::min(best, norm(sub(m.c, add_scaled(p0, d, t))) - m.r - cfg_.half_width_m);
-  }
+  };
+  for (const MapObstacle& m : map_obs_) gap(m);
+  for (const MapObstacle& m : touched_) gap(m);
   return best;
 }
 
@@ -333,6 +356,7 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
     phase_ms_ = now_ms;
     backoff_from_ = odometry;
     backing_off_ = true;  // off the thing it touched first, then around it (or wait)
+    remember_touch(est);
     ++stats_.bumps;
     ++stats_.blocked;
     t.cue = Cue::blocked_waiting;
@@ -381,13 +405,18 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
         curb_update(now_ms, odometry, *fresh, route_->nodes[static_cast<std::size_t>(w.curb_node)], cfg_.curb_gain, along);
       }
       const Pose2 e = pe_.estimate(odometry);
-      if (fresh && obstacle_in_way(e, *fresh, cfg_.obstacle_react_m)) {
-        const Vec2 og = to_parent(e, fresh->obstacle_v);
+      // In the way: what the camera sees, or a place touched earlier that it did not see (the nearer).
+      Vec2 ov{}, tv{};
+      bool in_way = false;
+      if (fresh && obstacle_in_way(e, *fresh, cfg_.obstacle_react_m)) { ov = fresh->obstacle_v; in_way = true; }
+      if (touched_in_way(e, cfg_.obstacle_react_m, tv) && (!in_way || tv.x < ov.x)) { ov = tv; in_way = true; }
+      if (in_way) {
+        const Vec2 og = to_parent(e, ov);
         log_.add({EventKind::obstacle, now_ms, e, e, og, -1});
         t.fire = true;
         t.trigger = Trigger::obstacle;
         phase_ms_ = now_ms;
-        if (plan_detour(e, fresh->obstacle_v)) {
+        if (plan_detour(e, ov)) {
           phase_ = RepeatPhase::avoid;
           t.cue = Cue::obstacle_avoiding;
           for (const Vec2& p : detour_) log_.add({EventKind::avoidance_node, now_ms, e, e, p, -1});

@@ -25,6 +25,7 @@ struct RepeatConfig {
   double obstacle_blocked_m = 1.1;   // this close while avoiding: stop and wait (the window starts at 0.8 m)
   double obstacle_radius_m = 0.3;    // the detector gives the nearest point; the body behind it is assumed this big
   double avoid_margin_m = 0.15;      // between the body and the obstacle while passing it
+  double touch_radius_m = 0.15;      // what a stall touched, around the body's front: kept clear of
   double curb_gain = 0.3;            // share of a curb innovation taken per frame while moving
   double curb_gate_heading_rad = 0.12, curb_gate_distance_m = 0.25;  // bigger innovations are not this curb
   double landmark_gate_m = 0.6;      // a landmark fix further than this from the estimate is refused
@@ -97,6 +98,13 @@ class Repeat {
   FixedVector<Vec2, 4> detour_;
   struct MapObstacle { Vec2 c; double r = 0; };
   FixedVector<MapObstacle, kMaxNodes> map_obs_;
+  // Where the body touched something the camera did not see, for the rest of the route: detours keep
+  // clear of every one of them, and one ahead in the corridor is stepped around like a seen obstacle, so
+  // that what the camera misses is touched a few times at most, not again and again. Full: the oldest goes.
+  FixedVector<MapObstacle, 12> touched_;
+  std::size_t touched_next_ = 0;
+  void remember_touch(const Pose2& est);
+  bool touched_in_way(const Pose2& est, double ahead_m, Vec2& nearest_v) const;
   std::size_t k_ = 0, detour_i_ = 0;
   RepeatPhase phase_ = RepeatPhase::confirm_start;
   PoseEstimate pe_;

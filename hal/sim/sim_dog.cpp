@@ -44,16 +44,23 @@ SimCameraConfig camera_config(const hal::BoardOptions& opt) {
   c.exposure_latency_frames = opt.exposure_latency_frames;
   return c;
 }
+
+// The non-empty items of a comma-separated list.
+std::vector<std::string> list_items(const std::string& spec) {
+  std::vector<std::string> items;
+  std::size_t i = 0;
+  while (i < spec.size()) {
+    const std::size_t j = std::min(spec.find(',', i), spec.size());
+    if (j > i) items.push_back(spec.substr(i, j - i));
+    i = j + 1;
+  }
+  return items;
+}
 }  // namespace
 
 std::vector<ButtonPress> parse_presses(const std::string& spec) {
   std::vector<ButtonPress> out;
-  std::size_t i = 0;
-  while (i < spec.size()) {
-    const std::size_t j = std::min(spec.find(',', i), spec.size());
-    const std::string item = spec.substr(i, j - i);
-    i = j + 1;
-    if (item.empty()) continue;
+  for (const std::string& item : list_items(spec)) {
     const std::size_t at = item.find('@');
     if (at == std::string::npos) throw std::runtime_error("--press " + item + ": expected BUTTON@SECONDS[:HOLD_MS]");
     const std::string name = item.substr(0, at);
@@ -79,12 +86,7 @@ std::vector<ButtonPress> parse_presses(const std::string& spec) {
 
 std::vector<Unplug> parse_unplugs(const std::string& spec) {
   std::vector<Unplug> out;
-  std::size_t i = 0;
-  while (i < spec.size()) {
-    const std::size_t j = std::min(spec.find(',', i), spec.size());
-    const std::string item = spec.substr(i, j - i);
-    i = j + 1;
-    if (item.empty()) continue;
+  for (const std::string& item : list_items(spec)) {
     const std::size_t at = item.find('@');
     const std::size_t colon = item.find(':', at == std::string::npos ? 0 : at);
     if (at == std::string::npos || colon == std::string::npos) throw std::runtime_error("--unplug " + item + ": expected DEVICE@SECONDS:AWAY_SECONDS");

@@ -314,5 +314,78 @@ TEST(Repeat, ABumpIntoSomethingTheCameraMissedBacksOffAndGoesAroundIt) {
   EXPECT_LT(std::hypot(t.pose.x_m - 22, t.pose.y_m), 0.25);
 }
 
+// Something across the whole sidewalk that the camera never sees (a low, sidewalk-coloured barrier):
+// the dog may touch it, but it must remember where, stop trying to go through or around it and wait,
+// telling the user; touching it again and again is what the blind user would feel as walking into it.
+TEST(Repeat, AnUnseenBarrierAcrossTheSidewalkIsTouchedAFewTimesAtMostThenTheDogWaits) {
+  const Route route = straight_route(false);
+  RepeatConfig cfg;
+  cfg.blocked_wait_ms = 3000;
+  Repeat rep(cfg);
+  std::string why;
+  ASSERT_TRUE(rep.begin(route, why)) << why;
+  Truth t;  // t.box stays false: see() never reports it
+  const double wall_x = 6.0, body_r = 0.22;
+  int touch_episodes = 0, blocked_cues = 0;
+  bool was_touching = false;
+  std::uint32_t frame = 0;
+  double max_x = 0;
+  for (int k = 0; k < 240 * 20; ++k) {
+    PerceptionResult r;
+    const bool fresh = k % 5 == 0;
+    if (fresh) r = t.see(rep.request(), frame++);
+    const MissionTick mt = rep.update(k * 50, t.odo, fresh ? &r : nullptr);
+    blocked_cues += mt.cue == Cue::blocked_waiting;
+    if (rep.phase() == RepeatPhase::ready) rep.go(k * 50);
+    ASSERT_NE(rep.phase(), RepeatPhase::arrived) << "went through the barrier";
+    Truth next = t;
+    next.step(mt.cmd, 0.05);
+    // The barrier spans the sidewalk from the curb (y = 1) to beyond its far edge.
+    const bool touching = next.pose.x_m + body_r > wall_x && next.pose.x_m < wall_x + 0.1 && mt.cmd.v_m_s > 0;
+    touch_episodes += touching && !was_touching;
+    was_touching = touching;
+    rep.set_bumped(touching);
+    if (!touching) t = next;
+    max_x = std::max(max_x, t.pose.x_m);
+  }
+  EXPECT_GE(touch_episodes, 1);
+  EXPECT_LE(touch_episodes, 4) << "touched the barrier again and again";
+  EXPECT_LT(max_x, wall_x);
+  EXPECT_GE(blocked_cues, 3);  // waiting, and telling the user so, again and again
+  EXPECT_GT(t.min_curb, 0.7 - 0.05);  // never toward the road to get past it
+}
+
+// A box the camera misses on a sidewalk with room beside it: around it after a touch or two, to the end.
+TEST(Repeat, AnUnseenBoxBesideTheCurbIsPassedAfterATouchOrTwo) {
+  const Route route = straight_route(false);
+  Repeat rep;
+  std::string why;
+  ASSERT_TRUE(rep.begin(route, why)) << why;
+  Truth t;
+  const Vec2 box{6.0, 0.35};  // toward the curb, half across the path; large
+  const double box_r = 0.35;
+  int touch_episodes = 0;
+  bool was_touching = false, arrived = false;
+  std::uint32_t frame = 0;
+  for (int k = 0; k < 240 * 20 && !arrived; ++k) {
+    PerceptionResult r;
+    const bool fresh = k % 5 == 0;
+    if (fresh) r = t.see(rep.request(), frame++);
+    const MissionTick mt = rep.update(k * 50, t.odo, fresh ? &r : nullptr);
+    if (rep.phase() == RepeatPhase::ready) rep.go(k * 50);
+    arrived = rep.phase() == RepeatPhase::arrived;
+    Truth next = t;
+    next.step(mt.cmd, 0.05);
+    const bool touching = std::hypot(next.pose.x_m - box.x, next.pose.y_m - box.y) < box_r + 0.22 && mt.cmd.v_m_s > 0;
+    touch_episodes += touching && !was_touching;
+    was_touching = touching;
+    rep.set_bumped(touching);
+    if (!touching) t = next;
+  }
+  EXPECT_TRUE(arrived);
+  EXPECT_LE(touch_episodes, 3);
+  EXPECT_LT(std::hypot(t.pose.x_m - 22, t.pose.y_m), 0.25);
+}
+
 }  // namespace
 }  // namespace gd::mission
