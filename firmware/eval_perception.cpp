@@ -434,6 +434,7 @@ struct Evaluator {
       float e = 8;
       expose(world, pose, roi, win.a, e);
       render(world, pose, e, roi);
+      dump("hydrant", k, roi);
       const vision::HydrantResult r = vision::detect_hydrant(view(), *vs.rays, win, hp, *vs.buf);
       if (with) {
         ++st.frames_with;
