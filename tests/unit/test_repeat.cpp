@@ -282,41 +282,57 @@ TEST(Repeat, ARouteThatCannotBeRepeatedIsRefusedWithAReason) {
 namespace gd::mission {
 namespace {
 
+// Something the camera never sees (see() does not report it): the base stalls against it, does not move
+// into it, and says so. `touches(pose)` is true where the body would overlap it.
+struct UnseenRun {
+  bool arrived = false;
+  int touch_episodes = 0, blocked_cues = 0;
+  double max_x = 0;
+};
+template <class Touches>
+UnseenRun drive_into_unseen(Repeat& rep, Truth& t, double max_s, Touches touches) {
+  UnseenRun out;
+  bool was_touching = false;
+  std::uint32_t frame = 0;
+  for (int k = 0; k < static_cast<int>(max_s * 20) && !out.arrived; ++k) {
+    PerceptionResult r;
+    const bool fresh = k % 5 == 0;
+    if (fresh) r = t.see(rep.request(), frame++);
+    const MissionTick mt = rep.update(k * 50, t.odo, fresh ? &r : nullptr);
+    out.blocked_cues += mt.cue == Cue::blocked_waiting;
+    if (rep.phase() == RepeatPhase::ready) rep.go(k * 50);
+    out.arrived = rep.phase() == RepeatPhase::arrived;
+    Truth next = t;
+    next.step(mt.cmd, 0.05);
+    const bool touching = touches(next.pose) && mt.cmd.v_m_s > 0;
+    out.touch_episodes += touching && !was_touching;
+    was_touching = touching;
+    rep.set_bumped(touching);
+    if (!touching) t = next;
+    out.max_x = std::max(out.max_x, t.pose.x_m);
+  }
+  return out;
+}
+auto round_box(Vec2 c, double r) {
+  return [c, r](const Pose2& p) { return std::hypot(p.x_m - c.x, p.y_m - c.y) < r + 0.22; };
+}
+
 TEST(Repeat, ABumpIntoSomethingTheCameraMissedBacksOffAndGoesAroundIt) {
   const Route route = straight_route(false);
   Repeat rep;
   std::string why;
   ASSERT_TRUE(rep.begin(route, why)) << why;
-  Truth t;  // the box is there, but the camera does not see it (t.box stays false for see())
-  const Vec2 box{6.0, 0.0};
-  const double box_r = 0.2;
-  bool arrived = false;
-  int contacts = 0;
-  std::uint32_t frame = 0;
-  for (int k = 0; k < 200 * 20 && !arrived; ++k) {
-    PerceptionResult r;
-    const bool fresh = k % 5 == 0;
-    if (fresh) r = t.see(rep.request(), frame++);
-    const MissionTick mt = rep.update(k * 50, t.odo, fresh ? &r : nullptr);
-    if (rep.phase() == RepeatPhase::ready) rep.go(k * 50);
-    arrived = rep.phase() == RepeatPhase::arrived;
-    // The base stalls against the box: it does not move into it, and says so.
-    Truth next = t;
-    next.step(mt.cmd, 0.05);
-    const bool touching = std::hypot(next.pose.x_m - box.x, next.pose.y_m - box.y) < box_r + 0.22 && mt.cmd.v_m_s > 0;
-    contacts += touching;
-    rep.set_bumped(touching);
-    if (!touching) t = next;
-  }
-  ASSERT_TRUE(arrived);
+  Truth t;
+  const UnseenRun u = drive_into_unseen(rep, t, 200, round_box({6.0, 0.0}, 0.2));
+  ASSERT_TRUE(u.arrived);
   EXPECT_GE(rep.stats().bumps, 1);
   EXPECT_LE(rep.stats().bumps, 3);  // around it after the first touch, not into it again and again
   EXPECT_LT(std::hypot(t.pose.x_m - 22, t.pose.y_m), 0.25);
 }
 
-// Something across the whole sidewalk that the camera never sees (a low, sidewalk-coloured barrier):
-// the dog may touch it, but it must remember where, stop trying to go through or around it and wait,
-// telling the user; touching it again and again is what the blind user would feel as walking into it.
+// Across the whole sidewalk, never seen (a low, sidewalk-coloured barrier): the dog may touch it, but it
+// must remember where, stop trying to go through or around it and wait, telling the user; touching it
+// again and again is what the blind user would feel as walking into it.
 TEST(Repeat, AnUnseenBarrierAcrossTheSidewalkIsTouchedAFewTimesAtMostThenTheDogWaits) {
   const Route route = straight_route(false);
   RepeatConfig cfg;
@@ -324,66 +340,27 @@ TEST(Repeat, AnUnseenBarrierAcrossTheSidewalkIsTouchedAFewTimesAtMostThenTheDogW
   Repeat rep(cfg);
   std::string why;
   ASSERT_TRUE(rep.begin(route, why)) << why;
-  Truth t;  // t.box stays false: see() never reports it
-  const double wall_x = 6.0, body_r = 0.22;
-  int touch_episodes = 0, blocked_cues = 0;
-  bool was_touching = false;
-  std::uint32_t frame = 0;
-  double max_x = 0;
-  for (int k = 0; k < 240 * 20; ++k) {
-    PerceptionResult r;
-    const bool fresh = k % 5 == 0;
-    if (fresh) r = t.see(rep.request(), frame++);
-    const MissionTick mt = rep.update(k * 50, t.odo, fresh ? &r : nullptr);
-    blocked_cues += mt.cue == Cue::blocked_waiting;
-    if (rep.phase() == RepeatPhase::ready) rep.go(k * 50);
-    ASSERT_NE(rep.phase(), RepeatPhase::arrived) << "went through the barrier";
-    Truth next = t;
-    next.step(mt.cmd, 0.05);
-    // The barrier spans the sidewalk from the curb (y = 1) to beyond its far edge.
-    const bool touching = next.pose.x_m + body_r > wall_x && next.pose.x_m < wall_x + 0.1 && mt.cmd.v_m_s > 0;
-    touch_episodes += touching && !was_touching;
-    was_touching = touching;
-    rep.set_bumped(touching);
-    if (!touching) t = next;
-    max_x = std::max(max_x, t.pose.x_m);
-  }
-  EXPECT_GE(touch_episodes, 1);
-  EXPECT_LE(touch_episodes, 4) << "touched the barrier again and again";
-  EXPECT_LT(max_x, wall_x);
-  EXPECT_GE(blocked_cues, 3);  // waiting, and telling the user so, again and again
+  Truth t;
+  const double wall_x = 6.0;
+  const UnseenRun u = drive_into_unseen(rep, t, 240, [wall_x](const Pose2& p) { return p.x_m + 0.22 > wall_x && p.x_m < wall_x + 0.1; });
+  EXPECT_FALSE(u.arrived) << "went through the barrier";
+  EXPECT_GE(u.touch_episodes, 1);
+  EXPECT_LE(u.touch_episodes, 4) << "touched the barrier again and again";
+  EXPECT_LT(u.max_x, wall_x);
+  EXPECT_GE(u.blocked_cues, 3);        // waiting, and telling the user so, again and again
   EXPECT_GT(t.min_curb, 0.7 - 0.05);  // never toward the road to get past it
 }
 
-// A box the camera misses on a sidewalk with room beside it: around it after a touch or two, to the end.
+// A large box the camera misses, toward the curb, with room beside it: around it after a touch or two.
 TEST(Repeat, AnUnseenBoxBesideTheCurbIsPassedAfterATouchOrTwo) {
   const Route route = straight_route(false);
   Repeat rep;
   std::string why;
   ASSERT_TRUE(rep.begin(route, why)) << why;
   Truth t;
-  const Vec2 box{6.0, 0.35};  // toward the curb, half across the path; large
-  const double box_r = 0.35;
-  int touch_episodes = 0;
-  bool was_touching = false, arrived = false;
-  std::uint32_t frame = 0;
-  for (int k = 0; k < 240 * 20 && !arrived; ++k) {
-    PerceptionResult r;
-    const bool fresh = k % 5 == 0;
-    if (fresh) r = t.see(rep.request(), frame++);
-    const MissionTick mt = rep.update(k * 50, t.odo, fresh ? &r : nullptr);
-    if (rep.phase() == RepeatPhase::ready) rep.go(k * 50);
-    arrived = rep.phase() == RepeatPhase::arrived;
-    Truth next = t;
-    next.step(mt.cmd, 0.05);
-    const bool touching = std::hypot(next.pose.x_m - box.x, next.pose.y_m - box.y) < box_r + 0.22 && mt.cmd.v_m_s > 0;
-    touch_episodes += touching && !was_touching;
-    was_touching = touching;
-    rep.set_bumped(touching);
-    if (!touching) t = next;
-  }
-  EXPECT_TRUE(arrived);
-  EXPECT_LE(touch_episodes, 3);
+  const UnseenRun u = drive_into_unseen(rep, t, 240, round_box({6.0, 0.35}, 0.35));
+  EXPECT_TRUE(u.arrived);
+  EXPECT_LE(u.touch_episodes, 3);
   EXPECT_LT(std::hypot(t.pose.x_m - 22, t.pose.y_m), 0.25);
 }
 
