@@ -95,15 +95,17 @@ struct Dog {
   bool select_suppressed = false;
   std::int64_t connected_ms = -1, finish_at_ms = -1, start_cue_ms = -1, last_frame_ms = 0, last_print_ms = 0;
   std::int64_t resume_at_ms = -1;  // the user's go after a safe stop: the starting cue plays first
-  // A safe stop in a teach or repeat run waits for the user (the fault gone, then go) instead of ending
-  // the run: the dog stands where it stopped and goes on from there. A commissioning drive ends.
-  bool waits_after_fault = false;
   struct SafeStopRecord {
     mission::Fault fault = mission::Fault::none;
     std::int64_t stop_ms = -1, gone_ms = -1, go_ms = -1;  // stopped; the fault gone; the user's go
   };
   std::array<SafeStopRecord, 32> safe_stops{};
   std::size_t safe_stop_count = 0;  // beyond the array's size only counted
+  // The record of the safe stop the dog is in (null past the array's size).
+  SafeStopRecord* current_safe_stop() { return safe_stop_count > 0 && safe_stop_count <= safe_stops.size() ? &safe_stops[safe_stop_count - 1] : nullptr; }
+  // A safe stop in a teach or repeat run waits for the user (the fault gone, then go) instead of ending
+  // the run: the dog stands where it stopped and goes on from there. A commissioning drive ends.
+  bool waits_after_fault() const { return exec == nullptr; }
   mission::PerceptionResult result;
   std::vector<TrackRow>& track;
   std::vector<hal::TrackPoint>& board_track;
@@ -207,28 +209,28 @@ struct Dog {
       // A run that waits for the user keeps watching the camera (the vision task takes frames without
       // processing them) so that a camera that comes back clears its fault; else the camera's silence
       // must not overwrite the reason the dog stopped.
-      d->sm->set_camera_needed(d->waits_after_fault && d->vision != nullptr);
+      d->sm->set_camera_needed(d->waits_after_fault() && d->vision != nullptr);
       d->cues.play(mission::Cue::fault, now_ms);  // repeats until the user's go is taken
       if (d->safe_stop_count < d->safe_stops.size()) d->safe_stops[d->safe_stop_count] = {d->sm->fault(), now_ms, -1, -1};
       ++d->safe_stop_count;
-      if (!d->waits_after_fault) d->finish_at_ms = now_ms + 1000;
+      if (!d->waits_after_fault()) d->finish_at_ms = now_ms + 1000;
       std::printf("  %7.2f s  SAFE STOP: %s%s\n", now_ms * 1e-3, mission::to_string(d->sm->fault()),
-                  d->waits_after_fault ? "; waiting (go goes on once the fault has gone)" : "");
+                  d->waits_after_fault() ? "; waiting (go goes on once the fault has gone)" : "");
       std::fflush(stdout);
     }
     bool update(std::int64_t now_ms, mission::Trigger&) override {
       d->link.set_velocity(0, 0);
-      SafeStopRecord* r = d->safe_stop_count <= d->safe_stops.size() ? &d->safe_stops[d->safe_stop_count - 1] : nullptr;
+      SafeStopRecord* r = d->current_safe_stop();
       if (r && r->gone_ms < 0 && d->sm->health() == mission::Fault::none) {
         r->gone_ms = now_ms;
-        if (d->waits_after_fault) std::printf("  %7.2f s  %s: gone; the go button goes on\n", now_ms * 1e-3, mission::to_string(r->fault));
+        if (d->waits_after_fault()) std::printf("  %7.2f s  %s: gone; the go button goes on\n", now_ms * 1e-3, mission::to_string(r->fault));
         std::fflush(stdout);
       }
       return false;
     }
     void exit(std::int64_t now_ms) override {
       d->cues.stop();  // the fault pattern ends with the fault
-      if (d->safe_stop_count <= d->safe_stops.size()) d->safe_stops[d->safe_stop_count - 1].go_ms = now_ms;
+      if (SafeStopRecord* r = d->current_safe_stop()) r->go_ms = now_ms;
     }
   } safe;
   struct Arrived : mission::StateBehaviour {
@@ -359,7 +361,7 @@ struct Dog {
     Dog& x = *static_cast<Dog*>(c);
     if (!x.vision) return;
     const mission::State s = x.sm->state();
-    if (s == mission::State::safe_stop && x.waits_after_fault) {
+    if (s == mission::State::safe_stop && x.waits_after_fault()) {
       // Stopped: frames only show that the camera is there (its fault clears when they flow again).
       hal::FrameView f;
       if (x.camera.acquire(f, 0) != hal::Status::ok) return;
@@ -553,7 +555,6 @@ int run_dog(const DogOptions& o) {
   std::vector<hal::TrackPoint> board_track;
   board_track.reserve(track.capacity());
   Dog dog(o, clock, camera, board->handle(), link, track, board_track);
-  dog.waits_after_fault = o.mode != Mode::scripted;
   std::optional<PlanExecutor> exec;
   if (plan) {
     exec.emplace(*plan);

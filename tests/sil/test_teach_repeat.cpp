@@ -28,6 +28,34 @@ int sh(const std::string& cmd) {
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
+// Rows of a CSV file of numbers after its header (non-numeric cells read as 0; outputs.csv's names are
+// turned into 0 buzzer / 1 vibration first).
+std::vector<std::vector<double>> read_rows(const fs::path& path) {
+  std::vector<std::vector<double>> rows;
+  std::ifstream f(path);
+  std::string line;
+  std::getline(f, line);
+  while (std::getline(f, line)) {
+    std::vector<double> r;
+    std::size_t i = 0;
+    while (i <= line.size()) {
+      const std::size_t j = std::min(line.find(',', i), line.size());
+      const std::string cell = line.substr(i, j - i);
+      r.push_back(cell == "buzzer" ? 0.0 : cell == "vibration" ? 1.0 : std::atof(cell.c_str()));
+      i = j + 1;
+    }
+    rows.push_back(r);
+  }
+  return rows;
+}
+// The true position (x, y) at time t_s (the last sample at or before it).
+std::array<double, 2> true_at(const std::vector<std::vector<double>>& truth, double t_s) {
+  std::array<double, 2> p{truth.front()[1], truth.front()[2]};
+  for (const auto& r : truth)
+    if (r[0] <= t_s) p = {r[1], r[2]};
+  return p;
+}
+
 struct Taught {
   fs::path dir;
   int teach_rc = -1;
@@ -67,15 +95,8 @@ TEST(TeachRepeat, TheTaughtRouteHasItsNodesAndTheRepeatArrivesAroundTheBoxWithou
   // teaching's odometry, which turns away from the truth by about a degree per metre in this scene, so
   // the map's coordinates are not the scene's; distances between near nodes are.)
   const nlohmann::json tm = nlohmann::json::parse(test::slurp(d + "/teach/mission.json"));
-  std::vector<std::array<double, 3>> truth;
-  {
-    std::ifstream f(d + "/teach/truth.csv");
-    std::string line;
-    std::getline(f, line);
-    double tt, x, y, h;
-    while (std::getline(f, line))
-      if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf", &tt, &x, &y, &h) == 4) truth.push_back({tt, x, y});
-  }
+  const auto truth = read_rows(t.dir / "teach" / "truth.csv");
+  ASSERT_FALSE(truth.empty());
   int checked = 0;
   for (std::size_t i = 1; i < route.nodes.size(); ++i) {
     if (route.nodes[i].type != mission::NodeType::hydrant) continue;
@@ -85,11 +106,9 @@ TEST(TeachRepeat, TheTaughtRouteHasItsNodesAndTheRepeatArrivesAroundTheBoxWithou
     for (const auto& e : tm["events"])
       if (e["kind"] == "node_learned" && e["node"] == static_cast<int>(i)) t_learned = e["t_s"];
     ASSERT_GE(t_learned, 0);
-    std::array<double, 3> q{};
-    for (const auto& r : truth)
-      if (r[0] <= t_learned) q = r;
+    const std::array<double, 2> q = true_at(truth, t_learned);
     const double d_map = std::hypot(route.nodes[i].pose.x_m - loc.pose.x_m, route.nodes[i].pose.y_m - loc.pose.y_m);
-    const double d_true = std::hypot(6.0 - q[1], 0.72 - q[2]);
+    const double d_true = std::hypot(6.0 - q[0], 0.72 - q[1]);
     EXPECT_NEAR(d_map, d_true, 0.05);
     ++checked;
   }
@@ -171,34 +190,6 @@ TEST(TeachRepeat, TheSelectButtonStepsThroughTheDogsRoutes) {
 
 namespace gd {
 namespace {
-
-// Rows of a CSV file of numbers after its header (non-numeric cells read as 0; outputs.csv's names are
-// turned into 0 buzzer / 1 vibration first).
-std::vector<std::vector<double>> read_rows(const fs::path& path) {
-  std::vector<std::vector<double>> rows;
-  std::ifstream f(path);
-  std::string line;
-  std::getline(f, line);
-  while (std::getline(f, line)) {
-    std::vector<double> r;
-    std::size_t i = 0;
-    while (i <= line.size()) {
-      const std::size_t j = std::min(line.find(',', i), line.size());
-      const std::string cell = line.substr(i, j - i);
-      r.push_back(cell == "buzzer" ? 0.0 : cell == "vibration" ? 1.0 : std::atof(cell.c_str()));
-      i = j + 1;
-    }
-    rows.push_back(r);
-  }
-  return rows;
-}
-// The true position (x, y) at time t_s (the last sample at or before it).
-std::array<double, 2> true_at(const std::vector<std::vector<double>>& truth, double t_s) {
-  std::array<double, 2> p{truth.front()[1], truth.front()[2]};
-  for (const auto& r : truth)
-    if (r[0] <= t_s) p = {r[1], r[2]};
-  return p;
-}
 
 // The whole firmware on the simulated dog: the camera, then the serial line, pulled in the middle of the
 // route and put back 5 s later. The dog must stop and stay stopped, tell the user by the fault pattern
