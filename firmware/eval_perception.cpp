@@ -592,7 +592,8 @@ struct Evaluator {
     vision::ObstacleParams op;
     int with = 0, det = 0, without = 0, fa = 0, shadow_frames = 0, shadow_fa = 0;
     std::array<int, 4> bin_with{}, bin_det{};
-    std::vector<double> err;
+    std::vector<double> err, ext_err;
+    int narrow = 0;
     const sim::Rgb palette[] = {{0.1f, 0.25f, 0.6f}, {0.6f, 0.3f, 0.1f}, {0.15f, 0.45f, 0.15f}, {0.7f, 0.7f, 0.65f}, {0.08f, 0.08f, 0.09f}, {0.55f, 0.1f, 0.4f}};
     for (int k = 0; k < 2 * opt.frames; ++k) {
       const bool has = k % 2 == 0;
@@ -679,6 +680,13 @@ struct Evaluator {
             e_fp = std::abs((q - fp_c).norm() - fp_r);
           }
           err.push_back(e_fp);
+          // How far across the way it reaches: the footprint's lateral extent inside the corridor against the
+          // bottom points farthest left and right. Narrower than the truth is the dangerous direction.
+          const double half = 0.8;
+          const double t_lo = std::max(-half, is_box ? fp_lo.y() : fp_c.y() - fp_r), t_hi = std::min(half, is_box ? fp_hi.y() : fp_c.y() + fp_r);
+          const double under = std::max(r.right_v.y() - t_lo, t_hi - r.left_v.y());
+          ext_err.push_back(std::max(std::abs(r.right_v.y() - t_lo), std::abs(r.left_v.y() - t_hi)));
+          narrow += under > 0.05;
         }
       } else {
         ++without;
@@ -686,9 +694,10 @@ struct Evaluator {
         if (shadows) { ++shadow_frames; shadow_fa += r.status.found; }
       }
       if (opt.verbose)
-        std::fprintf(stderr, "obstacle %d has=%d found=%d reason=%s err=%.3f seeds=%d area=%d near=(%.2f %.2f) truth=(%.2f %.2f)\n", k, has,
-                     r.status.found, vision::to_string(r.status.reason), has ? (r.nearest_v - truth_v).norm() : 0.0, r.seed_area, r.area,
-                     r.nearest_v.x(), r.nearest_v.y(), truth_v.x(), truth_v.y());
+        std::fprintf(stderr, "obstacle %d has=%d found=%d reason=%s err=%.3f seeds=%d area=%d near=(%.2f %.2f) truth=(%.2f %.2f) y %.2f..%.2f truth %.2f..%.2f\n", k,
+                     has, r.status.found, vision::to_string(r.status.reason), has ? (r.nearest_v - truth_v).norm() : 0.0, r.seed_area, r.area,
+                     r.nearest_v.x(), r.nearest_v.y(), truth_v.x(), truth_v.y(), r.right_v.y(), r.left_v.y(),
+                     is_box ? fp_lo.y() : fp_c.y() - fp_r, is_box ? fp_hi.y() : fp_c.y() + fp_r);
     }
     return {{"frames", with + without},
             {"frames_with", with},
@@ -698,6 +707,9 @@ struct Evaluator {
             {"shadow_frames_without", shadow_frames},
             {"shadow_false_alarm_rate", shadow_frames ? static_cast<double>(shadow_fa) / shadow_frames : NAN},
             {"error_median_m", num(median(err))},
+            {"extent_error_median_m", num(median(ext_err))},
+            {"extent_error_p95_m", num(percentile(ext_err, 0.95))},
+            {"extent_narrow_rate", det ? static_cast<double>(narrow) / det : NAN},
             {"detection_rate_by_distance", {{"0.5-1.0_m", bin_with[0] ? static_cast<double>(bin_det[0]) / bin_with[0] : NAN},
                                             {"1.0-1.5_m", bin_with[1] ? static_cast<double>(bin_det[1]) / bin_with[1] : NAN},
                                             {"1.5-2.0_m", bin_with[2] ? static_cast<double>(bin_det[2]) / bin_with[2] : NAN},

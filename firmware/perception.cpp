@@ -157,6 +157,8 @@ void Perception::process(const hal::FrameView& f, const mission::PerceptionReque
     const vision::ObstacleResult r = vision::detect_obstacle(img, *rays_, *lut_, vision::ObstacleParams{}, *buf_);
     out.obstacle_found = r.status.found;
     out.obstacle_v = {r.nearest_v.x(), r.nearest_v.y()};
+    out.obstacle_left_v = {r.left_v.x(), r.left_v.y()};
+    out.obstacle_right_v = {r.right_v.x(), r.right_v.y()};
     n_.obstacle_found += r.status.found;
   }
   if (req.landmark != mission::LandmarkKind::none && lwin.a.width() > 0 && lwin.b.width() > 0) {

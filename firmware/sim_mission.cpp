@@ -243,9 +243,50 @@ std::string mission_report(const ReportOptions& o) {
     world.route_coords(p.x, p.y, sm, lm);
     if (sm > 0.5 && sm < world.route_length_m() - 0.5) min_curb = std::min(min_curb, half - side * lm);
   }
+  // Each box on the route judged by the truth against the repeat's own rules: is there a way past it
+  // on the sidewalk for the body (half width 0.19 m) with the 0.15 m margin, no further from the taught
+  // path than the learned free space on the side away from the curb, or toward the curb no nearer to
+  // it than Dist1? A run that ends waiting at a box without one did what the issue asks of a blocked
+  // sidewalk; the evaluation counts it apart.
+  nlohmann::json boxes = nlohmann::json::array();
+  bool blocked_without_passage = false;
+  {
+    const double pass = 0.19 + 0.15;
+    double end_s = 0, end_l = 0;
+    world.route_coords(rep.back().x, rep.back().y, end_s, end_l);
+    for (const sim::Box& b : scene.boxes) {
+      double lo = 1e9, hi = -1e9, s_lo = 1e9;
+      for (const double cx : {-0.5, 0.5})
+        for (const double cy : {-0.5, 0.5}) {
+          const double x = b.pos_gcs.x + cx * b.length_m * std::cos(b.yaw_rad) - cy * b.width_m * std::sin(b.yaw_rad);
+          const double y = b.pos_gcs.y + cx * b.length_m * std::sin(b.yaw_rad) + cy * b.width_m * std::cos(b.yaw_rad);
+          double sm = 0, lm = 0;
+          world.route_coords(x, y, sm, lm);
+          lo = std::min(lo, side * lm);  // lateral toward the curb positive
+          hi = std::max(hi, side * lm);
+          s_lo = std::min(s_lo, sm);
+        }
+      // Where the taught path ran there (toward the curb positive).
+      double path_l = 0, best = 1e9;
+      for (const cv::Point2d& q : tp) {
+        double sm = 0, lm = 0;
+        world.route_coords(q.x, q.y, sm, lm);
+        if (std::abs(sm - s_lo) < best) { best = std::abs(sm - s_lo); path_l = side * lm; }
+      }
+      const bool away_ok = lo - pass >= path_l - (route.free_m - 0.19);
+      const bool curb_ok = half - (hi + pass) >= route.dist1_m;
+      const bool passage = away_ok || curb_ok;
+      boxes.push_back({{"s_m", s_lo}, {"lateral_m", {lo, hi}}, {"passage", passage}});
+      // Waiting in front of it at the end (within 2.5 m before it).
+      const bool waiting = m["repeat"].value("phase", std::string()) == "blocked" && end_s < s_lo && end_s > s_lo - 2.5;
+      blocked_without_passage |= waiting && !passage;
+    }
+  }
   const TruthRow& end = rep.back();
   const TruthRow& taught_end = taught.back();
   nlohmann::json s;
+  s["boxes"] = boxes;
+  s["blocked_without_passage"] = blocked_without_passage;
   s["arrived"] = m.value("final_state", std::string()) == "arrived";
   s["arrival_error_m"] = std::hypot(end.x - taught_end.x, end.y - taught_end.y);
   s["lateral_rms_m"] = n ? std::sqrt(sum2 / n) : NAN;
@@ -431,12 +472,16 @@ int eval_mission(const EvalMissionOptions& o) {
   out["seed"] = o.seed;
   out["use_landmarks"] = !o.no_landmarks;
   out["odometry_error_scale"] = o.odometry_scale;
-  int failed = 0;
+  int failed = 0, blocked = 0;
   for (int i = 0; i < o.runs; ++i) {
     const nlohmann::json& s = results[static_cast<std::size_t>(i)];
     if (codes[static_cast<std::size_t>(i)] != 0 || !s.value("arrived", false)) ++failed;
+    blocked += s.value("blocked_without_passage", false) && s.value("collisions", 1) == 0;
   }
   out["failed_runs"] = failed;
+  // Of the failed: ended waiting without a collision at a box that leaves no passage by the rules (the
+  // truth's judgement): what a blocked sidewalk should end in.
+  out["blocked_runs"] = blocked;
   for (const char* key : {"arrival_error_m", "lateral_rms_m", "lateral_max_m", "lateral_rms_all_m", "collisions", "min_curb_distance_m", "landmark_fixes",
                           "landmarks_missed", "obstacles_avoided", "blocked", "overruns", "worst_cycle_ms", "odometry_end_error_m", "time_s"}) {
     std::vector<double> v;

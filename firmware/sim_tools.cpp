@@ -17,6 +17,7 @@
 #include "pty_robot.hpp"
 #include "renderer.hpp"
 #include "scene.hpp"
+#include "scene_variant.hpp"
 #include "sim_dog.hpp"
 #include "world.hpp"
 
@@ -159,11 +160,17 @@ void add_board_tools(CLI::App& app, std::vector<std::pair<CLI::App*, CommandFn>>
   }
   {
     auto path = std::make_shared<std::string>();
+    auto variant = std::make_shared<std::uint64_t>(0);
     CLI::App* sub = app.add_subcommand("check-scene", "sim: validate a scene file and print what it holds");
     sub->add_option("scene", *path, "scene name or path")->required();
-    out.emplace_back(sub, [path]() {
-      const sim::Scene s = sim::load_scene(sim::resolve_scene_path(*path));
+    sub->add_option("--variant", *variant, "the seeded variation of it (as run --variant): also list its boxes");
+    out.emplace_back(sub, [path, variant]() {
+      sim::Scene s = sim::load_scene(sim::resolve_scene_path(*path));
+      if (*variant) sim::vary_scene(s, *variant);
       const sim::World w(s);
+      for (const sim::Box& b : s.boxes)
+        std::printf("box at (%.3f, %.3f) m, %.2f x %.2f m, %.2f m tall, yaw %.1f deg\n", b.pos_gcs.x, b.pos_gcs.y, b.length_m, b.width_m, b.height_m,
+                    b.yaw_rad * 180 / M_PI);
       std::printf("%s: ok: route %.1f m, %zu hydrants, %zu light poles, %zu sewer covers, %zu boxes, %zu bins, %zu pedestrians, "
                   "%zu trees, %zu walls, %zu markings, %zu markers, %zu clouds; %zu primitives\n",
                   s.source_path.c_str(), w.route_length_m(), s.hydrants.size(), s.poles.size(), s.sewers.size(), s.boxes.size(), s.bins.size(),

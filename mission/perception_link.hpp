@@ -40,6 +40,7 @@ struct PerceptionResult {
   double curb_heading_rad = 0, curb_distance_m = 0;  // the curb line's direction in the vehicle frame; centre to curb
   bool obstacle_found = false;
   Vec2 obstacle_v;             // nearest bottom point
+  Vec2 obstacle_left_v, obstacle_right_v;  // its bottom points farthest left and right: how far across the way it reaches
   bool landmark_found = false;
   Vec2 landmark_v;             // the axis
   double omega_deg = 0, eta = 0, height_m = 0, diameter_m = 0;  // what teaching learns from

@@ -2,6 +2,7 @@
 #include "repeat.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 
 namespace gd::mission {
@@ -54,7 +55,8 @@ bool Repeat::begin(const Route& route, std::string& why) {
   }
   map_obs_.clear();
   touched_.clear();
-  touched_next_ = 0;
+  touched_next_ = last_touch_ = 0;
+  last_seen_ms_ = -1;
   for (std::size_t i = 0; i < n.size(); ++i)
     if (n[i].type == NodeType::fixed_obstacle || n[i].type == NodeType::light_pole || n[i].type == NodeType::hydrant)
       (void)map_obs_.push_back({pos_of(n[i].pose), n[i].radius_m});
@@ -227,14 +229,28 @@ void Repeat::curb_update(std::int64_t now_ms, const Pose2& odo, const Perception
   if (gain >= 0.99) log_.add({EventKind::curb_fix, now_ms, est, fixed, {}, taught.type == NodeType::terminal ? 0 : -1});
 }
 
+Repeat::InWay Repeat::seen_in_way(const Pose2& est, const PerceptionResult& r) const {
+  // The detector sees the front of it; what lies behind is assumed as deep as the assumed obstacle.
+  return {to_parent(est, r.obstacle_v), to_parent(est, r.obstacle_left_v), to_parent(est, r.obstacle_right_v), 2 * cfg_.obstacle_radius_m};
+}
+
+Repeat::InWay Repeat::touch_in_way(const Pose2& est, const Vec2& c, double r_m) const {
+  const Vec2 v = to_vehicle(est, c);
+  return {to_parent(est, {v.x - r_m, v.y}), to_parent(est, {v.x, v.y + r_m}), to_parent(est, {v.x, v.y - r_m}), 2 * r_m};
+}
+
 bool Repeat::obstacle_in_way(const Pose2& est, const PerceptionResult& r, double ahead_m) const {
   if (!r.obstacle_found) return false;
-  if (r.obstacle_v.x <= 0 || r.obstacle_v.x > ahead_m || std::abs(r.obstacle_v.y) > cfg_.half_width_m + cfg_.corridor_margin_m) return false;
+  // In the way when it is ahead and its lateral extent, not only its nearest point, reaches the corridor.
+  const double reach = cfg_.half_width_m + cfg_.corridor_margin_m;
+  const double y_lo = std::min({r.obstacle_v.y, r.obstacle_left_v.y, r.obstacle_right_v.y});
+  const double y_hi = std::max({r.obstacle_v.y, r.obstacle_left_v.y, r.obstacle_right_v.y});
+  if (r.obstacle_v.x <= 0 || r.obstacle_v.x > ahead_m || y_lo > reach || y_hi < -reach) return false;
   // The obstacle being stepped around is seen again and again, from its side and its corner, while the
   // dog passes it: that is not a new obstacle.
   if (avoiding_) {
     const Vec2 g = to_parent(est, r.obstacle_v);
-    if (norm(sub(g, avoided_c_)) < cfg_.obstacle_radius_m + 0.45) return false;
+    if (norm(sub(g, avoided_c_)) < avoided_r_ + 0.45) return false;
   }
   return true;
 }
@@ -242,20 +258,41 @@ bool Repeat::obstacle_in_way(const Pose2& est, const PerceptionResult& r, double
 void Repeat::remember_touch(const Pose2& est) {
   // The body's front, where a stall against something the camera missed most likely touched it.
   const MapObstacle m{to_parent(est, {cfg_.half_length_m + 0.05, 0.0}), cfg_.touch_radius_m};
-  if (!touched_.full()) (void)touched_.push_back(m);
-  else touched_[touched_next_++ % touched_.size()] = m;
+  if (!touched_.full()) {
+    last_touch_ = touched_.size();
+    (void)touched_.push_back(m);
+  } else {
+    last_touch_ = touched_next_++ % touched_.size();
+    touched_[last_touch_] = m;
+  }
 }
 
-bool Repeat::touched_in_way(const Pose2& est, double ahead_m, Vec2& nearest_v) const {
+bool Repeat::touched_in_way(const Pose2& est, double ahead_m, InWay& nearest) const {
   bool found = false;
+  double best_x = 0;
   for (const MapObstacle& m : touched_) {
     const Vec2 v = to_vehicle(est, m.c);
     if (v.x <= 0 || v.x - m.r > ahead_m || std::abs(v.y) > cfg_.half_width_m + m.r + cfg_.avoid_margin_m) continue;
-    const Vec2 near_v{std::max(0.05, v.x - m.r), v.y};
-    if (!found || near_v.x < nearest_v.x) nearest_v = near_v;
+    if (found && v.x - m.r >= best_x) continue;
+    nearest = touch_in_way(est, m.c, m.r);
+    best_x = v.x - m.r;
     found = true;
   }
   return found;
+}
+
+std::size_t Repeat::with_seen_near(const InWay& touch, const Pose2& est, std::int64_t now_ms) const {
+  // The camera cannot see what is nearer than its window's start (0.8 m), so a touch is often the part
+  // of something it saw a moment before from further away: then both are one thing. What it saw is
+  // forgotten after a while (a pedestrian walks on), but not while it stands where the camera cannot
+  // look again.
+  if (last_seen_ms_ < 0) return 1;
+  const bool unseeable = to_vehicle(est, last_seen_.near).x < cfg_.camera_blind_m;
+  if (now_ms - last_seen_ms_ > cfg_.seen_memory_ms && !unseeable) return 1;
+  double gap = 1e9;
+  for (const Vec2& p : {touch.near, touch.left, touch.right})
+    for (const Vec2& q : {last_seen_.near, last_seen_.left, last_seen_.right}) gap = std::min(gap, norm(sub(p, q)));
+  return gap < 2 * cfg_.obstacle_radius_m ? 2 : 1;
 }
 
 double Repeat::map_clearance(const Vec2& p0, const Vec2& p1) const {
@@ -273,28 +310,39 @@ double Repeat::map_clearance(const Vec2& p0, const Vec2& p1) const {
   return best;
 }
 
-bool Repeat::plan_detour(const Pose2& est, const Vec2& ov) {
-  const double rng = norm(ov);
-  const Vec2 centre_v = add_scaled(ov, {ov.x / rng, ov.y / rng}, cfg_.obstacle_radius_m);
-  const Vec2 o = to_parent(est, centre_v);
+bool Repeat::plan_detour(const Pose2& est, const InWay* obs, std::size_t n) {
+  assert(n > 0);
   const Vec2 a = segment_start(), b = wps_[k_].pos, d = sub(b, a);
   const double len = norm(d);
   if (len < 1e-6) return false;
   const Vec2 u{d.x / len, d.y / len}, nn{-u.y, u.x};
+  // The extent of it all along and across the segment.
+  double along_lo = 1e9, along_hi = -1e9, lat_lo = 1e9, lat_hi = -1e9;
+  for (std::size_t i = 0; i < n; ++i) {
+    double near_along = 1e9;
+    for (const Vec2& p : {obs[i].near, obs[i].left, obs[i].right}) {
+      const double al = dot(sub(p, a), u), la = dot(sub(p, a), nn);
+      near_along = std::min(near_along, al);
+      lat_lo = std::min(lat_lo, la);
+      lat_hi = std::max(lat_hi, la);
+    }
+    along_lo = std::min(along_lo, near_along);
+    along_hi = std::max(along_hi, near_along + obs[i].depth_m);
+  }
   const int cn = wps_[k_].curb_node;
   const int side = route_->curb_side;
   const double curb_d = cn >= 0 ? route_->nodes[static_cast<std::size_t>(cn)].curb_distance_m : route_->dist2_m;
-  const double clearance = cfg_.obstacle_radius_m + cfg_.half_width_m + cfg_.avoid_margin_m;
-  const double along_o = dot(sub(o, a), u), lat_o = dot(sub(o, a), nn), along_p = dot(sub(pos_of(est), a), u);
+  const double pass = cfg_.half_width_m + cfg_.avoid_margin_m;  // from its edge to the body's centre line
+  const double along_p = dot(sub(pos_of(est), a), u);
   // Fig 6.15: beside it on the side away from the curb unless that leaves the sidewalk, else toward the
   // curb if the safe band allows; and neither way may touch what the map knows (a hydrant, a pole).
   const double away = -side;
   const double lim_away = route_->free_m - cfg_.half_width_m, lim_curb = curb_d - route_->dist1_m;
   for (const double dir : {away, static_cast<double>(side)}) {
-    const double off = lat_o + dir * clearance;
+    const double off = (dir > 0 ? lat_hi : lat_lo) + dir * pass;
     if (dir * off > (dir == away ? lim_away : lim_curb)) continue;
-    const Vec2 pre = add_scaled(add_scaled(a, u, std::max(along_p + 0.3, along_o - cfg_.obstacle_radius_m - 0.6)), nn, off);
-    const Vec2 post = add_scaled(add_scaled(a, u, along_o + cfg_.obstacle_radius_m + 0.6), nn, off);
+    const Vec2 pre = add_scaled(add_scaled(a, u, std::max(along_p + 0.3, along_lo - 0.6)), nn, off);
+    const Vec2 post = add_scaled(add_scaled(a, u, along_hi + 0.6), nn, off);
     if (map_clearance(pos_of(est), pre) < 0.05 || map_clearance(pre, post) < 0.05 || map_clearance(post, b) < 0.05) continue;
     detour_.clear();
     (void)detour_.push_back(pre);
@@ -302,7 +350,9 @@ bool Repeat::plan_detour(const Pose2& est, const Vec2& ov) {
     detour_i_ = 0;
     detour_from_ = pos_of(est);
     avoiding_ = true;
-    avoided_c_ = o;
+    const double mid_along = 0.5 * (along_lo + along_hi), mid_lat = 0.5 * (lat_lo + lat_hi);
+    avoided_c_ = add_scaled(add_scaled(a, u, mid_along), nn, mid_lat);
+    avoided_r_ = 0.5 * std::hypot(along_hi - along_lo, lat_hi - lat_lo);
     return true;
   }
   return false;
@@ -406,17 +456,27 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
       }
       const Pose2 e = pe_.estimate(odometry);
       // In the way: what the camera sees, or a place touched earlier that it did not see (the nearer).
-      Vec2 ov{}, tv{};
+      InWay ow{}, tw{};
       bool in_way = false;
-      if (fresh && obstacle_in_way(e, *fresh, cfg_.obstacle_react_m)) { ov = fresh->obstacle_v; in_way = true; }
-      if (touched_in_way(e, cfg_.obstacle_react_m, tv) && (!in_way || tv.x < ov.x)) { ov = tv; in_way = true; }
+      if (fresh && obstacle_in_way(e, *fresh, cfg_.obstacle_react_m)) {
+        ow = last_seen_ = seen_in_way(e, *fresh);
+        last_seen_ms_ = now_ms;
+        in_way = true;
+      }
+      bool touch_first = false;
+      if (touched_in_way(e, cfg_.obstacle_react_m, tw) && (!in_way || to_vehicle(e, tw.near).x < to_vehicle(e, ow.near).x)) {
+        ow = tw;
+        in_way = touch_first = true;
+      }
       if (in_way) {
-        const Vec2 og = to_parent(e, ov);
+        const Vec2 og = ow.near;
         log_.add({EventKind::obstacle, now_ms, e, e, og, -1});
         t.fire = true;
         t.trigger = Trigger::obstacle;
         phase_ms_ = now_ms;
-        if (plan_detour(e, ov)) {
+        InWay around[2] = {ow, last_seen_};
+        const std::size_t n = touch_first ? with_seen_near(ow, e, now_ms) : 1;
+        if (plan_detour(e, around, n)) {
           phase_ = RepeatPhase::avoid;
           t.cue = Cue::obstacle_avoiding;
           for (const Vec2& p : detour_) log_.add({EventKind::avoidance_node, now_ms, e, e, p, -1});
@@ -458,6 +518,8 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
         curb_update(now_ms, odometry, *fresh, route_->nodes[static_cast<std::size_t>(w.curb_node)], cfg_.curb_gain);
       const Pose2 e = pe_.estimate(odometry);
       if (fresh && obstacle_in_way(e, *fresh, cfg_.obstacle_blocked_m)) {
+        last_seen_ = seen_in_way(e, *fresh);
+        last_seen_ms_ = now_ms;
         phase_ = RepeatPhase::blocked;
         phase_ms_ = now_ms;
         ++stats_.blocked;
@@ -489,8 +551,11 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
         phase_ms_ = now_ms;
         // What it touched is just ahead of where the body was: step around that as around anything seen.
         const Pose2 e = pe_.estimate(odometry);
-        const double back = std::hypot(odometry.x_m - backoff_from_.x_m, odometry.y_m - backoff_from_.y_m);
-        if (k_ < wps_.size() && plan_detour(e, {cfg_.half_length_m + 0.05 + back, 0.0})) {
+        // What it touched is where it was remembered; what the camera saw in the way a moment ago close
+        // to it is the same thing (the touch found the part the camera missed): around both.
+        const MapObstacle& touch = touched_[last_touch_];
+        InWay around[2] = {touch_in_way(e, touch.c, touch.r), last_seen_};
+        if (k_ < wps_.size() && plan_detour(e, around, with_seen_near(around[0], e, now_ms))) {
           phase_ = RepeatPhase::avoid;
           t.cue = Cue::obstacle_avoiding;
           for (const Vec2& p : detour_) log_.add({EventKind::avoidance_node, now_ms, e, e, p, -1});

@@ -26,6 +26,8 @@ struct RepeatConfig {
   double obstacle_radius_m = 0.3;    // the detector gives the nearest point; the body behind it is assumed this big
   double avoid_margin_m = 0.15;      // between the body and the obstacle while passing it
   double touch_radius_m = 0.15;      // what a stall touched, around the body's front: kept clear of
+  int seen_memory_ms = 15000;        // a touch this soon after the camera saw something near it is that thing
+  double camera_blind_m = 1.0;       // nearer than this ahead the obstacle window cannot look (it starts at 0.8 m)
   double curb_gain = 0.3;            // share of a curb innovation taken per frame while moving
   double curb_gate_heading_rad = 0.12, curb_gate_distance_m = 0.25;  // bigger innovations are not this curb
   double landmark_gate_m = 0.6;      // a landmark fix further than this from the estimate is refused
@@ -86,8 +88,17 @@ class Repeat {
   void next_waypoint(std::int64_t now_ms, MissionTick& t);
   Command follow_segment(const Pose2& est, const Vec2& a, const Vec2& b, double slow_near_end_m) const;
   void curb_update(std::int64_t now_ms, const Pose2& odo, const PerceptionResult& r, const Node& taught, double gain, bool reacquire = false);
+  // Something in the way, in the route's frame: its nearest bottom point, the points of it farthest left
+  // and right of the vehicle as seen, and its depth beyond the nearest point (not seen: assumed).
+  struct InWay {
+    Vec2 near, left, right;
+    double depth_m = 0;
+  };
+  InWay seen_in_way(const Pose2& est, const PerceptionResult& r) const;
+  InWay touch_in_way(const Pose2& est, const Vec2& c, double r_m) const;
   bool obstacle_in_way(const Pose2& est, const PerceptionResult& r, double ahead_m) const;
-  bool plan_detour(const Pose2& est, const Vec2& obstacle_v);
+  // A way around all of `obs` (one thing, or a touch with what the camera saw there).
+  bool plan_detour(const Pose2& est, const InWay* obs, std::size_t n);
   double map_clearance(const Vec2& p0, const Vec2& p1) const;
   Vec2 segment_start() const;
   void set_request_for_drive();
@@ -102,9 +113,15 @@ class Repeat {
   // clear of every one of them, and one ahead in the corridor is stepped around like a seen obstacle, so
   // that what the camera misses is touched a few times at most, not again and again. Full: the oldest goes.
   FixedVector<MapObstacle, 12> touched_;
-  std::size_t touched_next_ = 0;
+  std::size_t touched_next_ = 0, last_touch_ = 0;
   void remember_touch(const Pose2& est);
-  bool touched_in_way(const Pose2& est, double ahead_m, Vec2& nearest_v) const;
+  bool touched_in_way(const Pose2& est, double ahead_m, InWay& nearest) const;
+  // What the camera last saw in the way: a touch near it is the same thing, and the way around the
+  // touch must go around all of it.
+  InWay last_seen_;
+  // 2 when `touch` is close to what the camera saw last (and recently): plan around both; else 1.
+  std::size_t with_seen_near(const InWay& touch, const Pose2& est, std::int64_t now_ms) const;
+  std::int64_t last_seen_ms_ = -1;
   std::size_t k_ = 0, detour_i_ = 0;
   RepeatPhase phase_ = RepeatPhase::confirm_start;
   PoseEstimate pe_;
@@ -115,6 +132,7 @@ class Repeat {
   int frames_ = 0, found_ = 0, retry_ = 0;
   bool turning_ = false, look_first_ = false, bumped_ = false, avoiding_ = false, backing_off_ = false;
   Vec2 avoided_c_;
+  double avoided_r_ = 0;
   Pose2 backoff_from_;
   int rejected_run_ = 0;
   double last_rej_dth_ = 0, last_rej_dd_ = 0;

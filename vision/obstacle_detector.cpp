@@ -51,6 +51,13 @@ void GroundMatchLut::build(const GroundMatchTable& t, const VehicleRayTable& ray
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
+// Bearing bins of the radial scan: 0.5 deg, about 1.3 cm across at 1.5 m, finer than Mirror A's pixels there.
+constexpr int kBearingBins = 720;
+constexpr int bearing_bin(std::int16_t psi_q) {
+  // psi_q in (-18000, 18000] hundredths of a degree
+  return std::clamp((psi_q + 18000) / 50, 0, kBearingBins - 1);
+}
+static_assert(bearing_bin(18000) == kBearingBins - 1 && bearing_bin(-17999) == 0);
 }  // namespace
 
 ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, const GroundMatchLut& lut, const ObstacleParams& p,
@@ -177,26 +184,44 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
     }
   }
   res.area = area;
-  // Bottom boundary: along each radial line the obstacle's lowest pixel; over all of them the nearest
-  // ground point (the steepest ray down that still sees the obstacle).
-  int best_i = -1, best_eps = 1 << 30;
+  // Bottom boundary by radial scan (Alg 6.5): for each bearing bin the obstacle's lowest pixel (the
+  // steepest ray down that still sees it). Over the bins: the nearest ground point, and the bottom points
+  // farthest left and right, which say how far the obstacle reaches across the way (a detour needs its
+  // edges, not only its nearest point).
+  std::array<int, kBearingBins> bin_eps, bin_i;
+  bin_eps.fill(1 << 30);
+  bin_i.fill(-1);
   for (int r = 0; r < wh; ++r)
     for (int c = 0; c < ww; ++c) {
-      if (!buf.labels[static_cast<std::size_t>(r) * stride + c]) continue;
+      // Only pixels whose ray meets the ground in the corridor or its wedge (those the table matches):
+      // the hue growth may reach the window's corners, nearer than the corridor's start.
+      if (!buf.labels[static_cast<std::size_t>(r) * stride + c] || lut.at(c, r).b_offset < 0) continue;
       const int i = rays.index(w.col0 + c, w.row0 + r);
-      if (rays.mirror[i] != static_cast<std::uint8_t>(Mirror::a) || rays.eps_q[i] >= best_eps) continue;
-      // The bottom must stand in the corridor itself (near..far, +-half width), not in its wedge beyond.
-      Eigen::Vector2d q;
-      const GroundRect& gr = lut.rect();
-      if (!rays.ground_point(i, q) || q.x() < gr.near_m || q.x() > gr.far_m || std::abs(q.y()) > gr.half_width_m) continue;
-      best_eps = rays.eps_q[i];
-      best_i = i;
+      if (rays.mirror[i] != static_cast<std::uint8_t>(Mirror::a)) continue;
+      const int b = bearing_bin(rays.psi_q[i]);
+      if (rays.eps_q[i] < bin_eps[static_cast<std::size_t>(b)]) {
+        bin_eps[static_cast<std::size_t>(b)] = rays.eps_q[i];
+        bin_i[static_cast<std::size_t>(b)] = i;
+      }
     }
-  Eigen::Vector2d g;
-  if (best_i < 0) { res.status = DetectionStatus::fail(Reason::not_in_window); return res; }  // only beyond the corridor
-  if (!rays.ground_point(best_i, g)) { res.status = DetectionStatus::fail(Reason::geometry); return res; }
-  res.nearest_v = g;
-  res.range_m = g.norm();
+  const GroundRect& gr = lut.rect();
+  int best_eps = 1 << 30, bins = 0;
+  for (std::size_t b = 0; b < bin_i.size(); ++b) {
+    if (bin_i[b] < 0) continue;
+    // The bottom must stand in the corridor itself (near..far, +-half width), not in its wedge beyond:
+    // a bin whose lowest pixel meets the ground beyond it sees only the obstacle's upper part.
+    Eigen::Vector2d q;
+    if (!rays.ground_point(bin_i[b], q) || q.x() < gr.near_m || q.x() > gr.far_m || std::abs(q.y()) > gr.half_width_m) continue;
+    if (bins == 0 || q.y() > res.left_v.y()) res.left_v = q;
+    if (bins == 0 || q.y() < res.right_v.y()) res.right_v = q;
+    if (bin_eps[b] < best_eps) {
+      best_eps = bin_eps[b];
+      res.nearest_v = q;
+    }
+    ++bins;
+  }
+  if (bins == 0) { res.status = DetectionStatus::fail(Reason::not_in_window); return res; }  // only beyond the corridor
+  res.range_m = res.nearest_v.norm();
   if (res.range_m < p.min_range_m) { res.status = DetectionStatus::fail(Reason::geometry); return res; }
   res.status = DetectionStatus::success(static_cast<float>(std::clamp(seeds / (4.0 * p.min_area), 0.2, 1.0)));
   return res;

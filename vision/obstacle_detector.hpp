@@ -57,6 +57,9 @@ struct ObstacleParams {
 struct ObstacleResult {
   DetectionStatus status;
   Eigen::Vector2d nearest_v{0, 0};  // the obstacle's bottom point nearest to the dog, vehicle frame
+  // Its bottom points farthest to the left (largest y) and right (smallest y), clipped to the window's
+  // corridor: how far across the way it reaches (vehicle frame, m).
+  Eigen::Vector2d left_v{0, 0}, right_v{0, 0};
   double range_m = 0;               // from the vehicle centre
   double hue_deg = 0, sat = 0;      // learned from the detected points
   int seed_area = 0, area = 0;      // pixels from the intensity difference, and after the hue growth

@@ -55,6 +55,14 @@ TEST(EvalPerception, LandmarksCurbAndExposureMeetTheirTargetsOnASmallRun) {
   // The obstacle detector's figures are reported, not yet at the targets (see the README).
   expect_rate(j["obstacle"], "detection_rate");
   expect_rate(j["obstacle"], "false_alarm_rate");
+  // Where it is found: its nearest point (the 10 cm) and how far across the way it reaches (what
+  // a detour must clear), both against the footprint.
+  const nlohmann::json& o = j["obstacle"];
+  if (o["detection_rate"].get<double>() > 0) {
+    EXPECT_LE(o["error_median_m"].get<double>(), 0.10);
+    EXPECT_LE(o["extent_error_median_m"].get<double>(), 0.15);
+    expect_rate(o, "extent_narrow_rate");
+  }
   for (const char* d : {"light_pole", "hydrant", "curb", "obstacle"}) EXPECT_GT(j["frames"][d].get<int>(), 0) << d;
 }
 

@@ -4,6 +4,7 @@
 // avoidance side, the blocked wait and the start confirmation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -52,6 +53,11 @@ struct Truth {
   bool box = false;
   Vec2 box_c{6.0, 0.0};
   double box_r = 0.25;
+  // Or a rectangular box, x and y aligned with the route; the camera may see only its part left of
+  // seen_y_min (a detector that missed the rest).
+  bool rect = false;
+  Vec2 rect_lo{6.0, -0.45}, rect_hi{6.4, 0.1};
+  double seen_y_min = -1e9;
   double curb_offset = 0;  // the curb somewhere else than taught (start confirmation)
   double min_box_clear = 1e9, min_curb = 1e9;
 
@@ -65,7 +71,12 @@ struct Truth {
     odo.y_m += ds_o * std::sin(odo.heading_rad + 0.5 * dth_o);
     odo.heading_rad = wrap_angle(odo.heading_rad + dth_o);
     if (box) min_box_clear = std::min(min_box_clear, std::hypot(pose.x_m - box_c.x, pose.y_m - box_c.y) - box_r);
+    if (rect) min_box_clear = std::min(min_box_clear, rect_gap(pose));
     min_curb = std::min(min_curb, kCurbY + curb_offset - pose.y_m);
+  }
+  double rect_gap(const Pose2& p) const {  // from the vehicle centre to the rectangle
+    const double dx = std::max({rect_lo.x - p.x_m, 0.0, p.x_m - rect_hi.x}), dy = std::max({rect_lo.y - p.y_m, 0.0, p.y_m - rect_hi.y});
+    return std::hypot(dx, dy);
   }
   PerceptionResult see(const PerceptionRequest& req, std::uint32_t frame) const {
     PerceptionResult r;
@@ -86,6 +97,20 @@ struct Truth {
       if (c.x > 0.5 && c.x < 3.0 && std::abs(c.y) < 0.8 + box_r) {
         r.obstacle_found = true;
         r.obstacle_v = {c.x - box_r * c.x / d, c.y - box_r * c.y / d};
+        // The bottom points farthest left and right, as far as the window (+-0.8 m) reaches.
+        r.obstacle_left_v = {c.x, std::min(c.y + box_r, 0.8)};
+        r.obstacle_right_v = {c.x, std::max(c.y - box_r, -0.8)};
+      }
+    }
+    if (req.obstacle && rect) {
+      const Vec2 near{std::clamp(pose.x_m, rect_lo.x, rect_hi.x), std::clamp(pose.y_m, std::max(rect_lo.y, seen_y_min), rect_hi.y)};
+      const Vec2 nv = to_vehicle(pose, near);
+      if (nv.x > 0.5 && nv.x < 3.0 && std::abs(nv.y) < 0.8) {
+        r.obstacle_found = true;
+        r.obstacle_v = nv;
+        const Vec2 lv = to_vehicle(pose, {rect_lo.x, rect_hi.y}), rv = to_vehicle(pose, {rect_lo.x, std::max(rect_lo.y, seen_y_min)});
+        r.obstacle_left_v = {lv.x, std::min(lv.y, 0.8)};
+        r.obstacle_right_v = {rv.x, std::max(rv.y, -0.8)};
       }
     }
     return r;
@@ -286,7 +311,7 @@ namespace {
 // into it, and says so. `touches(pose)` is true where the body would overlap it.
 struct UnseenRun {
   bool arrived = false;
-  int touch_episodes = 0, blocked_cues = 0;
+  int touch_episodes = 0, blocked_cues = 0, avoid_cues = 0;
   double max_x = 0;
 };
 template <class Touches>
@@ -300,6 +325,7 @@ UnseenRun drive_into_unseen(Repeat& rep, Truth& t, double max_s, Touches touches
     if (fresh) r = t.see(rep.request(), frame++);
     const MissionTick mt = rep.update(k * 50, t.odo, fresh ? &r : nullptr);
     out.blocked_cues += mt.cue == Cue::blocked_waiting;
+    out.avoid_cues += mt.cue == Cue::obstacle_avoiding;
     if (rep.phase() == RepeatPhase::ready) rep.go(k * 50);
     out.arrived = rep.phase() == RepeatPhase::arrived;
     Truth next = t;
@@ -328,6 +354,47 @@ TEST(Repeat, ABumpIntoSomethingTheCameraMissedBacksOffAndGoesAroundIt) {
   EXPECT_GE(rep.stats().bumps, 1);
   EXPECT_LE(rep.stats().bumps, 3);  // around it after the first touch, not into it again and again
   EXPECT_LT(std::hypot(t.pose.x_m - 22, t.pose.y_m), 0.25);
+}
+
+// A box wider than its nearest point shows (0.55 m across, its nearest point straight ahead): passed by
+// its seen edge with the margin, on the side away from the curb. Planned from the nearest point and an
+// assumed 0.3 m radius, the body would have brushed its right edge.
+TEST(Repeat, AWideBoxIsPassedByItsSeenEdgeNotByItsNearestPoint) {
+  const Route route = straight_route(false);
+  Repeat rep;
+  std::string why;
+  ASSERT_TRUE(rep.begin(route, why)) << why;
+  Truth t;
+  t.rect = true;
+  const UnseenRun u = drive_into_unseen(rep, t, 200, [&t](const Pose2& p) { return t.rect_gap(p) < 0.22; });
+  ASSERT_TRUE(u.arrived);
+  EXPECT_EQ(u.touch_episodes, 0);
+  EXPECT_EQ(rep.stats().obstacles_avoided, 1);
+  EXPECT_GT(t.min_box_clear, 0.19 + 0.10);  // the body's half width and most of the 0.15 m margin
+  EXPECT_GT(t.min_curb, 0.7 - 0.05);
+}
+
+// The camera saw only the left part of a box that reaches 0.45 m to the right: the dog steps right,
+// touches the part it did not see, and from then on plans around the touch together with what it saw,
+// so it finds no way on the sidewalk (the right passage is too narrow, the left one too close to the
+// curb) and waits, telling the user, instead of trying the same passage again.
+TEST(Repeat, ATouchBesideWhatTheCameraSawJoinsItAndNoSecondTryGoesThroughTheSamePlace) {
+  const Route route = straight_route(false, 0.8f);
+  RepeatConfig cfg;
+  cfg.blocked_wait_ms = 3000;
+  Repeat rep(cfg);
+  std::string why;
+  ASSERT_TRUE(rep.begin(route, why)) << why;
+  Truth t;
+  t.rect = true;
+  t.seen_y_min = -0.1;
+  const UnseenRun u = drive_into_unseen(rep, t, 120, [&t](const Pose2& p) { return t.rect_gap(p) < 0.22; });
+  EXPECT_FALSE(u.arrived);
+  EXPECT_GE(u.touch_episodes, 1);
+  EXPECT_LE(u.touch_episodes, 2);
+  EXPECT_EQ(u.avoid_cues, 1) << "planned a way around the touch alone, through what the camera saw";
+  EXPECT_GE(u.blocked_cues, 3);
+  EXPECT_GT(t.min_curb, 0.7 - 0.05);
 }
 
 // Across the whole sidewalk, never seen (a low, sidewalk-coloured barrier): the dog may touch it, but it
