@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -111,6 +112,7 @@ struct Dog {
   std::vector<hal::TrackPoint>& board_track;
   std::uint32_t last_msg = 0;
   int snapshots = 0, tick = 0;
+  int dump_frame = std::getenv("GUIDEDOG_DUMP_FRAME") ? std::atoi(std::getenv("GUIDEDOG_DUMP_FRAME")) : -1;
   std::array<char, 512> console_buf{};
   std::size_t console_n = 0;
   bool console_eof = false;
@@ -382,6 +384,11 @@ struct Dog {
       x.vision->process(f, *req, x.result, exposure_ms);
       x.fresh = true;
       if (exposure_ms > 0) (void)x.camera.set_exposure(exposure_ms);
+      if (x.dump_frame >= 0 && f.sequence == static_cast<std::uint32_t>(x.dump_frame)) {
+        // A maintainer's look at one frame the detectors saw (GUIDEDOG_DUMP_FRAME=N; off on the street).
+        const std::string path = (std::filesystem::path(x.o.out_dir) / ("frame_" + std::to_string(x.dump_frame) + ".png")).string();
+        std::fprintf(stderr, "guidedog: frame %d written to %s%s\n", x.dump_frame, path.c_str(), save_frame(f, path) ? "" : " FAILED");
+      }
       if (req->snapshot_name) {
         const std::string path = (std::filesystem::path(x.o.out_dir) / (std::string(req->snapshot_name) + ".png")).string();
         std::printf("teach: snapshot %s%s\n", path.c_str(), save_frame(f, path) ? "" : " FAILED");

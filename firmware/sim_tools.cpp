@@ -168,6 +168,8 @@ void add_board_tools(CLI::App& app, std::vector<std::pair<CLI::App*, CommandFn>>
       sim::Scene s = sim::load_scene(sim::resolve_scene_path(*path));
       if (*variant) sim::vary_scene(s, *variant);
       const sim::World w(s);
+      std::printf("light: sun azimuth %.1f deg, elevation %.1f deg, irradiance %.2f, sky %.2f; %zu clouds\n", s.light.sun_azimuth_deg,
+                  s.light.sun_elevation_deg, s.light.sun_irradiance, s.light.sky_irradiance, s.light.clouds.size());
       for (const sim::Box& b : s.boxes)
         std::printf("box at (%.3f, %.3f) m, %.2f x %.2f m, %.2f m tall, yaw %.1f deg\n", b.pos_gcs.x, b.pos_gcs.y, b.length_m, b.width_m, b.height_m,
                     b.yaw_rad * 180 / M_PI);

@@ -285,7 +285,9 @@ MissionTick Teacher::step_follow(std::int64_t now_ms, const Pose2& odo, const Pe
     }
     // Odometry alone turns away from the curb: a few metres without seeing it, and the dog stops and
     // tells the trainer instead of walking on blind.
-    if (follow && travelled_ - last_seen_m_ > cfg_.max_unseen_m) {
+    // Near the trainer's stop it finishes on the last line: a bend there fills the window with the next
+    // curb's line (refused by the gate), and the last metre or so is where the trainer stopped it anyway.
+    if (follow && travelled_ - last_seen_m_ > cfg_.max_unseen_m && dist - travelled_ > cfg_.finish_unseen_m) {
       fail(now_ms, "follow_curb: the curb has not been seen for a while; stopped (drive the dog back to it)");
       return t;
     }

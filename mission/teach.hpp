@@ -50,6 +50,7 @@ struct TeachConfig {
   int frames_per_look = 12;
   double curb_node_spacing_m = 2.5;  // curb-following nodes this far apart along a followed curb
   double max_unseen_m = 3.0;         // following: stop when the curb has not been seen for this distance
+  double finish_unseen_m = 1.5;      // ... unless the trainer's stop is no further than this
 };
 
 struct TeachStats {

@@ -104,8 +104,13 @@ CurbResult detect_curb(const RgbView& img, const CurbGrid& g, const CurbParams& 
         if (rad == 2) { R = R * 9 / 25; G = G * 9 / 25; B = B * 9 / 25; }
         const int sum = R + G + B, m = std::min(R, std::min(G, B)), mx = std::max(R, std::max(G, B));
         iv = static_cast<std::uint8_t>(std::min(255, sum / 27));
-        // A clipped sample has lost its colour (an overexposed sidewalk reads as gray): no evidence.
-        if (sum > 0 && mx < 9 * 245 && test.hue_ok(R, G, B)) {
+        // A clipped sample has lost its colour (an overexposed sidewalk reads as gray): no evidence. A
+        // colourful curb's sunlit top often clips in its strongest channel alone (a red curb at R = 255,
+        // G and B low): its hue stands and its saturation reads low, never high, so it still tells a
+        // colourful curb from the sidewalk. For a gray curb, whose test is S below a bound, it would not.
+        const int mid = sum - m - mx;
+        const bool clipped = p.color.any_hue ? mx >= 9 * 245 : mid >= 9 * 245;
+        if (sum > 0 && !clipped && test.hue_ok(R, G, B)) {
           const int s8 = 255 - static_cast<int>((static_cast<std::uint64_t>(3 * m) * recip(sum)) >> 16);
           v = static_cast<std::uint8_t>(std::clamp(s8, 1, 255));
         }
@@ -122,11 +127,16 @@ CurbResult detect_curb(const RgbView& img, const CurbGrid& g, const CurbParams& 
   double best_rms = 1e9;
   Reason why = Reason::too_few_points;
   const int steps = std::max(1, p.steps);
-  for (int k = 0; k < steps; ++k) {
-    const float f = steps == 1 ? 1.0f : (1.0f - p.s_spread) + 2.0f * p.s_spread * static_cast<float>(k) / static_cast<float>(steps - 1);
+  // A colourful curb is looked for below its learned S_max first; only when no line fits there, above
+  // it too: its face in shade is often more saturated than the spot it was learned from (a curb learned
+  // at 0.60-0.70 reads 0.75 in shade), but so is a red hydrant in front of a red curb, whose points
+  // would pull the line toward it.
+  for (int k = 0; k < (vary_max ? steps : 2 * steps) && !(k == steps && any); ++k) {
+    const int ks = k % steps;
+    const float f = steps == 1 ? 1.0f : (1.0f - p.s_spread) + 2.0f * p.s_spread * static_cast<float>(ks) / static_cast<float>(steps - 1);
     const float bound = std::clamp(learned * f, 0.0f, 1.0f);
     const int lo = vary_max ? 1 : std::max(1, static_cast<int>(std::lround(bound * 255)));
-    const int hi = vary_max ? std::max(1, static_cast<int>(std::lround(bound * 255))) : static_cast<int>(std::lround(p.color.s_max * 255));
+    const int hi = vary_max ? std::max(1, static_cast<int>(std::lround(bound * 255))) : k < steps ? static_cast<int>(std::lround(p.color.s_max * 255)) : 255;
     int n = 0;
     for (int r = 0; r < rows; ++r) {
       const std::uint8_t* row = s.s8.data() + static_cast<std::size_t>(r) * CurbGrid::kCols;

@@ -102,6 +102,9 @@ TEST(DetectorsNoAlloc, EveryDetectorOnARenderedFrame) {
   EXPECT_NEAR(curb.heading_rad, 0.0, 0.01);
   ASSERT_TRUE(obs.status.found) << vision::to_string(obs.status.reason);
   EXPECT_NEAR(obs.range_m, 1.75, 0.2);  // the box's near face is 1.75 m ahead
+  // And how far across the way it reaches: 0.4 m wide, from 0.3 m right to 0.1 m left.
+  EXPECT_NEAR(obs.left_v.y(), 0.1, 0.06);
+  EXPECT_NEAR(obs.right_v.y(), -0.3, 0.06);
 
   // Failures come with a reason: the same pole window on a frame without the pole.
   s.poles.clear();

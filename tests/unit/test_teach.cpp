@@ -53,6 +53,7 @@ TEST(TeachPlan, ParsesVerbsAndRefusesBadLinesWithTheirNumber) {
 struct Truth {
   Pose2 pose, odo;
   Vec2 hydrant{7.7, 0.72};
+  double curb_until_x = 1e9;  // beyond this the curb is not seen (a bend ahead, a shadow's edge)
   void step(const Command& c, double dt) {
     const double ds = c.v_m_s * dt, dth = c.w_rad_s * dt;
     pose.x_m += ds * std::cos(pose.heading_rad + 0.5 * dth);
@@ -70,7 +71,7 @@ struct Truth {
       r.colour_learned = true;
       r.curb_colour = {350, 15, 0.4f, 1.0f, false, 0, 1};
     }
-    if (req.curb) {
+    if (req.curb && pose.x_m < curb_until_x) {
       r.curb_found = true;
       r.curb_heading_rad = wrap_angle(-pose.heading_rad);
       r.curb_distance_m = 1.0 - pose.y_m;
@@ -165,6 +166,34 @@ TEST(Teacher, ALongCurbGetsANodeEveryFewMetresWithTheCurbWhereItWasSeen) {
     EXPECT_NEAR(route.nodes[static_cast<std::size_t>(i)].curb_distance_m, 1.0, 0.02);
   }
   EXPECT_NEAR(route.nodes[4].pose.x_m, 10.0, 0.05);
+}
+
+// Curb following stops and tells the trainer when the curb has been out of sight for 3 m, but not in
+// the last 1.5 m before the trainer's stop (a bend there fills the window with the next curb's line).
+TEST(Teacher, ACurbLostForAWhileStopsTheDogUnlessTheTrainersStopIsNear) {
+  struct Case { double seen_until_x, stop_x; int errors; };
+  const Case cases[] = {{4.5, 7.6, 1}, {5.8, 10.0, 0}, {1e9, 10.0, 0}};
+  for (const Case& k : cases) {
+    SCOPED_TRACE(k.seen_until_x);
+    TeachPlan plan;
+    std::string why;
+    ASSERT_TRUE(parse_teach_plan("guidedog_teach 1\nroute t\ncurb left\ncurb_colour 1.0\nfollow_curb 10\nsave\n", plan, why)) << why;
+    Route route;
+    Teacher teacher({}, nullptr);
+    teacher.begin(route, 0);
+    for (const auto& c : plan) ASSERT_TRUE(teacher.push(c));
+    Truth t;
+    t.curb_until_x = k.seen_until_x;
+    for (int i = 0; i < 20 * 100 && !teacher.saved(); ++i) {
+      PerceptionResult r;
+      const bool fresh = i % 5 == 0;
+      if (fresh) r = t.see(teacher.request());
+      t.step(teacher.update(i * 50, t.odo, fresh ? &r : nullptr).cmd, 0.05);
+    }
+    ASSERT_TRUE(teacher.saved());
+    EXPECT_EQ(teacher.stats().errors, k.errors);
+    EXPECT_NEAR(t.odo.x_m, k.stop_x, 0.15);  // where it stopped, by its odometry
+  }
 }
 
 TEST(Teacher, FollowingTheCurbBeforeLearningItsColourIsAnErrorNotAMove) {

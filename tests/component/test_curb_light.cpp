@@ -1,0 +1,130 @@
+// The curb detector on rendered frames whose light differs from where the curb's colour was learned:
+// a sunlit red top that clips in its red channel, a face in shade more saturated than the learned range.
+// Against the scene's truth (the curb's inner line 1 m to the left, along the dog's heading).
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <vector>
+
+#include "omni_optics.hpp"
+#include "renderer.hpp"
+#include "scene.hpp"
+#include "sim_dog.hpp"
+#include "vision/curb_detector.hpp"
+#include "vision/pano_calibration.hpp"
+#include "world.hpp"
+
+namespace gd {
+namespace {
+
+class CurbLight : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    optics_ = std::make_unique<sim::OmniOptics>(sim::camera_spec_for_width(1600));
+    renderer_ = std::make_unique<sim::Renderer>(*optics_, 21);
+    rgb_.assign(1600u * 1200u * 3u, 0);
+    const sim::Scene site = sim::load_scene(sim::resolve_scene_path("calibration"));
+    sim::World world(site);
+    renderer_->render(world, site.start_pose, 8.0f, 0, rgb_);
+    std::vector<vision::KnownPoint> survey;
+    for (std::size_t i = 0; i < site.markers.size(); ++i)
+      survey.push_back({static_cast<int>(i), -1, -1, site.markers[i].x_m, site.markers[i].y_m, site.markers[i].z_m});
+    const vision::CalibrationResult r = vision::calibrate_from_leds({rgb_.data(), 1600, 1200, 4800}, survey, {});
+    ASSERT_TRUE(r.ok) << r.reason;
+    grid_ = std::make_unique<vision::CurbGrid>();
+    grid_->build(r.cal, vision::CurbWindowSpec{});
+    scratch_ = std::make_unique<vision::CurbScratch>();
+  }
+  static void TearDownTestSuite() {
+    grid_.reset();
+    scratch_.reset();
+    renderer_.reset();
+    optics_.reset();
+  }
+  // A straight sidewalk with the red curb 1 m to the left, rendered at `exposure_ms`.
+  static vision::RgbView street(float exposure_ms, double sun_elevation_deg, double sun_azimuth_deg, bool wall = false) {
+    sim::Scene s;
+    s.sidewalk.centerline_gcs = {{-20, 0}, {20, 0}};
+    // A building's wall on the far side of the sidewalk: with the sun behind it, its shadow covers the
+    // sidewalk and stops short of the curb, which stays in the sun.
+    if (wall) s.walls.push_back({{-20, -4.5}, {20, -4.5}, 6.0});
+    s.light.sun_elevation_deg = sun_elevation_deg;
+    s.light.sun_azimuth_deg = sun_azimuth_deg;
+    s.light.sun_irradiance = 1.11;
+    sim::World world(s);
+    renderer_->render(world, {0, 0, 0}, exposure_ms, 3, rgb_);
+    return {rgb_.data(), 1600, 1200, 4800};
+  }
+  // The share of the curb window's samples beyond 1 m (on the curb) whose strongest channel clips.
+  static double clipped_share_on_curb(const vision::RgbView& img) {
+    const vision::CurbWindowSpec& sp = grid_->spec();
+    int on = 0, clipped = 0;
+    for (int r = 0; r < grid_->rows(); ++r)
+      for (int c = 0; c < grid_->cols(); ++c) {
+        const double lat = sp.lat0_m + c * sp.dlat_m;
+        const std::int32_t p = grid_->pixel(r, c);
+        if (p < 0 || lat < 1.02 || lat > 1.3) continue;
+        const std::uint8_t* q = img.at(p % img.width_px, p / img.width_px);
+        ++on;
+        clipped += std::max({q[0], q[1], q[2]}) >= 250;
+      }
+    return on ? static_cast<double>(clipped) / on : 0.0;
+  }
+  static double sidewalk_mean(const vision::RgbView& img) {
+    const vision::CurbWindowSpec& sp = grid_->spec();
+    double sum = 0;
+    int n = 0;
+    for (int r = 0; r < grid_->rows(); ++r)
+      for (int c = 0; c < grid_->cols(); ++c) {
+        const double lat = sp.lat0_m + c * sp.dlat_m;
+        const std::int32_t p = grid_->pixel(r, c);
+        if (p < 0 || lat < 0.3 || lat > 0.8) continue;
+        const std::uint8_t* q = img.at(p % img.width_px, p / img.width_px);
+        sum += (q[0] + q[1] + q[2]) / 3.0;
+        ++n;
+      }
+    return n ? sum / n : 0.0;
+  }
+  static vision::CurbParams red(float s_min, float s_max) {
+    vision::CurbParams cp;
+    cp.color = {348.0f, 14.0f, s_min, s_max, false};
+    return cp;
+  }
+  static std::unique_ptr<sim::OmniOptics> optics_;
+  static std::unique_ptr<sim::Renderer> renderer_;
+  static std::vector<std::uint8_t> rgb_;
+  static std::unique_ptr<vision::CurbGrid> grid_;
+  static std::unique_ptr<vision::CurbScratch> scratch_;
+};
+std::unique_ptr<sim::OmniOptics> CurbLight::optics_;
+std::unique_ptr<sim::Renderer> CurbLight::renderer_;
+std::vector<std::uint8_t> CurbLight::rgb_;
+std::unique_ptr<vision::CurbGrid> CurbLight::grid_;
+std::unique_ptr<vision::CurbScratch> CurbLight::scratch_;
+
+// The sidewalk in a wall's shadow and exposed for it (about 130 of 255), the curb beside it in the sun
+// with its red channel at 255 (default variant 1003 lost its curb so while teaching): its hue and a
+// saturation that reads low, never high, still tell it from the gray sidewalk.
+TEST_F(CurbLight, ASunlitCurbWhoseRedChannelClipsIsStillFound) {
+  const vision::RgbView img = street(30.0f, 44.3, 301.3, true);
+  ASSERT_GT(clipped_share_on_curb(img), 0.5) << "the frame does not clip the curb: the case is not exercised";
+  ASSERT_LT(sidewalk_mean(img), 200) << "the sidewalk itself is overexposed";
+  const vision::CurbResult r = vision::detect_curb(img, *grid_, red(0.45f, 0.75f), *scratch_);
+  ASSERT_TRUE(r.status.found) << vision::to_string(r.status.reason);
+  EXPECT_NEAR(r.distance_m, 1.0, 0.03);
+  EXPECT_NEAR(r.heading_rad, 0.0, 0.02);
+}
+
+// Learned where the curb read 0.30-0.40 (say in low sun), seen where it reads more saturated: below the
+// learned S_max nothing fits, above it the curb does.
+TEST_F(CurbLight, ACurbMoreSaturatedThanItsLearnedRangeIsFound) {
+  const vision::RgbView img = street(10.0f, 50, 200);
+  const vision::CurbResult r = vision::detect_curb(img, *grid_, red(0.30f, 0.40f), *scratch_);
+  ASSERT_TRUE(r.status.found) << vision::to_string(r.status.reason);
+  EXPECT_NEAR(r.distance_m, 1.0, 0.03);
+  EXPECT_NEAR(r.heading_rad, 0.0, 0.02);
+  EXPECT_GT(r.s_bound, 0.0f);
+}
+
+}  // namespace
+}  // namespace gd
