@@ -3,6 +3,7 @@
 // Against the scene's truth (the curb's inner line 1 m to the left, along the dog's heading).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <memory>
 #include <vector>
 
@@ -55,34 +56,34 @@ class CurbLight : public ::testing::Test {
     renderer_->render(world, {0, 0, 0}, exposure_ms, 3, rgb_);
     return {rgb_.data(), 1600, 1200, 4800};
   }
-  // The share of the curb window's samples beyond 1 m (on the curb) whose strongest channel clips.
-  static double clipped_share_on_curb(const vision::RgbView& img) {
+  // Each curb-window sample whose ground point lies between lat_lo and lat_hi to the left: its pixel.
+  template <class F>
+  static void for_band(const vision::RgbView& img, double lat_lo, double lat_hi, F&& f) {
     const vision::CurbWindowSpec& sp = grid_->spec();
-    int on = 0, clipped = 0;
     for (int r = 0; r < grid_->rows(); ++r)
       for (int c = 0; c < grid_->cols(); ++c) {
         const double lat = sp.lat0_m + c * sp.dlat_m;
         const std::int32_t p = grid_->pixel(r, c);
-        if (p < 0 || lat < 1.02 || lat > 1.3) continue;
-        const std::uint8_t* q = img.at(p % img.width_px, p / img.width_px);
-        ++on;
-        clipped += std::max({q[0], q[1], q[2]}) >= 250;
+        if (p >= 0 && lat >= lat_lo && lat <= lat_hi) f(img.at(p % img.width_px, p / img.width_px));
       }
+  }
+  // The share of the samples on the curb (its face and top, 1.02-1.3 m in ground projection) whose
+  // strongest channel clips.
+  static double clipped_share_on_curb(const vision::RgbView& img) {
+    int on = 0, clipped = 0;
+    for_band(img, 1.02, 1.3, [&](const std::uint8_t* q) {
+      ++on;
+      clipped += std::max({q[0], q[1], q[2]}) >= 250;
+    });
     return on ? static_cast<double>(clipped) / on : 0.0;
   }
   static double sidewalk_mean(const vision::RgbView& img) {
-    const vision::CurbWindowSpec& sp = grid_->spec();
     double sum = 0;
     int n = 0;
-    for (int r = 0; r < grid_->rows(); ++r)
-      for (int c = 0; c < grid_->cols(); ++c) {
-        const double lat = sp.lat0_m + c * sp.dlat_m;
-        const std::int32_t p = grid_->pixel(r, c);
-        if (p < 0 || lat < 0.3 || lat > 0.8) continue;
-        const std::uint8_t* q = img.at(p % img.width_px, p / img.width_px);
-        sum += (q[0] + q[1] + q[2]) / 3.0;
-        ++n;
-      }
+    for_band(img, 0.3, 0.8, [&](const std::uint8_t* q) {
+      sum += (q[0] + q[1] + q[2]) / 3.0;
+      ++n;
+    });
     return n ? sum / n : 0.0;
   }
   static vision::CurbParams red(float s_min, float s_max) {

@@ -87,6 +87,16 @@ struct Truth {
   }
 };
 
+// 20 Hz control, a frame every 5th tick, until the route is saved (at most 100 s).
+void run_until_saved(Teacher& teacher, Truth& t) {
+  for (int k = 0; k < 20 * 100 && !teacher.saved(); ++k) {
+    PerceptionResult r;
+    const bool fresh = k % 5 == 0;
+    if (fresh) r = t.see(teacher.request());
+    t.step(teacher.update(k * 50, t.odo, fresh ? &r : nullptr).cmd, 0.05);
+  }
+}
+
 TEST(Teacher, FollowsTheCurbToTheStopLearnsAHydrantAndBuildsTheRoute) {
   TeachPlan plan;
   std::string why;
@@ -151,12 +161,7 @@ TEST(Teacher, ALongCurbGetsANodeEveryFewMetresWithTheCurbWhereItWasSeen) {
   teacher.begin(route, 0);
   for (const auto& c : plan) ASSERT_TRUE(teacher.push(c));
   Truth t;
-  for (int k = 0; k < 20 * 100 && !teacher.saved(); ++k) {
-    PerceptionResult r;
-    const bool fresh = k % 5 == 0;
-    if (fresh) r = t.see(teacher.request());
-    t.step(teacher.update(k * 50, t.odo, fresh ? &r : nullptr).cmd, 0.05);
-  }
+  run_until_saved(teacher, t);
   ASSERT_TRUE(teacher.saved());
   // start, nodes at 2.5, 5 and 7.5 m, the trainer's stop at 10 m, the end.
   ASSERT_EQ(route.nodes.size(), 6u);
@@ -184,12 +189,7 @@ TEST(Teacher, ACurbLostForAWhileStopsTheDogUnlessTheTrainersStopIsNear) {
     for (const auto& c : plan) ASSERT_TRUE(teacher.push(c));
     Truth t;
     t.curb_until_x = k.seen_until_x;
-    for (int i = 0; i < 20 * 100 && !teacher.saved(); ++i) {
-      PerceptionResult r;
-      const bool fresh = i % 5 == 0;
-      if (fresh) r = t.see(teacher.request());
-      t.step(teacher.update(i * 50, t.odo, fresh ? &r : nullptr).cmd, 0.05);
-    }
+    run_until_saved(teacher, t);
     ASSERT_TRUE(teacher.saved());
     EXPECT_EQ(teacher.stats().errors, k.errors);
     EXPECT_NEAR(t.odo.x_m, k.stop_x, 0.15);  // where it stopped, by its odometry
