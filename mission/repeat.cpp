@@ -310,6 +310,27 @@ double Repeat::map_clearance(const Vec2& p0, const Vec2& p1) const {
   return best;
 }
 
+bool Repeat::return_clear(const Vec2& post) const {
+  // After the post node the dog steers back onto the route's line, converging within about the
+  // lookahead: the legs to the point of the line that far ahead and on to its waypoint must clear the
+  // map. The segment is the one the post node lies along: a detour may pass the current waypoint (it
+  // then counts as reached at once), and the way back is onto the next segment.
+  std::size_t j = k_;
+  Vec2 a = segment_start();
+  for (;;) {
+    const Vec2 d = sub(wps_[j].pos, a);
+    const double len = norm(d);
+    const double along = len > 1e-6 ? dot(sub(post, a), d) / len : 0.0;
+    if (along < len || j + 1 >= wps_.size()) {
+      const double join_along = std::clamp(along + cfg_.lookahead_m + 0.5, 0.0, len);
+      const Vec2 join = len > 1e-6 ? add_scaled(a, d, join_along / len) : wps_[j].pos;
+      return map_clearance(post, join) >= 0.05 && map_clearance(join, wps_[j].pos) >= 0.05;
+    }
+    a = wps_[j].pos;
+    ++j;
+  }
+}
+
 bool Repeat::plan_detour(const Pose2& est, const InWay* obs, std::size_t n) {
   assert(n > 0);
   const Vec2 a = segment_start(), b = wps_[k_].pos, d = sub(b, a);
@@ -343,7 +364,7 @@ bool Repeat::plan_detour(const Pose2& est, const InWay* obs, std::size_t n) {
     if (dir * off > (dir == away ? lim_away : lim_curb)) continue;
     const Vec2 pre = add_scaled(add_scaled(a, u, std::max(along_p + 0.3, along_lo - 0.6)), nn, off);
     const Vec2 post = add_scaled(add_scaled(a, u, along_hi + 0.6), nn, off);
-    if (map_clearance(pos_of(est), pre) < 0.05 || map_clearance(pre, post) < 0.05 || map_clearance(post, b) < 0.05) continue;
+    if (map_clearance(pos_of(est), pre) < 0.05 || map_clearance(pre, post) < 0.05 || !return_clear(post)) continue;
     detour_.clear();
     (void)detour_.push_back(pre);
     (void)detour_.push_back(post);

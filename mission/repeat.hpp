@@ -100,6 +100,7 @@ class Repeat {
   // A way around all of `obs` (one thing, or a touch with what the camera saw there).
   bool plan_detour(const Pose2& est, const InWay* obs, std::size_t n);
   double map_clearance(const Vec2& p0, const Vec2& p1) const;
+  bool return_clear(const Vec2& post) const;  // the way back onto the route from a detour's last node
   Vec2 segment_start() const;
   void set_request_for_drive();
 

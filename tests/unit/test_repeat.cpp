@@ -292,6 +292,49 @@ TEST(Repeat, AFixedObstacleOnTheTaughtPathGetsAvoidanceNodesAtStartUp) {
   EXPECT_LT(std::hypot(t.pose.x_m - 22, t.pose.y_m), 0.25);
 }
 
+// A box just before a waypoint and a fixed obstacle (a sewer cover's raised handles, 0.3 m, kept 0.4 m)
+// 0.7 m right of the path 1.3 m after it: the detour to the right ends past the waypoint, and the way back
+// onto the next segment runs over the cover. The plan must check that way back (default variant 1011
+// bumped into the cover so); it steps around on the curb side if the band allows, else it waits.
+TEST(Repeat, TheWayBackFromADetourPastAWaypointKeepsClearOfTheMap) {
+  Route route = straight_route(false);
+  Route with;
+  ASSERT_TRUE(with.set_name("x"));
+  with.curb_side = route.curb_side;
+  with.dist1_m = route.dist1_m;
+  with.dist2_m = route.dist2_m;
+  with.free_m = route.free_m;
+  Node cover;
+  cover.type = NodeType::fixed_obstacle;
+  cover.pose = {11.3, -0.7, 0};
+  cover.radius_m = 0.4f;
+  for (std::size_t i = 0; i < route.nodes.size(); ++i) {
+    ASSERT_TRUE(with.nodes.push_back(route.nodes[i]));
+    if (i == 1) {
+      ASSERT_TRUE(with.nodes.push_back(cover));
+    }
+  }
+  Repeat rep;
+  std::string why;
+  ASSERT_TRUE(rep.begin(with, why)) << why;
+  Truth t;
+  t.box = true;
+  t.box_c = {9.6, 0.0};
+  double clear = 1e9;
+  std::uint32_t frame = 0;
+  for (int k = 0; k < 20 * 90 && rep.phase() != RepeatPhase::arrived; ++k) {
+    PerceptionResult r;
+    const bool fresh = k % 5 == 0;
+    if (fresh) r = t.see(rep.request(), frame++);
+    const MissionTick mt = rep.update(k * 50, t.odo, fresh ? &r : nullptr);
+    if (rep.phase() == RepeatPhase::ready) rep.go(k * 50);
+    t.step(mt.cmd, 0.05);
+    clear = std::min(clear, std::hypot(t.pose.x_m - cover.pose.x_m, t.pose.y_m - cover.pose.y_m));
+  }
+  EXPECT_GT(t.min_box_clear, 0.19 + 0.05);
+  EXPECT_GT(clear - 0.19, 0.3 + 0.05) << "the body went over the cover";
+}
+
 TEST(Repeat, ARouteThatCannotBeRepeatedIsRefusedWithAReason) {
   Route r = straight_route();
   r.nodes.pop_back();  // no terminal node at the end
