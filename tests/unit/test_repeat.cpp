@@ -45,6 +45,24 @@ Route straight_route(bool with_landmark = true, float free_m = 1.0f, float dist1
   return r;
 }
 
+// The straight route without a landmark, with one more node (a fixed obstacle) after the 10 m node.
+Route straight_route_with(const Node& extra) {
+  const Route route = straight_route(false);
+  Route with;
+  EXPECT_TRUE(with.set_name("x"));
+  with.curb_side = route.curb_side;
+  with.dist1_m = route.dist1_m;
+  with.dist2_m = route.dist2_m;
+  with.free_m = route.free_m;
+  for (std::size_t i = 0; i < route.nodes.size(); ++i) {
+    EXPECT_TRUE(with.nodes.push_back(route.nodes[i]));
+    if (i == 1) {
+      EXPECT_TRUE(with.nodes.push_back(extra));
+    }
+  }
+  return with;
+}
+
 struct Truth {
   Pose2 pose, odo;
   double scale_err = 0.005;        // odometry distance reads 0.5 % long (the wheel error)
@@ -254,23 +272,11 @@ TEST(Repeat, NothingMovesUntilTheStartPoseIsConfirmed) {
 }
 
 TEST(Repeat, AFixedObstacleOnTheTaughtPathGetsAvoidanceNodesAtStartUp) {
-  Route route = straight_route(false);
   Node obs;
   obs.type = NodeType::fixed_obstacle;
   obs.pose = {15, -0.3, 0};
   obs.radius_m = 0.4f;  // 0.3 m and the trainer's 0.1 m avoidance distance
-  Route with;
-  ASSERT_TRUE(with.set_name("x"));
-  with.curb_side = route.curb_side;
-  with.dist1_m = route.dist1_m;
-  with.dist2_m = route.dist2_m;
-  with.free_m = route.free_m;
-  for (std::size_t i = 0; i < route.nodes.size(); ++i) {
-    ASSERT_TRUE(with.nodes.push_back(route.nodes[i]));
-    if (i == 1) {
-      ASSERT_TRUE(with.nodes.push_back(obs));
-    }
-  }
+  const Route with = straight_route_with(obs);
   Repeat rep;
   std::string why;
   ASSERT_TRUE(rep.begin(with, why)) << why;
@@ -297,23 +303,11 @@ TEST(Repeat, AFixedObstacleOnTheTaughtPathGetsAvoidanceNodesAtStartUp) {
 // onto the next segment runs over the cover. The plan must check that way back (default variant 1011
 // bumped into the cover so); it steps around on the curb side if the band allows, else it waits.
 TEST(Repeat, TheWayBackFromADetourPastAWaypointKeepsClearOfTheMap) {
-  Route route = straight_route(false);
-  Route with;
-  ASSERT_TRUE(with.set_name("x"));
-  with.curb_side = route.curb_side;
-  with.dist1_m = route.dist1_m;
-  with.dist2_m = route.dist2_m;
-  with.free_m = route.free_m;
   Node cover;
   cover.type = NodeType::fixed_obstacle;
   cover.pose = {11.3, -0.7, 0};
   cover.radius_m = 0.4f;
-  for (std::size_t i = 0; i < route.nodes.size(); ++i) {
-    ASSERT_TRUE(with.nodes.push_back(route.nodes[i]));
-    if (i == 1) {
-      ASSERT_TRUE(with.nodes.push_back(cover));
-    }
-  }
+  const Route with = straight_route_with(cover);
   Repeat rep;
   std::string why;
   ASSERT_TRUE(rep.begin(with, why)) << why;
