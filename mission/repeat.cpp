@@ -281,6 +281,12 @@ bool Repeat::touched_in_way(const Pose2& est, double ahead_m, InWay& nearest) co
   return found;
 }
 
+const Repeat::InWay& Repeat::remember_seen(const Pose2& est, const PerceptionResult& r, std::int64_t now_ms) {
+  last_seen_ = seen_in_way(est, r);
+  last_seen_ms_ = now_ms;
+  return last_seen_;
+}
+
 std::size_t Repeat::with_seen_near(const InWay& touch, const Pose2& est, std::int64_t now_ms) const {
   // The camera cannot see what is nearer than its window's start (0.8 m), so a touch is often the part
   // of something it saw a moment before from further away: then both are one thing. What it saw is
@@ -480,8 +486,7 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
       InWay ow{}, tw{};
       bool in_way = false;
       if (fresh && obstacle_in_way(e, *fresh, cfg_.obstacle_react_m)) {
-        ow = last_seen_ = seen_in_way(e, *fresh);
-        last_seen_ms_ = now_ms;
+        ow = remember_seen(e, *fresh, now_ms);
         in_way = true;
       }
       bool touch_first = false;
@@ -539,8 +544,7 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
         curb_update(now_ms, odometry, *fresh, route_->nodes[static_cast<std::size_t>(w.curb_node)], cfg_.curb_gain);
       const Pose2 e = pe_.estimate(odometry);
       if (fresh && obstacle_in_way(e, *fresh, cfg_.obstacle_blocked_m)) {
-        last_seen_ = seen_in_way(e, *fresh);
-        last_seen_ms_ = now_ms;
+        (void)remember_seen(e, *fresh, now_ms);
         phase_ = RepeatPhase::blocked;
         phase_ms_ = now_ms;
         ++stats_.blocked;

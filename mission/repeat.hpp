@@ -120,6 +120,7 @@ class Repeat {
   // What the camera last saw in the way: a touch near it is the same thing, and the way around the
   // touch must go around all of it.
   InWay last_seen_;
+  const InWay& remember_seen(const Pose2& est, const PerceptionResult& r, std::int64_t now_ms);
   // 2 when `touch` is close to what the camera saw last (and recently): plan around both; else 1.
   std::size_t with_seen_near(const InWay& touch, const Pose2& est, std::int64_t now_ms) const;
   std::int64_t last_seen_ms_ = -1;

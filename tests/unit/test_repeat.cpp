@@ -77,6 +77,8 @@ struct Truth {
   Vec2 rect_lo{6.0, -0.45}, rect_hi{6.4, 0.1};
   double seen_y_min = -1e9;
   double curb_offset = 0;  // the curb somewhere else than taught (start confirmation)
+  Vec2 watch{1e9, 1e9};    // a point of the map (a fixed obstacle): the closest the vehicle centre came
+  double min_watch = 1e9;
   double min_box_clear = 1e9, min_curb = 1e9;
 
   void step(const Command& c, double dt) {
@@ -90,6 +92,7 @@ struct Truth {
     odo.heading_rad = wrap_angle(odo.heading_rad + dth_o);
     if (box) min_box_clear = std::min(min_box_clear, std::hypot(pose.x_m - box_c.x, pose.y_m - box_c.y) - box_r);
     if (rect) min_box_clear = std::min(min_box_clear, rect_gap(pose));
+    min_watch = std::min(min_watch, std::hypot(pose.x_m - watch.x, pose.y_m - watch.y));
     min_curb = std::min(min_curb, kCurbY + curb_offset - pose.y_m);
   }
   double rect_gap(const Pose2& p) const {  // from the vehicle centre to the rectangle
@@ -282,19 +285,10 @@ TEST(Repeat, AFixedObstacleOnTheTaughtPathGetsAvoidanceNodesAtStartUp) {
   ASSERT_TRUE(rep.begin(with, why)) << why;
   EXPECT_EQ(rep.waypoint_count(), 4u + 2u);
   Truth t;
-  double clear = 1e9;
-  std::uint32_t frame = 0;
-  for (int k = 0; k < 4000 && rep.phase() != RepeatPhase::arrived; ++k) {
-    PerceptionResult r;
-    const bool fresh = k % 5 == 0;
-    if (fresh) r = t.see(rep.request(), frame++);
-    const MissionTick mt = rep.update(k * 50, t.odo, fresh ? &r : nullptr);
-    if (rep.phase() == RepeatPhase::ready) rep.go(k * 50);
-    t.step(mt.cmd, 0.05);
-    clear = std::min(clear, std::hypot(t.pose.x_m - 15, t.pose.y_m + 0.3));
-  }
-  EXPECT_EQ(rep.phase(), RepeatPhase::arrived);
-  EXPECT_GT(clear - 0.19, 0.4 - 0.03);  // the body kept (nearly) the avoidance distance
+  t.watch = {15, -0.3};
+  const RunResult r = drive(rep, t);
+  EXPECT_TRUE(r.arrived);
+  EXPECT_GT(t.min_watch - 0.19, 0.4 - 0.03);  // the body kept (nearly) the avoidance distance
   EXPECT_LT(std::hypot(t.pose.x_m - 22, t.pose.y_m), 0.25);
 }
 
@@ -314,19 +308,10 @@ TEST(Repeat, TheWayBackFromADetourPastAWaypointKeepsClearOfTheMap) {
   Truth t;
   t.box = true;
   t.box_c = {9.6, 0.0};
-  double clear = 1e9;
-  std::uint32_t frame = 0;
-  for (int k = 0; k < 20 * 90 && rep.phase() != RepeatPhase::arrived; ++k) {
-    PerceptionResult r;
-    const bool fresh = k % 5 == 0;
-    if (fresh) r = t.see(rep.request(), frame++);
-    const MissionTick mt = rep.update(k * 50, t.odo, fresh ? &r : nullptr);
-    if (rep.phase() == RepeatPhase::ready) rep.go(k * 50);
-    t.step(mt.cmd, 0.05);
-    clear = std::min(clear, std::hypot(t.pose.x_m - cover.pose.x_m, t.pose.y_m - cover.pose.y_m));
-  }
+  t.watch = {cover.pose.x_m, cover.pose.y_m};
+  (void)drive(rep, t, 90);
   EXPECT_GT(t.min_box_clear, 0.19 + 0.05);
-  EXPECT_GT(clear - 0.19, 0.3 + 0.05) << "the body went over the cover";
+  EXPECT_GT(t.min_watch - 0.19, 0.3 + 0.05) << "the body went over the cover";
 }
 
 TEST(Repeat, ARouteThatCannotBeRepeatedIsRefusedWithAReason) {
