@@ -162,6 +162,7 @@ struct Dog {
         d->link.set_velocity(0, 0);
         return false;
       }
+      d->teacher->set_bumped(d->link.state().stalled);
       const mission::MissionTick t = d->teacher->update(now_ms, d->odometry(), d->take_fresh());
       d->apply(t, now_ms);
       if (d->teacher->message_seq() != d->last_msg) {

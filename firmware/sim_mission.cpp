@@ -23,6 +23,7 @@
 #include "commands.hpp"
 #include "map_report.hpp"
 #include "mission/localization.hpp"
+#include "mission/repeat.hpp"
 #include "mission/route_file.hpp"
 #include "renderer.hpp"
 #include "scene.hpp"
@@ -243,15 +244,16 @@ std::string mission_report(const ReportOptions& o) {
     world.route_coords(p.x, p.y, sm, lm);
     if (sm > 0.5 && sm < world.route_length_m() - 0.5) min_curb = std::min(min_curb, half - side * lm);
   }
-  // Each box on the route judged by the truth against the repeat's own rules: is there a way past it
-  // on the sidewalk for the body (half width 0.19 m) with the 0.15 m margin, no further from the taught
-  // path than the learned free space on the side away from the curb, or toward the curb no nearer to
-  // it than Dist1? A run that ends waiting at a box without one did what the issue asks of a blocked
-  // sidewalk; the evaluation counts it apart.
+  // Each box on the route judged by the truth against the repeat's own rules (its default config): is
+  // there a way past it on the sidewalk for the body with the passing margin, no further from the
+  // taught path than the learned free space on the side away from the curb, or toward the curb no
+  // nearer to it than Dist1 and the band margin? A run that ends waiting at a box without one did what
+  // the issue asks of a blocked sidewalk; the evaluation counts it apart.
   nlohmann::json boxes = nlohmann::json::array();
   bool blocked_without_passage = false;
   {
-    const double pass = 0.19 + 0.15;
+    const mission::RepeatConfig rules;
+    const double pass = rules.half_width_m + rules.avoid_margin_m;
     double end_s = 0, end_l = 0;
     world.route_coords(rep.back().x, rep.back().y, end_s, end_l);
     for (const sim::Box& b : scene.boxes) {
@@ -273,8 +275,8 @@ std::string mission_report(const ReportOptions& o) {
         world.route_coords(q.x, q.y, sm, lm);
         if (std::abs(sm - s_lo) < best) { best = std::abs(sm - s_lo); path_l = side * lm; }
       }
-      const bool away_ok = lo - pass >= path_l - (route.free_m - 0.19);
-      const bool curb_ok = half - (hi + pass) >= route.dist1_m;
+      const bool away_ok = lo - pass >= path_l - (route.free_m - rules.half_width_m);
+      const bool curb_ok = half - (hi + pass) >= route.dist1_m + rules.curb_band_margin_m;
       const bool passage = away_ok || curb_ok;
       boxes.push_back({{"s_m", s_lo}, {"lateral_m", {lo, hi}}, {"passage", passage}});
       // Waiting in front of it at the end (within 2.5 m before it).

@@ -96,7 +96,7 @@ bool Repeat::begin(const Route& route, std::string& why) {
         for (const auto& [along, j] : hits) {
           Vec2 beside;
           const double clearance = obs[j].r + cfg_.half_width_m;
-          if (!avoidance_node(a, b, obs[j].c, clearance, cfg_.half_width_m, route.curb_side, last_curb_d - route.dist1_m + cfg_.half_width_m,
+          if (!avoidance_node(a, b, obs[j].c, clearance, cfg_.half_width_m, route.curb_side, last_curb_d - route.dist1_m - cfg_.curb_band_margin_m + cfg_.half_width_m,
                               route.free_m, beside)) {
             why = "a fixed obstacle or pole leaves no way past it on the sidewalk (node " + std::to_string(i) + ")";
             return false;
@@ -364,7 +364,7 @@ bool Repeat::plan_detour(const Pose2& est, const InWay* obs, std::size_t n) {
   // Fig 6.15: beside it on the side away from the curb unless that leaves the sidewalk, else toward the
   // curb if the safe band allows; and neither way may touch what the map knows (a hydrant, a pole).
   const double away = -side;
-  const double lim_away = route_->free_m - cfg_.half_width_m, lim_curb = curb_d - route_->dist1_m;
+  const double lim_away = route_->free_m - cfg_.half_width_m, lim_curb = curb_d - route_->dist1_m - cfg_.curb_band_margin_m;
   for (const double dir : {away, static_cast<double>(side)}) {
     const double off = (dir > 0 ? lat_hi : lat_lo) + dir * pass;
     if (dir * off > (dir == away ? lim_away : lim_curb)) continue;

@@ -25,6 +25,8 @@ struct RepeatConfig {
   double obstacle_blocked_m = 1.1;   // this close while avoiding: stop and wait (the window starts at 0.8 m)
   double obstacle_radius_m = 0.3;    // the detector gives the nearest point; the body behind it is assumed this big
   double avoid_margin_m = 0.15;      // between the body and the obstacle while passing it
+  double curb_band_margin_m = 0.08;  // stepping around toward the curb, the centre stays this far outside Dist1
+                                     // (the issue allows 5 cm inside it; curb following's own error takes some)
   double touch_radius_m = 0.15;      // what a stall touched, around the body's front: kept clear of
   int seen_memory_ms = 15000;        // a touch this soon after the camera saw something near it is that thing
   double camera_blind_m = 1.0;       // nearer than this ahead the obstacle window cannot look (it starts at 0.8 m)

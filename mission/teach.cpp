@@ -452,6 +452,12 @@ MissionTick Teacher::update(std::int64_t now_ms, const Pose2& odo, const Percept
     return t;
   }
   last_odo_ = sub_ == 0 ? odo : last_odo_;
+  const bool stall_began = bumped_ && !was_bumped_;
+  was_bumped_ = bumped_;
+  if (stall_began) {
+    fail(now_ms, "the base stalled against something; stopped (free the dog, then go on)");
+    return t;  // standing for this tick; the next verb starts on the next
+  }
   const TeachCommand& c = queue_[cur_];
   switch (c.verb) {
     case TeachVerb::none: finish_command(); break;

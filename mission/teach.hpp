@@ -67,6 +67,10 @@ class Teacher {
   bool push(const TeachCommand& c) { return queue_.push_back(c); }
   MissionTick update(std::int64_t now_ms, const Pose2& odometry, const PerceptionResult* fresh);
   const PerceptionRequest& request() const { return req_; }
+  // The base reports its wheels stalled against something: the verb that moves the dog stops with a
+  // message for the trainer (on the street the trainer frees the dog; unhandled, a follow that cannot
+  // advance would wait for its distance for ever). Read on each update, edge-triggered.
+  void set_bumped(bool stalled) { bumped_ = stalled; }
   bool saved() const { return saved_; }
   bool idle() const { return cur_ >= queue_.size(); }  // every queued verb done (the console waits for more)
   const TeachStats& stats() const { return stats_; }
@@ -95,7 +99,7 @@ class Teacher {
   std::int64_t sub_ms_ = 0;
   PerceptionRequest req_;
   TaskParams curb_params_;
-  bool curb_learned_ = false, saved_ = false, line_valid_ = false;
+  bool curb_learned_ = false, saved_ = false, line_valid_ = false, bumped_ = false, was_bumped_ = false;
   float manual_exposure_ms_ = 0;
   Line2 line_;
   float env_ = 0, exposure_ = 0;

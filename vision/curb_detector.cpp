@@ -127,16 +127,27 @@ CurbResult detect_curb(const RgbView& img, const CurbGrid& g, const CurbParams& 
   double best_rms = 1e9;
   Reason why = Reason::too_few_points;
   const int steps = std::max(1, p.steps);
-  // A colourful curb is looked for below its learned S_max first; only when no line fits there, above
-  // it too: its face in shade is often more saturated than the spot it was learned from (a curb learned
-  // at 0.60-0.70 reads 0.75 in shade), but so is a red hydrant in front of a red curb, whose points
-  // would pull the line toward it.
-  for (int k = 0; k < (vary_max ? steps : 2 * steps) && !(k == steps && any); ++k) {
-    const int ks = k % steps;
+  // A colourful curb is looked for below its learned S_max first, then, while no line holds most of the
+  // rows, below S_max raised in steps and at last with no upper bound; the best fit of all wins. Its
+  // face in shade or a low sun often reads more saturated than the spot it was learned from (a curb
+  // learned at 0.60-0.70 reads 0.70-0.80), but a red hydrant in front of it reads more still: with no
+  // upper bound the hydrant's near boundary, stretched outward by the ground projection, can make a
+  // longer line than the curb rows it hides. Below the learned S_max alone such a curb leaves only
+  // scattered edge samples, which can line up along the grid's far edge (default variant 1003 taught
+  // a line 1.86 m out beside the true one at 1.43 m).
+  constexpr int kUpperLevels = 4;
+  constexpr float kUpperStep = 0.1f;
+  int best_inliers = 0;
+  const int levels = vary_max ? 1 : kUpperLevels;
+  for (int k = 0; k < levels * steps; ++k) {
+    const int ks = k % steps, level = k / steps;
+    if (ks == 0 && level > 0 && 2 * best_inliers >= rows) break;
     const float f = steps == 1 ? 1.0f : (1.0f - p.s_spread) + 2.0f * p.s_spread * static_cast<float>(ks) / static_cast<float>(steps - 1);
     const float bound = std::clamp(learned * f, 0.0f, 1.0f);
     const int lo = vary_max ? 1 : std::max(1, static_cast<int>(std::lround(bound * 255)));
-    const int hi = vary_max ? std::max(1, static_cast<int>(std::lround(bound * 255))) : k < steps ? static_cast<int>(std::lround(p.color.s_max * 255)) : 255;
+    const float upper = level + 1 < kUpperLevels ? std::min(1.0f, p.color.s_max + kUpperStep * static_cast<float>(level)) : 1.0f;
+    const int hi = vary_max ? std::max(1, static_cast<int>(std::lround(bound * 255))) : static_cast<int>(std::lround(upper * 255));
+    if (hi < lo) continue;
     int n = 0;
     for (int r = 0; r < rows; ++r) {
       const std::uint8_t* row = s.s8.data() + static_cast<std::size_t>(r) * CurbGrid::kCols;
@@ -180,6 +191,7 @@ CurbResult detect_curb(const RgbView& img, const CurbGrid& g, const CurbParams& 
       res.points = n;
       res.inliers = inl;
       res.s_bound = bound;
+      best_inliers = inl;
     }
   }
   if (!any) { res.status = DetectionStatus::fail(why); return res; }

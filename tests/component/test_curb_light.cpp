@@ -43,9 +43,12 @@ class CurbLight : public ::testing::Test {
     optics_.reset();
   }
   // A straight sidewalk with the red curb 1 m to the left, rendered at `exposure_ms`.
-  static vision::RgbView street(float exposure_ms, double sun_elevation_deg, double sun_azimuth_deg, bool wall = false) {
+  static vision::RgbView street(float exposure_ms, double sun_elevation_deg, double sun_azimuth_deg, bool wall = false, bool hydrant = false) {
     sim::Scene s;
     s.sidewalk.centerline_gcs = {{-20, 0}, {20, 0}};
+    // A hydrant on the sidewalk in front of the curb, as where a hydrant is learned (its red is more
+    // saturated than the curb's).
+    if (hydrant) s.hydrants.push_back({{1.75, 0.72}});
     // A building's wall on the far side of the sidewalk: with the sun behind it, its shadow covers the
     // sidewalk and stops short of the curb, which stays in the sun.
     if (wall) s.walls.push_back({{-20, -4.5}, {20, -4.5}, 6.0});
@@ -76,6 +79,17 @@ class CurbLight : public ::testing::Test {
       clipped += std::max({q[0], q[1], q[2]}) >= 250;
     });
     return on ? static_cast<double>(clipped) / on : 0.0;
+  }
+  // The median saturation of the curb's samples (1.02-1.3 m out) whose hue is red.
+  static double curb_saturation_median(const vision::RgbView& img) {
+    std::vector<double> sat;
+    for_band(img, 1.02, 1.3, [&](const std::uint8_t* q) {
+      const int sum = q[0] + q[1] + q[2], m = std::min({q[0], q[1], q[2]});
+      if (sum > 0 && q[0] > q[1] && q[0] > q[2]) sat.push_back(1.0 - 3.0 * m / sum);
+    });
+    if (sat.empty()) return 0.0;
+    std::nth_element(sat.begin(), sat.begin() + static_cast<long>(sat.size() / 2), sat.end());
+    return sat[sat.size() / 2];
   }
   static double sidewalk_mean(const vision::RgbView& img) {
     double sum = 0;
@@ -125,6 +139,22 @@ TEST_F(CurbLight, ACurbMoreSaturatedThanItsLearnedRangeIsFound) {
   EXPECT_NEAR(r.distance_m, 1.0, 0.03);
   EXPECT_NEAR(r.heading_rad, 0.0, 0.02);
   EXPECT_GT(r.s_bound, 0.0f);
+}
+
+// Learned where the curb read a little less saturated than here, with a hydrant standing in front of
+// it. Below the learned S_max the curb hardly passes (in default variant 1003 its blurred edge samples
+// lined up into a line 1.86 m out beside the true curb at 1.43 m); with no upper bound, the hydrant's
+// near boundary, stretched outward by the ground projection, makes a longer line than the curb rows it
+// hides. S_max raised a step takes the curb and leaves the more saturated hydrant out.
+TEST_F(CurbLight, ACurbJustAboveItsLearnedRangeIsFoundPastTheHydrantInFrontOfIt) {
+  const vision::RgbView img = street(10.0f, 50, 200, false, true);
+  const double s_med = curb_saturation_median(img);
+  ASSERT_GT(s_med, 0.3) << "the curb does not read red here: the case is not exercised";
+  const auto s_max = static_cast<float>(s_med - 0.08);
+  const vision::CurbResult r = vision::detect_curb(img, *grid_, red(s_max - 0.10f, s_max), *scratch_);
+  ASSERT_TRUE(r.status.found) << vision::to_string(r.status.reason);
+  EXPECT_NEAR(r.distance_m, 1.0, 0.03) << "curb saturation median " << s_med;
+  EXPECT_NEAR(r.heading_rad, 0.0, 0.02);
 }
 
 }  // namespace

@@ -259,6 +259,36 @@ TEST(Repeat, NoRoomOnTheSidewalkMeansStopWaitAndLookAgain) {
   EXPECT_GT(t.min_box_clear, 0.5);  // stopped well before it
 }
 
+// No room on the side away from the curb (free space 0.2 m): the way around goes toward the curb only
+// if the centre stays the band margin outside Dist1 (0.45 m + 0.08 m here); the issue allows 5 cm inside
+// Dist1 and curb following's own error takes some of it (default variant 1011 passed a box at Dist1
+// exactly and came 0.476 m from the curb, 8 mm inside the limit). A box 4 cm further toward the curb
+// than that leaves no passage: the dog waits.
+TEST(Repeat, AWayAroundTowardTheCurbKeepsTheBandMarginOutsideDist1) {
+  const RepeatConfig cfg;
+  struct Case {
+    double need_off_m;  // how far toward the curb the centre must go to pass the box with the margin
+    bool passes;
+  };
+  const double lim = kCurbY - 0.45 - cfg.curb_band_margin_m;
+  for (const Case c : {Case{lim - 0.04, true}, Case{lim + 0.04, false}}) {
+    const Route route = straight_route(false, 0.2f, 0.45f);
+    Repeat rep(cfg);
+    std::string why;
+    ASSERT_TRUE(rep.begin(route, why)) << why;
+    Truth t;
+    t.box = true;
+    t.box_c = {6.0, c.need_off_m - cfg.half_width_m - cfg.avoid_margin_m - t.box_r};
+    const RunResult r = drive(rep, t, 90);
+    EXPECT_EQ(r.arrived, c.passes) << "needed " << c.need_off_m << " m toward the curb";
+    EXPECT_GT(t.min_curb, 0.45 + 0.02) << "needed " << c.need_off_m << " m toward the curb";
+    EXPECT_GT(t.min_box_clear, cfg.half_width_m + 0.05);
+    if (!c.passes) {
+      EXPECT_GE(r.blocked_cues, 1);
+    }
+  }
+}
+
 TEST(Repeat, NothingMovesUntilTheStartPoseIsConfirmed) {
   const Route route = straight_route();
   Repeat rep;
@@ -277,7 +307,7 @@ TEST(Repeat, NothingMovesUntilTheStartPoseIsConfirmed) {
 TEST(Repeat, AFixedObstacleOnTheTaughtPathGetsAvoidanceNodesAtStartUp) {
   Node obs;
   obs.type = NodeType::fixed_obstacle;
-  obs.pose = {15, -0.3, 0};
+  obs.pose = {15, -0.4, 0};
   obs.radius_m = 0.4f;  // 0.3 m and the trainer's 0.1 m avoidance distance
   const Route with = straight_route_with(obs);
   Repeat rep;
@@ -285,7 +315,7 @@ TEST(Repeat, AFixedObstacleOnTheTaughtPathGetsAvoidanceNodesAtStartUp) {
   ASSERT_TRUE(rep.begin(with, why)) << why;
   EXPECT_EQ(rep.waypoint_count(), 4u + 2u);
   Truth t;
-  t.watch = {15, -0.3};
+  t.watch = {15, -0.4};
   const RunResult r = drive(rep, t);
   EXPECT_TRUE(r.arrived);
   EXPECT_GT(t.min_watch - 0.19, 0.4 - 0.03);  // the body kept (nearly) the avoidance distance

@@ -54,8 +54,13 @@ struct Truth {
   Pose2 pose, odo;
   Vec2 hydrant{7.7, 0.72};
   double curb_until_x = 1e9;  // beyond this the curb is not seen (a bend ahead, a shadow's edge)
+  double wall_x = 1e9;        // a barrier across the sidewalk: the body's front (0.22 m ahead) stops there
+  bool stalled = false;       // the base's stall flag: pushing against the barrier
   void step(const Command& c, double dt) {
-    const double ds = c.v_m_s * dt, dth = c.w_rad_s * dt;
+    double ds = c.v_m_s * dt;
+    const double dth = c.w_rad_s * dt;
+    stalled = ds > 0 && pose.x_m + 0.22 + ds * std::cos(pose.heading_rad) > wall_x;
+    if (stalled) ds = 0;  // the wheels stall: neither the dog nor its encoders move
     pose.x_m += ds * std::cos(pose.heading_rad + 0.5 * dth);
     pose.y_m += ds * std::sin(pose.heading_rad + 0.5 * dth);
     pose.heading_rad = wrap_angle(pose.heading_rad + dth);
@@ -93,6 +98,7 @@ void run_until_saved(Teacher& teacher, Truth& t) {
     PerceptionResult r;
     const bool fresh = k % 5 == 0;
     if (fresh) r = t.see(teacher.request());
+    teacher.set_bumped(t.stalled);
     t.step(teacher.update(k * 50, t.odo, fresh ? &r : nullptr).cmd, 0.05);
   }
 }
@@ -194,6 +200,25 @@ TEST(Teacher, ACurbLostForAWhileStopsTheDogUnlessTheTrainersStopIsNear) {
     EXPECT_EQ(teacher.stats().errors, k.errors);
     EXPECT_NEAR(t.odo.x_m, k.stop_x, 0.15);  // where it stopped, by its odometry
   }
+}
+
+// Something across the sidewalk the trainer did not stop for: the base stalls against it. The verb
+// stops with a message and the plan goes on (here to its save) instead of pushing for ever.
+TEST(Teacher, AStallAgainstSomethingStopsTheVerbAndTellsTheTrainer) {
+  TeachPlan plan;
+  std::string why;
+  ASSERT_TRUE(parse_teach_plan("guidedog_teach 1\nroute t\ncurb left\ncurb_colour 1.0\nfollow_curb 10\nsave\n", plan, why)) << why;
+  Route route;
+  Teacher teacher({}, nullptr);
+  teacher.begin(route, 0);
+  for (const auto& c : plan) ASSERT_TRUE(teacher.push(c));
+  Truth t;
+  t.wall_x = 5.0;
+  run_until_saved(teacher, t);
+  ASSERT_TRUE(teacher.saved()) << "still pushing: " << teacher.message();
+  EXPECT_EQ(teacher.stats().errors, 1);
+  EXPECT_LT(t.pose.x_m + 0.22, 5.0 + 1e-9);
+  EXPECT_GT(t.pose.x_m, 4.0);
 }
 
 TEST(Teacher, FollowingTheCurbBeforeLearningItsColourIsAnErrorNotAMove) {
