@@ -296,6 +296,23 @@ std::string mission_report(const ReportOptions& o) {
   s["lateral_rms_all_m"] = n_all ? std::sqrt(sum2_all / n_all) : NAN;
   s["lateral_max_all_m"] = lat_max_all;
   s["collisions"] = end.collisions;
+  // What was touched, where along the route and when (the sim's collisions.csv; absent from older runs).
+  {
+    nlohmann::json with = nlohmann::json::array();
+    std::ifstream f(o.repeat_dir + "/collisions.csv");
+    std::string line;
+    std::getline(f, line);
+    while (std::getline(f, line)) {
+      double t = 0, x = 0, y = 0, h = 0;
+      char what[32] = {};
+      int index = -1;
+      if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%31[^,],%d", &t, &x, &y, &h, what, &index) != 6) continue;
+      double sm = 0, lm = 0;
+      world.route_coords(x, y, sm, lm);
+      with.push_back({{"t_s", t}, {"x_m", x}, {"y_m", y}, {"s_m", sm}, {"object", what}, {"index", index}});
+    }
+    s["collisions_with"] = with;
+  }
   s["min_curb_distance_m"] = min_curb < 1e8 ? min_curb : NAN;
   s["dist1_m"] = route.dist1_m;
   s["landmark_fixes"] = m["repeat"].value("landmark_fixes", 0);

@@ -21,7 +21,7 @@ struct VerbSpec {
 constexpr VerbSpec kVerbs[] = {
     {"route", TeachVerb::route, 0, 0, true},          {"curb", TeachVerb::curb_side, 0, 0, true},
     {"sidewalk", TeachVerb::sidewalk, 1, 1, false},    {"curb_colour", TeachVerb::curb_colour, 1, 1, false},
-    {"follow_curb", TeachVerb::follow_curb, 1, 1, false}, {"drive", TeachVerb::drive, 1, 1, false},
+    {"follow_curb", TeachVerb::follow_curb, 1, 2, false}, {"drive", TeachVerb::drive, 1, 1, false},
     {"turn", TeachVerb::turn, 1, 1, false},            {"calibrate_curb", TeachVerb::calibrate_curb, 0, 0, false},
     {"learn_hydrant", TeachVerb::learn_hydrant, 2, 3, false}, {"learn_pole", TeachVerb::learn_pole, 2, 3, false},
     {"obstacle_at", TeachVerb::obstacle_at, 4, 4, false}, {"obstacle_px", TeachVerb::obstacle_px, 5, 4 * 8 + 1, false},
@@ -42,7 +42,8 @@ const char* teach_help() {
          "curb left|right                  the curb's side along the route\n"
          "sidewalk WIDTH_M                 the sidewalk's width (the room for stepping around)\n"
          "curb_colour LATERAL_M            learn the curb's colour; the curb is this far from the dog's centre\n"
-         "follow_curb DISTANCE_M           follow the curb and stop after this distance (a curb-following node)\n"
+         "follow_curb DISTANCE_M [HOLD_M]  follow the curb and stop after this distance (a curb-following node),\n"
+         "                                 this far from the curb (else as far as when its colour was learned)\n"
          "drive DISTANCE_M                 drive straight by hand (a blind node); negative: backwards\n"
          "turn DEG                         turn on the spot (positive: left)\n"
          "calibrate_curb                   a curb calibration node here\n"
@@ -100,6 +101,7 @@ bool parse_teach_line(const std::string& line, TeachCommand& out, std::string& w
   }
   const bool positive = spec->verb == TeachVerb::sidewalk || spec->verb == TeachVerb::curb_colour || spec->verb == TeachVerb::follow_curb;
   if (positive && !(out.v[0] > 0)) { why = verb + ": must be positive"; return false; }
+  if (spec->verb == TeachVerb::follow_curb && n > 1 && !(out.v[1] > 0.1 && out.v[1] < 5)) { why = "follow_curb: the held distance is 0.1-5 m"; return false; }
   if (spec->verb == TeachVerb::exposure && out.v[0] < 0) { why = "exposure: 0 (dynamic) or a time in ms"; return false; }
   return true;
 }
@@ -238,13 +240,31 @@ MissionTick Teacher::step_follow(std::int64_t now_ms, const Pose2& odo, const Pe
     hold_heading_ = odo.heading_rad;
     if (!follow) { sub_ = 1; return t; }
     if (!curb_learned_) { fail(now_ms, "follow_curb: learn the curb's colour first (curb_colour)"); return t; }
+    if (c.count > 1) hold_m_ = c.v[1];
     curb_request();
     if (fresh) {
       ++frames_;
+      // The line to follow from a reading that agrees with the line held so far or with the reading
+      // before it: a single reading can be a wrong line (a hydrant's edge, the window's far edge), and
+      // a line taken from it would gate the true curb out for the whole follow.
+      bool agree = false;
       if (fresh->curb_found && fresh->exposure_settled) {
+        double th = 0, d = 0;
+        if (line_valid_) measure_line(line_, odo, side, th, d);
+        agree = (line_valid_ && std::abs(wrap_angle(fresh->curb_heading_rad - th)) < cfg_.curb_gate_heading_rad &&
+                 std::abs(fresh->curb_distance_m - d) < cfg_.curb_gate_distance_m) ||
+                (have_prev_ && std::abs(wrap_angle(fresh->curb_heading_rad - prev_h_)) < cfg_.lock_heading_rad &&
+                 std::abs(fresh->curb_distance_m - prev_d_) < cfg_.lock_distance_m);
+        have_prev_ = true;
+        prev_h_ = fresh->curb_heading_rad;
+        prev_d_ = fresh->curb_distance_m;
+      }
+      if (agree) {
         line_ = line_from_measurement(odo, fresh->curb_heading_rad, fresh->curb_distance_m, side);
-        d0_ = fresh->curb_distance_m;
+        if (hold_m_ <= 0) hold_m_ = fresh->curb_distance_m;
+        d0_ = hold_m_;
         line_valid_ = true;
+        have_prev_ = false;
         sub_ = 1;
       } else if (frames_ >= cfg_.frames_per_look) {
         // The curb out of sight here (a shadow's edge, a parked thing): the trainer's semi-automatic mode
@@ -253,6 +273,8 @@ MissionTick Teacher::step_follow(std::int64_t now_ms, const Pose2& odo, const Pe
           fail(now_ms, "follow_curb: no curb in view where it was taught to be");
         } else {
           say("line %d: follow_curb: the curb is not in view here; going on along the last curb line", c.line);
+          if (hold_m_ > 0) d0_ = hold_m_;
+          have_prev_ = false;
           sub_ = 1;
         }
       }
@@ -301,7 +323,7 @@ MissionTick Teacher::step_follow(std::int64_t now_ms, const Pose2& odo, const Pe
     if (follow) {
       double th = 0, d = 0;
       measure_line(line_, odo, side, th, d);
-      desired = line_.dir_rad + side * std::atan2(d - d0_, cfg_.lookahead_m);
+      desired = line_.dir_rad + side * std::atan2(std::clamp(d - d0_, -cfg_.approach_m, cfg_.approach_m), cfg_.lookahead_m);
     }
     const double err = wrap_angle(desired - odo.heading_rad);
     t.cmd.w_rad_s = std::clamp(cfg_.steer.k_heading * err, -cfg_.steer.max_w_rad_s, cfg_.steer.max_w_rad_s);
@@ -513,6 +535,7 @@ MissionTick Teacher::update(std::int64_t now_ms, const Pose2& odo, const Percept
         line_ = line_from_measurement(odo, s.curb_heading_rad, s.curb_distance_m, route_->curb_side);
         line_valid_ = true;
         d0_ = s.curb_distance_m;
+        hold_m_ = s.curb_distance_m;
         d_min_ = std::min(d_min_, static_cast<double>(s.curb_distance_m));
         d_max_ = std::max(d_max_, static_cast<double>(s.curb_distance_m));
         say("curb colour: hue %.0f-%.0f deg%s, saturation %.2f-%.2f; the curb %.2f m away at %.1f deg", curb_params_.colour.h_min_deg,

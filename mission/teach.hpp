@@ -51,6 +51,8 @@ struct TeachConfig {
   double curb_node_spacing_m = 2.5;  // curb-following nodes this far apart along a followed curb
   double max_unseen_m = 3.0;         // following: stop when the curb has not been seen for this distance
   double finish_unseen_m = 1.5;      // ... unless the trainer's stop is no further than this
+  double lock_distance_m = 0.05, lock_heading_rad = 0.05;  // a new curb line: two readings this close agree
+  double approach_m = 0.2;           // back to the held distance: the cross-track error steered on at most
 };
 
 struct TeachStats {
@@ -104,6 +106,10 @@ class Teacher {
   Line2 line_;
   float env_ = 0, exposure_ = 0;
   double next_node_m_ = 0, last_seen_m_ = 0;
+  // d0_: the curb distance followed now; hold_m_: the one the trainer set (where the dog stood when it
+  // learned the curb's colour, or a follow_curb's second number), 0 before either.
+  double hold_m_ = 0, prev_d_ = 0, prev_h_ = 0;
+  bool have_prev_ = false;
   double d0_ = 0, travelled_ = 0, sum_a_ = 0, sum_b_ = 0, hold_heading_ = 0, d_min_ = 1e9, d_max_ = 0, width_m_ = 0;
   Pose2 last_odo_, start_odo_;
   Vec2 lm_guess_;

@@ -32,8 +32,11 @@ void CurbGrid::build(const PanoCalibration& cal, const CurbWindowSpec& s) {
 namespace {
 constexpr std::uint32_t recip(int s) { return s > 0 ? static_cast<std::uint32_t>((255u * 65536u) / static_cast<unsigned>(s)) : 0u; }
 
-// Deterministic robust line fit (pairs from the two ends, then least squares on the inliers).
-bool fit_line(const float* x, const float* y, int n, double tol, double& a, double& b, double& rms, int& inliers, double& span) {
+// Deterministic robust line fit (pairs from the two ends, then least squares on the inliers). Lines
+// passing nearer than min_dist to the vehicle centre are not candidates: a vertical object beside the
+// curb (a hydrant, a post) hides the ground behind it in a wedge that fans out from the camera, and
+// the wedge's edge is a radial line through the dog, often longer than the curb rows it leaves.
+bool fit_line(const float* x, const float* y, int n, double tol, double min_dist, double& a, double& b, double& rms, int& inliers, double& span) {
   if (n < 2) return false;
   int best = -1;
   double ba = 0, bb = 0;
@@ -44,6 +47,7 @@ bool fit_line(const float* x, const float* y, int n, double tol, double& a, doub
     for (int j = i + gap; j < n; j += step) {
       if (x[j] - x[i] < 1e-3f) continue;
       const double sa = (y[j] - y[i]) / (x[j] - x[i]), sb = y[i] - sa * x[i];
+      if (std::abs(sb) < min_dist * std::sqrt(1 + sa * sa)) continue;
       int cnt = 0;
       for (int k = 0; k < n; ++k) cnt += std::abs(y[k] - (sa * x[k] + sb)) < tol;
       if (cnt > best) { best = cnt; ba = sa; bb = sb; }
@@ -73,6 +77,7 @@ bool fit_line(const float* x, const float* y, int n, double tol, double& a, doub
     if (std::abs(r) < tol) { e += r * r; ++m; }
   }
   rms = m ? std::sqrt(e / m) : 1e9;
+  if (std::abs(bb) < min_dist * std::sqrt(1 + ba * ba)) return false;
   a = ba;
   b = bb;
   return true;
@@ -178,7 +183,7 @@ CurbResult detect_curb(const RgbView& img, const CurbGrid& g, const CurbParams& 
     if (n < p.min_points) continue;
     double a = 0, b = 0, rms = 0, span = 0;
     int inl = 0;
-    if (!fit_line(s.px.data(), s.py.data(), n, p.inlier_m, a, b, rms, inl, span)) continue;
+    if (!fit_line(s.px.data(), s.py.data(), n, p.inlier_m, p.min_distance_m, a, b, rms, inl, span)) continue;
     if (inl < p.min_points || span < p.min_span_m || inl < n / 3) { why = Reason::ambiguous; continue; }
     // Rank by fitting error, penalized by the share of rows that are not inliers.
     const double score = rms + 0.02 * (1.0 - static_cast<double>(inl) / rows);

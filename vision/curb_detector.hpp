@@ -48,6 +48,7 @@ struct CurbParams {
   double inlier_m = 0.02;        // robust fit: residual that counts as an inlier
   double min_span_m = 0.5;       // inliers must cover this much of the window's length
   int min_points = 12;
+  double min_distance_m = 0.25;  // a line nearer the vehicle centre is a silhouette's edge (the body is 0.19 m wide each side)
   // Learned brightness of the curb over the sidewalk's beside it (same light, so shade does not change
   // it). Separates a gray curb from the dark road seen through a gap. 0..1e9: not used.
   float intensity_ratio_min = 0.0f, intensity_ratio_max = 1e9f;

@@ -126,6 +126,7 @@ SimDog::SimDog(const hal::BoardOptions& opt)
   stepped_.set_step_hook(&SimDog::step_hook, this);
   realtime_.set_step_hook(&SimDog::step_hook, this);
   truth_.reserve(1 << 16);
+  collisions_.reserve(256);
   handle_.script(parse_presses(opt.presses));
   unplugs_ = parse_unplugs(opt.unplug);
 }
@@ -144,6 +145,11 @@ void SimDog::step(std::int64_t now_us) {
     pty_.set_unplugged(serial_away);
   }
   pty_.service(now_us);
+  if (base_.collisions() != collisions_seen_) {
+    collisions_seen_ = base_.collisions();
+    if (collisions_.size() < collisions_.capacity())
+      collisions_.push_back({now_us, base_.true_pose(), world_.object_info(base_.last_collision_object())});
+  }
   if (now_us >= next_truth_us_ && truth_.size() < truth_.capacity()) {
     truth_.push_back({now_us, base_.true_pose(), base_.odometry_pose(), base_.collisions()});
     next_truth_us_ = now_us + 100000;
@@ -152,6 +158,15 @@ void SimDog::step(std::int64_t now_us) {
 
 void SimDog::write_report(const std::string& out_dir, std::span<const hal::TrackPoint> track) {
   write_map_report(out_dir, world_, truth_, track);
+  // What the body touched, from the truth (an empty file: nothing).
+  if (std::FILE* f = std::fopen((out_dir + "/collisions.csv").c_str(), "w")) {
+    std::fprintf(f, "t_s,true_x_m,true_y_m,true_heading_rad,object,index\n");
+    for (const CollisionRecord& c : collisions_) {
+      std::fprintf(f, "%.3f,%.4f,%.4f,%.4f,%s,%d\n", c.t_us * 1e-6, c.true_pose.x_m, c.true_pose.y_m, c.true_pose.heading_rad, to_string(c.what.cls), c.what.index);
+      std::printf("sim truth: collision at %.2f s at (%.2f, %.2f) m with %s %d\n", c.t_us * 1e-6, c.true_pose.x_m, c.true_pose.y_m, to_string(c.what.cls), c.what.index);
+    }
+    std::fclose(f);
+  }
   // What the user heard and felt: every change of the buzzer and vibration lines (the handle's truth).
   const std::string path = out_dir + "/outputs.csv";
   if (std::FILE* f = std::fopen(path.c_str(), "w")) {

@@ -24,6 +24,14 @@ struct TruthSample {
   std::uint32_t collisions = 0;
 };
 
+// One contact of the body with an obstacle: when, where and what (the truth's object and its index in
+// the scene's list of that class).
+struct CollisionRecord {
+  std::int64_t t_us = 0;
+  Pose2 true_pose;
+  ObjectInfo what;
+};
+
 // Camera spec for an image width and mount; throws std::runtime_error on values the dog cannot have.
 OmniCameraSpec camera_spec_for_width(int width_px, double mount_height_m = 0.90, double slant_deg = 35.0);
 
@@ -57,6 +65,7 @@ class SimDog final : public hal::Board {
   SimHandle& sim_handle() { return handle_; }
   const OmniOptics& optics() const { return optics_; }
   const std::vector<TruthSample>& truth() const { return truth_; }
+  const std::vector<CollisionRecord>& collisions() const { return collisions_; }
 
  private:
   static void step_hook(void* self, std::int64_t now_us);
@@ -75,6 +84,8 @@ class SimDog final : public hal::Board {
   SimHandle handle_;
   hal::TermiosSerialPort serial_;
   std::vector<TruthSample> truth_;
+  std::vector<CollisionRecord> collisions_;  // reserved at start: no allocation in the loop
+  std::uint32_t collisions_seen_ = 0;
   std::int64_t next_truth_us_ = 0;
   std::vector<Unplug> unplugs_;
 };

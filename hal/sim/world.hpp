@@ -81,6 +81,7 @@ class World {
   bool footprint_collides(const Pose2& pose, double half_len_m, double half_wid_m, double clearance_m,
                           int& object_id) const;
   int robot_object_id() const { return robot_obj_; }
+  ObjectInfo object_info(int id) const { return id >= 0 && id < static_cast<int>(objects_.size()) ? objects_[static_cast<std::size_t>(id)] : ObjectInfo{}; }
 
  private:
   int add_object(ObjectClass c, int index);

@@ -157,5 +157,18 @@ TEST_F(CurbLight, ACurbJustAboveItsLearnedRangeIsFoundPastTheHydrantInFrontOfIt)
   EXPECT_NEAR(r.heading_rad, 0.0, 0.02);
 }
 
+// The same hydrant with the curb's colour learned wide enough to take in the hydrant's red too (a
+// learned S_max of 0.95): the ground the hydrant hides from the camera is a wedge that fans out from
+// it, and the wedge's edge lines up into a longer line than the curb rows left beside it, a radial line
+// through the dog (default variant 1006 steered on one, 2 cm from its centre at 22 deg, into the curb).
+TEST_F(CurbLight, AHydrantsRadialEdgeIsNotTakenForTheCurb) {
+  const vision::RgbView img = street(10.0f, 50, 200, false, true);
+  const double s_med = curb_saturation_median(img);
+  const vision::CurbResult r = vision::detect_curb(img, *grid_, red(static_cast<float>(s_med - 0.1), 0.95f), *scratch_);
+  ASSERT_TRUE(r.status.found) << vision::to_string(r.status.reason);
+  EXPECT_NEAR(r.distance_m, 1.0, 0.03) << "heading " << r.heading_rad << " rad";
+  EXPECT_NEAR(r.heading_rad, 0.0, 0.02);
+}
+
 }  // namespace
 }  // namespace gd

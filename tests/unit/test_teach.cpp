@@ -54,6 +54,9 @@ struct Truth {
   Pose2 pose, odo;
   Vec2 hydrant{7.7, 0.72};
   double curb_until_x = 1e9;  // beyond this the curb is not seen (a bend ahead, a shadow's edge)
+  bool wrong_line = false;    // every other curb reading is a line 1.86 m out in the vehicle frame (the
+                              // window's far edge), wherever the dog is
+  mutable int curb_reads = 0;
   double wall_x = 1e9;        // a barrier across the sidewalk: the body's front (0.22 m ahead) stops there
   bool stalled = false;       // the base's stall flag: pushing against the barrier
   void step(const Command& c, double dt) {
@@ -80,6 +83,10 @@ struct Truth {
       r.curb_found = true;
       r.curb_heading_rad = wrap_angle(-pose.heading_rad);
       r.curb_distance_m = 1.0 - pose.y_m;
+      if (wrong_line && curb_reads++ % 2 == 0) {
+        r.curb_heading_rad = 0;
+        r.curb_distance_m = 1.86;
+      }
     }
     if (req.landmark == LandmarkKind::hydrant) {
       r.landmark_found = true;
@@ -199,6 +206,48 @@ TEST(Teacher, ACurbLostForAWhileStopsTheDogUnlessTheTrainersStopIsNear) {
     ASSERT_TRUE(teacher.saved());
     EXPECT_EQ(teacher.stats().errors, k.errors);
     EXPECT_NEAR(t.odo.x_m, k.stop_x, 0.15);  // where it stopped, by its odometry
+  }
+}
+
+// Taught along a curb in two follows; between them the dog was put 0.2 m off its line where odometry
+// cannot see it (on the street: back from a landmark's poses with odometry's error). The second follow
+// goes back to the distance the trainer set (where the dog stood when it learned the curb's colour, or
+// the follow's second number), not to where it happened to stand.
+TEST(Teacher, TheNextFollowReturnsToTheHeldDistanceAfterTheDogWasMovedOffIt) {
+  struct Case {
+    const char* second_follow;
+    bool wrong_line;
+    double end_curb_m;
+  };
+  const Case cases[] = {{"follow_curb 8", false, 1.0}, {"follow_curb 8 1.3", false, 1.3}, {"follow_curb 8", true, 1.0}};
+  for (const Case& k : cases) {
+    SCOPED_TRACE(std::string(k.second_follow) + (k.wrong_line ? ", a wrong line every other frame" : ""));
+    TeachPlan plan;
+    std::string why;
+    ASSERT_TRUE(parse_teach_plan(std::string("guidedog_teach 1\nroute t\ncurb left\ncurb_colour 1.0\nfollow_curb 3\n") + k.second_follow + "\nsave\n", plan, why)) << why;
+    Route route;
+    TeachConfig cfg;
+    cfg.curb_node_spacing_m = 100;
+    Teacher teacher(cfg, nullptr);
+    teacher.begin(route, 0);
+    for (const auto& c : plan) ASSERT_TRUE(teacher.push(c));
+    Truth t;
+    bool moved = false;
+    for (int k2 = 0; k2 < 20 * 100 && !teacher.saved(); ++k2) {
+      if (!moved && route.nodes.size() == 2) {
+        t.pose.y_m -= 0.2;
+        t.wrong_line = k.wrong_line;
+        moved = true;
+      }
+      PerceptionResult r;
+      const bool fresh = k2 % 5 == 0;
+      if (fresh) r = t.see(teacher.request());
+      t.step(teacher.update(k2 * 50, t.odo, fresh ? &r : nullptr).cmd, 0.05);
+    }
+    ASSERT_TRUE(moved);
+    ASSERT_TRUE(teacher.saved());
+    EXPECT_EQ(teacher.stats().errors, 0) << teacher.message();
+    EXPECT_NEAR(1.0 - t.pose.y_m, k.end_curb_m, 0.03);
   }
 }
 
