@@ -476,10 +476,18 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
       const Waypoint& w = wps_[k_];
       if (fresh && w.curb_node >= 0 && fresh->curb_found && fresh->exposure_settled) {
         // Re-acquiring a curb the estimate has lost only while heading along the segment (turned away,
-        // the window sees other edges: a wall's foot, the verge).
+        // the window sees other edges: a wall's foot, the verge), and not where the window reaches past
+        // a bend at the segment's end: there it sees the next leg's curb, turned by the bend, in a row of
+        // agreeing sightings just like a lost curb (default variant 1003 took a 28 deg "fix" so).
         const Vec2 sd = sub(w.pos, segment_start());
-        const bool along = std::abs(wrap_angle(est.heading_rad - std::atan2(sd.y, sd.x))) < 0.26;
-        curb_update(now_ms, odometry, *fresh, route_->nodes[static_cast<std::size_t>(w.curb_node)], cfg_.curb_gain, along);
+        const double seg_dir = std::atan2(sd.y, sd.x);
+        const bool along = std::abs(wrap_angle(est.heading_rad - seg_dir)) < 0.26;
+        bool bend_in_view = false;
+        if (k_ + 1 < wps_.size()) {
+          const Vec2 nd = sub(wps_[k_ + 1].pos, w.pos);
+          bend_in_view = std::abs(wrap_angle(std::atan2(nd.y, nd.x) - seg_dir)) > cfg_.bend_rad && norm(sub(w.pos, pos_of(est))) < cfg_.curb_window_far_m + 0.5;
+        }
+        curb_update(now_ms, odometry, *fresh, route_->nodes[static_cast<std::size_t>(w.curb_node)], cfg_.curb_gain, along && !bend_in_view);
       }
       const Pose2 e = pe_.estimate(odometry);
       // In the way: what the camera sees, or a place touched earlier that it did not see (the nearer).

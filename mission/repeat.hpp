@@ -32,6 +32,8 @@ struct RepeatConfig {
   double camera_blind_m = 1.0;       // nearer than this ahead the obstacle window cannot look (it starts at 0.8 m)
   double curb_gain = 0.3;            // share of a curb innovation taken per frame while moving
   double curb_gate_heading_rad = 0.12, curb_gate_distance_m = 0.25;  // bigger innovations are not this curb
+  double curb_window_far_m = 2.5;    // the curb window's far edge ahead (perception's CurbWindowSpec)
+  double bend_rad = 0.1;             // a turn at a node bigger than this is a bend the curb window can see past
   double landmark_gate_m = 0.6;      // a landmark fix further than this from the estimate is refused
   int landmark_retries = 3;          // new poses to look from (§2.4.2) before going on blind
   int landmark_frames = 10;          // frames per look, exposure included

@@ -7,6 +7,12 @@
 
 namespace gd::vision {
 
+namespace {
+// The sensor's linear middle (window mean, 0..255) and the change of light per millisecond of exposure
+// that is taken for other light rather than the response's bend toward the knee.
+constexpr double kLinearLo = 12.0, kLinearHi = 235.0, kLightChange = 0.25;
+}  // namespace
+
 WindowIntensity window_intensity(const RgbView& img, const PixelWindow& w) {
   double sum = 0;
   long n = 0, sat = 0;
@@ -51,10 +57,21 @@ ExposureController::Step ExposureController::update(float frame_ms, const Window
     s.reason = "clipping: the window saturates before it reaches the learned intensity";
     return s;
   }
+  // A bracket end measured in other light (a shadow's edge, a cloud, passed while searching) does not
+  // bracket anything now: in the linear middle the intensity per millisecond of the two ends agrees
+  // within the response's bend, and an end that disagrees by more is dropped, else the interpolation
+  // between two lights crawls toward the stale end for the rest of the steps.
+  auto stale = [&](double e_ms, double y_end) {
+    if (saturated || y < kLinearLo || y_end < kLinearLo || y > kLinearHi || y_end > kLinearHi) return false;
+    const double r = (y / frame_ms) / (y_end / e_ms);
+    return r > 1.0 + kLightChange || r < 1.0 / (1.0 + kLightChange);
+  };
   if (y < target_ && !saturated) {
-    if (!have_lo_ || frame_ms > lo_e_) { lo_e_ = frame_ms; lo_y_ = y; have_lo_ = true; }
+    if (have_hi_ && !hi_saturated_ && stale(hi_e_, hi_y_)) have_hi_ = false;
+    if (!have_lo_ || frame_ms > lo_e_ || stale(lo_e_, lo_y_)) { lo_e_ = frame_ms; lo_y_ = y; have_lo_ = true; }
   } else {
-    if (!have_hi_ || frame_ms < hi_e_) { hi_e_ = frame_ms; hi_y_ = y; hi_saturated_ = saturated; hi_sat_frac_ = w.saturated_frac; have_hi_ = true; }
+    if (have_lo_ && stale(lo_e_, lo_y_)) have_lo_ = false;
+    if (!have_hi_ || frame_ms < hi_e_ || (!hi_saturated_ && stale(hi_e_, hi_y_))) { hi_e_ = frame_ms; hi_y_ = y; hi_saturated_ = saturated; hi_sat_frac_ = w.saturated_frac; have_hi_ = true; }
   }
   double next = frame_ms;
   if (have_lo_ && have_hi_ && !hi_saturated_) {

@@ -14,6 +14,7 @@ namespace gd::mission {
 namespace {
 
 constexpr double kCurbY = 1.0;  // the inner curb line y = 1 (left of the path y = 0)
+constexpr double kPi = 3.14159265358979323846;
 
 Route straight_route(bool with_landmark = true, float free_m = 1.0f, float dist1 = 0.7f) {
   Route r;
@@ -42,6 +43,32 @@ Route straight_route(bool with_landmark = true, float free_m = 1.0f, float dist1
   }
   node(NodeType::curb_following, 20, 0);
   node(NodeType::terminal, 22, 0);
+  return r;
+}
+
+// The sidewalk bends left by bend_rad at x = 10: curb following to the corner, then 12 m along the
+// second leg, the curb 1 m to the left of both.
+Route bent_route(double bend_rad) {
+  Route r;
+  EXPECT_TRUE(r.set_name("bent"));
+  r.curb_side = +1;
+  r.dist1_m = 0.7f;
+  r.dist2_m = 1.3f;
+  r.free_m = 1.0f;
+  auto node = [&](NodeType t, double x, double y, double h) {
+    Node n;
+    n.type = t;
+    n.pose = {x, y, h};
+    n.curb_heading_rad = 0;
+    n.curb_distance_m = static_cast<float>(kCurbY);
+    n.params.env_intensity = 100;
+    EXPECT_TRUE(r.nodes.push_back(n));
+  };
+  node(NodeType::terminal, 0, 0, 0);
+  node(NodeType::curb_following, 5, 0, 0);
+  node(NodeType::curb_following, 10, 0, 0);  // the trainer stopped at the corner, then turned
+  for (const double s : {6.0, 12.0})
+    node(s < 12 ? NodeType::curb_following : NodeType::terminal, 10 + s * std::cos(bend_rad), s * std::sin(bend_rad), bend_rad);
   return r;
 }
 
@@ -77,6 +104,12 @@ struct Truth {
   Vec2 rect_lo{6.0, -0.45}, rect_hi{6.4, 0.1};
   double seen_y_min = -1e9;
   double curb_offset = 0;  // the curb somewhere else than taught (start confirmation)
+  // Or the sidewalk bends left by bend_rad at x = 10 (bent_route()): the curb beyond the bend is the
+  // line 1 m left of the second leg, and the curb window (0.9-2.5 m ahead) sees it from 2 m before the
+  // corner on.
+  bool bent = false;
+  double bend_rad = 25 * kPi / 180;
+  double max_path_dev = 0;  // from the taught path (1 m right of the curb), bent sidewalk only
   Vec2 watch{1e9, 1e9};    // a point of the map (a fixed obstacle): the closest the vehicle centre came
   double min_watch = 1e9;
   double min_box_clear = 1e9, min_curb = 1e9;
@@ -93,8 +126,20 @@ struct Truth {
     if (box) min_box_clear = std::min(min_box_clear, std::hypot(pose.x_m - box_c.x, pose.y_m - box_c.y) - box_r);
     if (rect) min_box_clear = std::min(min_box_clear, rect_gap(pose));
     min_watch = std::min(min_watch, std::hypot(pose.x_m - watch.x, pose.y_m - watch.y));
-    min_curb = std::min(min_curb, kCurbY + curb_offset - pose.y_m);
+    if (bent) max_path_dev = std::max(max_path_dev, std::abs(kCurbY - curb_dist(beside_leg())));
+    min_curb = std::min(min_curb, bent ? curb_dist(beside_leg()) : kCurbY + curb_offset - pose.y_m);
   }
+  // From the vehicle centre to the bent sidewalk's curb line `leg` (1: y = 1; 2: beyond the bend).
+  double curb_dist(int leg) const {
+    if (leg == 1) return kCurbY - pose.y_m;
+    const Vec2 u{std::cos(bend_rad), std::sin(bend_rad)}, nn{-u.y, u.x};
+    return kCurbY - ((pose.x_m - 10) * nn.x + pose.y_m * nn.y);
+  }
+  int beside_leg() const {  // past the corner's bisector: the second leg
+    const Vec2 b{std::cos(0.5 * bend_rad), std::sin(0.5 * bend_rad)};
+    return (pose.x_m - 10) * b.x + pose.y_m * b.y > 0 ? 2 : 1;
+  }
+  int leg_seen() const { return pose.x_m > 8.0 || beside_leg() == 2 ? 2 : 1; }
   double rect_gap(const Pose2& p) const {  // from the vehicle centre to the rectangle
     const double dx = std::max({rect_lo.x - p.x_m, 0.0, p.x_m - rect_hi.x}), dy = std::max({rect_lo.y - p.y_m, 0.0, p.y_m - rect_hi.y});
     return std::hypot(dx, dy);
@@ -107,6 +152,10 @@ struct Truth {
       r.curb_found = true;
       r.curb_heading_rad = wrap_angle(-pose.heading_rad);
       r.curb_distance_m = kCurbY + curb_offset - pose.y_m;
+      if (bent && leg_seen() == 2) {
+        r.curb_heading_rad = wrap_angle(bend_rad - pose.heading_rad);
+        r.curb_distance_m = curb_dist(2);
+      }
     }
     if (req.landmark != LandmarkKind::none && landmark_visible) {
       r.landmark_found = true;
@@ -287,6 +336,25 @@ TEST(Repeat, AWayAroundTowardTheCurbKeepsTheBandMarginOutsideDist1) {
       EXPECT_GE(r.blocked_cues, 1);
     }
   }
+}
+
+// Nearing a bend, the curb window sees the next leg's curb, turned by the bend: refused by the gate,
+// and in a row of agreeing refusals like a curb the estimate had lost. Taken as a re-acquisition it
+// turned the estimate by the bend's angle and the dog drove into the curb (default variant 1003: a
+// 28 deg "fix" 1.5 m before the corner, then 3 collisions). Re-acquiring waits until the bend is past.
+TEST(Repeat, TheNextLegsCurbSeenBeforeABendIsNotTakenForALostCurb) {
+  const Route route = bent_route(25 * kPi / 180);
+  Repeat rep;
+  std::string why;
+  ASSERT_TRUE(rep.begin(route, why)) << why;
+  Truth t;
+  t.bent = true;
+  const RunResult r = drive(rep, t, 120);
+  EXPECT_TRUE(r.arrived);
+  EXPECT_GT(t.min_curb, 0.7 - 0.05);
+  EXPECT_LT(t.max_path_dev, 0.08) << "cut the corner: the estimate turned before the bend";
+  const Vec2 end{10 + 12 * std::cos(t.bend_rad), 12 * std::sin(t.bend_rad)};
+  EXPECT_LT(std::hypot(t.pose.x_m - end.x, t.pose.y_m - end.y), 0.25);
 }
 
 TEST(Repeat, NothingMovesUntilTheStartPoseIsConfirmed) {

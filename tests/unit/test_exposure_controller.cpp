@@ -1,0 +1,53 @@
+// The exposure controller (Alg 4.2) against a synthetic sensor whose window intensity is proportional to
+// exposure (k per ms, clipped at 255) and whose light changes in the middle of a search: a bracket
+// end measured in the old light must not steer the search in the new one.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "vision/exposure_control.hpp"
+
+namespace gd::vision {
+namespace {
+
+// Frames until settled, with the new exposure showing on the next frame; the light is k_before for the
+// first `change_after` frames, k_after from then on. -1: gave up or never settled in 30 frames.
+int frames_to_settle(double k_before, double k_after, int change_after, float start_ms, double target, double& y_end) {
+  ExposureController ctl(0.05f, 100.0f, target, 8.0);
+  ctl.start(start_ms);
+  float e = start_ms;
+  for (int frame = 0; frame < 30; ++frame) {
+    const double k = frame < change_after ? k_before : k_after;
+    WindowIntensity w;
+    w.mean_y = std::min(255.0, k * e);
+    w.saturated_frac = w.mean_y >= 250 ? 1.0 : 0.0;
+    y_end = w.mean_y;
+    const ExposureController::Step s = ctl.update(e, w);
+    if (s.state == ExposureController::State::settled) return frame + 1;
+    if (s.state == ExposureController::State::gave_up) return -1;
+    if (s.state == ExposureController::State::adjusting) e = s.request_ms;
+  }
+  return -1;
+}
+
+TEST(ExposureController, ALightChangeInTheMiddleOfTheSearchDoesNotStrandIt) {
+  struct Case {
+    double k_before, k_after;  // shade then sun, sun then shade, and no change
+    float start_ms;
+  };
+  // Default variant 1001 while teaching: bracketed in shade (11.8 ms gave 82), then in the sun 12.4 ms
+  // gave 118 for a learned 100; the interpolation between the two lights crawled toward 11.8 ms and the
+  // curb went unused for 3 m.
+  const Case cases[] = {{82.0 / 11.8, 118.0 / 12.4, 11.8f}, {118.0 / 12.4, 82.0 / 11.8, 11.8f}, {7.0, 7.0, 30.0f}, {7.0, 7.0, 3.0f}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(testing::Message() << "k " << c.k_before << " then " << c.k_after << ", from " << c.start_ms << " ms");
+    double y = 0;
+    const int frames = frames_to_settle(c.k_before, c.k_after, 1, c.start_ms, 100.0, y);
+    EXPECT_GT(frames, 0) << "never settled (last intensity " << y << ")";
+    EXPECT_LE(frames, 6);
+    EXPECT_NEAR(y, 100.0, 8.0);
+  }
+}
+
+}  // namespace
+}  // namespace gd::vision
