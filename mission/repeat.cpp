@@ -57,6 +57,8 @@ bool Repeat::begin(const Route& route, std::string& why) {
   touched_.clear();
   touched_next_ = last_touch_ = 0;
   last_seen_ms_ = -1;
+  first_sight_ms_ = -1;
+  awaiting_second_ = false;
   for (std::size_t i = 0; i < n.size(); ++i)
     if (n[i].type == NodeType::fixed_obstacle || n[i].type == NodeType::light_pole || n[i].type == NodeType::hydrant)
       (void)map_obs_.push_back({pos_of(n[i].pose), n[i].radius_m});
@@ -246,6 +248,11 @@ bool Repeat::obstacle_in_way(const Pose2& est, const PerceptionResult& r, double
   const double y_lo = std::min({r.obstacle_v.y, r.obstacle_left_v.y, r.obstacle_right_v.y});
   const double y_hi = std::max({r.obstacle_v.y, r.obstacle_left_v.y, r.obstacle_right_v.y});
   if (r.obstacle_v.x <= 0 || r.obstacle_v.x > ahead_m || y_lo > reach || y_hi < -reach) return false;
+  // A hydrant, pole or fixed obstacle of the map: the waypoints already pass it as taught (default
+  // variant 1018 waited 13 minutes in front of the hydrant beside its path, seen a little wide).
+  const Vec2 g0 = to_parent(est, r.obstacle_v);
+  for (const MapObstacle& m : map_obs_)
+    if (norm(sub(g0, m.c)) < m.r + cfg_.map_known_m) return false;
   // The obstacle being stepped around is seen again and again, from its side and its corner, while the
   // dog passes it: that is not a new obstacle.
   if (avoiding_) {
@@ -335,6 +342,27 @@ bool Repeat::return_clear(const Vec2& post) const {
     a = wps_[j].pos;
     ++j;
   }
+}
+
+bool Repeat::bend_in_view(const Pose2& est) const {
+  // Along the waypoints ahead as far as the curb window reaches (and half a metre more): a turn at any
+  // of them (the last curb node before a corner is often a metre or two short of it).
+  const double reach = cfg_.curb_window_far_m + 0.5;
+  Vec2 from = pos_of(est);
+  double dist = 0, dir = 0;
+  bool have_dir = false;
+  for (std::size_t j = k_; j < wps_.size() && dist < reach; ++j) {
+    const Vec2 leg = sub(wps_[j].pos, j == k_ ? segment_start() : wps_[j - 1].pos);
+    if (norm(leg) > 1e-3) {
+      const double d = std::atan2(leg.y, leg.x);
+      if (have_dir && std::abs(wrap_angle(d - dir)) > cfg_.bend_rad) return true;
+      dir = d;
+      have_dir = true;
+    }
+    dist += norm(sub(wps_[j].pos, from));
+    from = wps_[j].pos;
+  }
+  return false;
 }
 
 bool Repeat::plan_detour(const Pose2& est, const InWay* obs, std::size_t n) {
@@ -482,20 +510,33 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
         const Vec2 sd = sub(w.pos, segment_start());
         const double seg_dir = std::atan2(sd.y, sd.x);
         const bool along = std::abs(wrap_angle(est.heading_rad - seg_dir)) < 0.26;
-        bool bend_in_view = false;
-        if (k_ + 1 < wps_.size()) {
-          const Vec2 nd = sub(wps_[k_ + 1].pos, w.pos);
-          bend_in_view = std::abs(wrap_angle(std::atan2(nd.y, nd.x) - seg_dir)) > cfg_.bend_rad && norm(sub(w.pos, pos_of(est))) < cfg_.curb_window_far_m + 0.5;
-        }
-        curb_update(now_ms, odometry, *fresh, route_->nodes[static_cast<std::size_t>(w.curb_node)], cfg_.curb_gain, along && !bend_in_view);
+        curb_update(now_ms, odometry, *fresh, route_->nodes[static_cast<std::size_t>(w.curb_node)], cfg_.curb_gain, along && !bend_in_view(est));
       }
       const Pose2 e = pe_.estimate(odometry);
       // In the way: what the camera sees, or a place touched earlier that it did not see (the nearer).
       InWay ow{}, tw{};
-      bool in_way = false;
+      bool in_way = false, moving = false;
       if (fresh && obstacle_in_way(e, *fresh, cfg_.obstacle_react_m)) {
+        // First sighting: stand and look once more. Then it is the same thing if it is near where it
+        // was, and moving if it got there faster than a box's sightings wander.
+        const Vec2 g = to_parent(e, fresh->obstacle_v);
+        const std::int64_t dt_ms = now_ms - first_sight_ms_;
+        const bool paired = first_sight_ms_ >= 0 && dt_ms > 0 && dt_ms <= cfg_.sighting_pair_ms && norm(sub(g, first_sight_)) < cfg_.same_thing_m;
+        if (!paired) {
+          first_sight_ = g;
+          first_sight_ms_ = now_ms;
+          awaiting_second_ = true;
+          break;  // standing (the command stays zero) until the next frame
+        }
+        moving = norm(sub(g, first_sight_)) * 1000.0 / static_cast<double>(dt_ms) > cfg_.moving_m_s;
+        first_sight_ = g;
+        first_sight_ms_ = now_ms;
+        awaiting_second_ = false;
         ow = remember_seen(e, *fresh, now_ms);
         in_way = true;
+      } else if (awaiting_second_) {
+        if (!fresh) break;  // still standing for the second look
+        awaiting_second_ = false;  // looked again, nothing in the way: on
       }
       bool touch_first = false;
       if (touched_in_way(e, cfg_.obstacle_react_m, tw) && (!in_way || to_vehicle(e, tw.near).x < to_vehicle(e, ow.near).x)) {
@@ -510,7 +551,14 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
         phase_ms_ = now_ms;
         InWay around[2] = {ow, last_seen_};
         const std::size_t n = touch_first ? with_seen_near(ow, e, now_ms) : 1;
-        if (plan_detour(e, around, n)) {
+        if (!touch_first && moving) {
+          // A person or a vehicle: wait for it to pass, then look again.
+          phase_ = RepeatPhase::blocked;
+          ++stats_.blocked;
+          ++stats_.moving_waits;
+          t.cue = Cue::blocked_waiting;
+          log_.add({EventKind::blocked, now_ms, e, e, og, -1});
+        } else if (plan_detour(e, around, n)) {
           phase_ = RepeatPhase::avoid;
           t.cue = Cue::obstacle_avoiding;
           for (const Vec2& p : detour_) log_.add({EventKind::avoidance_node, now_ms, e, e, p, -1});

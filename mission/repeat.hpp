@@ -38,6 +38,13 @@ struct RepeatConfig {
   int landmark_retries = 3;          // new poses to look from (§2.4.2) before going on blind
   int landmark_frames = 10;          // frames per look, exposure included
   int blocked_wait_ms = 3000;        // blocked: wait, then look again
+  // A sighting in the way is confirmed by a second frame (standing meanwhile) before a detour is planned:
+  // what moved between the two faster than this is a person or a vehicle, and the dog waits for it to
+  // pass instead of stepping around where it was (a crossing pedestrian walks into a detour).
+  double moving_m_s = 0.45;
+  int sighting_pair_ms = 800;        // two sightings at most this far apart are compared
+  double same_thing_m = 1.2;         // ... and at most this far apart are the same thing
+  double map_known_m = 0.35;         // a sighting this close to a hydrant, pole or fixed obstacle of the map is that
   int start_frames = 12;             // frames to confirm the start pose before telling the user
   bool use_landmarks = true;         // false: the same run without position fixes (for comparison)
 };
@@ -47,7 +54,7 @@ const char* to_string(RepeatPhase p);
 
 struct RepeatStats {
   int landmark_fixes = 0, landmarks_missed = 0, landmark_rejected = 0;
-  int obstacles_avoided = 0, blocked = 0, bumps = 0;
+  int obstacles_avoided = 0, blocked = 0, bumps = 0, moving_waits = 0;
   int curb_fixes = 0, curb_rejected = 0, curb_reacquired = 0, curb_calibrations = 0;
 };
 
@@ -106,6 +113,7 @@ class Repeat {
   double map_clearance(const Vec2& p0, const Vec2& p1) const;
   bool return_clear(const Vec2& post) const;  // the way back onto the route from a detour's last node
   Vec2 segment_start() const;
+  bool bend_in_view(const Pose2& est) const;  // the route turns within the curb window's reach ahead
   void set_request_for_drive();
 
   RepeatConfig cfg_;
@@ -128,6 +136,9 @@ class Repeat {
   // 2 when `touch` is close to what the camera saw last (and recently): plan around both; else 1.
   std::size_t with_seen_near(const InWay& touch, const Pose2& est, std::int64_t now_ms) const;
   std::int64_t last_seen_ms_ = -1;
+  Vec2 first_sight_;                 // the unconfirmed sighting in the way (route frame) and when
+  std::int64_t first_sight_ms_ = -1;
+  bool awaiting_second_ = false;
   std::size_t k_ = 0, detour_i_ = 0;
   RepeatPhase phase_ = RepeatPhase::confirm_start;
   PoseEstimate pe_;

@@ -46,8 +46,8 @@ Route straight_route(bool with_landmark = true, float free_m = 1.0f, float dist1
   return r;
 }
 
-// The sidewalk bends left by bend_rad at x = 10: curb following to the corner, then 12 m along the
-// second leg, the curb 1 m to the left of both.
+// The sidewalk bends left by bend_rad at x = 10: curb following to the corner (curb nodes at 5 and 8.7 m,
+// as a follow leaves them), then 12 m along the second leg, the curb 1 m to the left of both.
 Route bent_route(double bend_rad) {
   Route r;
   EXPECT_TRUE(r.set_name("bent"));
@@ -66,7 +66,8 @@ Route bent_route(double bend_rad) {
   };
   node(NodeType::terminal, 0, 0, 0);
   node(NodeType::curb_following, 5, 0, 0);
-  node(NodeType::curb_following, 10, 0, 0);  // the trainer stopped at the corner, then turned
+  node(NodeType::curb_following, 8.7, 0, 0);  // a node every 2.5 m of the follow: the last is short of the corner
+  node(NodeType::curb_following, 10, 0, 0);   // the trainer stopped at the corner, then turned
   for (const double s : {6.0, 12.0})
     node(s < 12 ? NodeType::curb_following : NodeType::terminal, 10 + s * std::cos(bend_rad), s * std::sin(bend_rad), bend_rad);
   return r;
@@ -98,6 +99,8 @@ struct Truth {
   bool box = false;
   Vec2 box_c{6.0, 0.0};
   double box_r = 0.25;
+  Vec2 box_v{0.0, 0.0};  // m/s: a person walking
+  double box_wide = 0;     // its lateral extent seen this much wider on each side (the nearest point true)
   // Or a rectangular box, x and y aligned with the route; the camera may see only its part left of
   // seen_y_min (a detector that missed the rest).
   bool rect = false;
@@ -116,6 +119,8 @@ struct Truth {
 
   void step(const Command& c, double dt) {
     const double ds = c.v_m_s * dt, dth = c.w_rad_s * dt;
+    box_c.x += box_v.x * dt;
+    box_c.y += box_v.y * dt;
     pose.x_m += ds * std::cos(pose.heading_rad + 0.5 * dth);
     pose.y_m += ds * std::sin(pose.heading_rad + 0.5 * dth);
     pose.heading_rad = wrap_angle(pose.heading_rad + dth);
@@ -168,8 +173,8 @@ struct Truth {
         r.obstacle_found = true;
         r.obstacle_v = {c.x - box_r * c.x / d, c.y - box_r * c.y / d};
         // The bottom points farthest left and right, as far as the window (+-0.8 m) reaches.
-        r.obstacle_left_v = {c.x, std::min(c.y + box_r, 0.8)};
-        r.obstacle_right_v = {c.x, std::max(c.y - box_r, -0.8)};
+        r.obstacle_left_v = {c.x, std::min(c.y + box_r + box_wide, 0.8)};
+        r.obstacle_right_v = {c.x, std::max(c.y - box_r - box_wide, -0.8)};
       }
     }
     if (req.obstacle && rect) {
@@ -355,6 +360,66 @@ TEST(Repeat, TheNextLegsCurbSeenBeforeABendIsNotTakenForALostCurb) {
   EXPECT_LT(t.max_path_dev, 0.08) << "cut the corner: the estimate turned before the bend";
   const Vec2 end{10 + 12 * std::cos(t.bend_rad), 12 * std::sin(t.bend_rad)};
   EXPECT_LT(std::hypot(t.pose.x_m - end.x, t.pose.y_m - end.y), 0.25);
+}
+
+// A person crosses the sidewalk in front of the dog toward the side away from the curb, where a detour
+// would go (default variant 1017 stepped around a crossing pedestrian into its way). Two sightings a
+// frame apart show it moving: the dog waits for it to pass, then goes on.
+TEST(Repeat, APersonCrossingInFrontIsWaitedForNotSteppedAround) {
+  struct Case {
+    double speed_m_s, start_x_m;  // how fast, and where the dog is when the person starts crossing
+  };
+  // (0.6 m/s, 4.7 m) walks into the detour planned from one sighting: the body touched the person.
+  for (const Case c : {Case{0.6, 3.5}, Case{0.6, 4.7}, Case{1.1, 3.5}, Case{1.1, 4.7}, Case{1.4, 4.3}}) {
+    SCOPED_TRACE(testing::Message() << c.speed_m_s << " m/s from x = " << c.start_x_m);
+    const Route route = straight_route(false);
+    Repeat rep;
+    std::string why;
+    ASSERT_TRUE(rep.begin(route, why)) << why;
+    Truth t;
+    t.box = true;
+    t.box_c = {6.0, 1.4};  // on the curb's side, waiting to cross
+    bool arrived = false, crossing = false;
+    std::uint32_t frame = 0;
+    for (int k = 0; k < 120 * 20 && !arrived; ++k) {
+      if (!crossing && t.pose.x_m > c.start_x_m) {
+        crossing = true;
+        t.box_v = {0.0, -c.speed_m_s};
+      }
+      if (t.box_c.y < -3.0) t.box_v = {0.0, 0.0};  // across, and off the sidewalk
+      PerceptionResult r;
+      const bool fresh = k % 5 == 0;
+      if (fresh) r = t.see(rep.request(), frame++);
+      const MissionTick mt = rep.update(k * 50, t.odo, fresh ? &r : nullptr);
+      if (rep.phase() == RepeatPhase::ready) rep.go(k * 50);
+      arrived = rep.phase() == RepeatPhase::arrived;
+      t.step(mt.cmd, 0.05);
+    }
+    EXPECT_TRUE(arrived);
+    EXPECT_GT(t.min_box_clear, 0.19 + 0.05) << "the body came this close to the person";
+    EXPECT_GE(rep.stats().moving_waits, 1);
+    EXPECT_LT(std::hypot(t.pose.x_m - 22, t.pose.y_m), 0.25);
+  }
+}
+
+// The route's hydrant beside the path, seen wider than it is (its extent reaching 0.45 m further toward
+// the path, into the corridor): it is the map's hydrant, which the taught path passes, not an obstacle to step
+// around or to wait for (default variant 1018 waited 13 minutes in front of it).
+TEST(Repeat, TheMapsOwnHydrantSeenBesideThePathIsNotAnObstacle) {
+  const Route route = straight_route(true);
+  Repeat rep;
+  std::string why;
+  ASSERT_TRUE(rep.begin(route, why)) << why;
+  Truth t;
+  t.box = true;
+  t.box_c = {11.7, 0.72};
+  t.box_r = 0.125;
+  t.box_wide = 0.45;  // as the detector may see it: its extent 0.15 m from the path
+  const RunResult r = drive(rep, t, 200);
+  EXPECT_TRUE(r.arrived);
+  EXPECT_EQ(rep.stats().obstacles_avoided, 0);
+  EXPECT_EQ(rep.stats().blocked, 0);
+  EXPECT_LT(std::hypot(t.pose.x_m - 22, t.pose.y_m), 0.1);
 }
 
 TEST(Repeat, NothingMovesUntilTheStartPoseIsConfirmed) {
