@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <string>
 
 #include "mission/repeat.hpp"
@@ -89,6 +90,12 @@ Route straight_route_with(const Node& extra) {
     }
   }
   return with;
+}
+
+// Begins the repeat on `route`, which must be valid.
+void start(Repeat& rep, const Route& route) {
+  std::string why;
+  ASSERT_TRUE(rep.begin(route, why)) << why;
 }
 
 struct Truth {
@@ -198,11 +205,13 @@ struct RunResult {
 };
 
 // 20 Hz control, a frame every 5th tick (4 Hz), up to max_s.
-RunResult drive(Repeat& rep, Truth& t, double max_s = 200, bool go = true) {
+// `world` (if given) changes the truth before each tick (a person starting to walk).
+RunResult drive(Repeat& rep, Truth& t, double max_s = 200, bool go = true, const std::function<void(Truth&)>& world = {}) {
   RunResult out;
   std::uint32_t frame = 0;
   for (int k = 0; k < static_cast<int>(max_s * 20); ++k) {
     const std::int64_t now = k * 50;
+    if (world) world(t);
     PerceptionResult r;
     const bool fresh = k % 5 == 0;
     if (fresh) r = t.see(rep.request(), frame++);
@@ -221,8 +230,7 @@ RunResult drive(Repeat& rep, Truth& t, double max_s = 200, bool go = true) {
 TEST(Repeat, ArrivesAtTheTaughtEndDespiteOdometryErrorsAndFixesItsPosition) {
   const Route route = straight_route();
   Repeat rep;
-  std::string why;
-  ASSERT_TRUE(rep.begin(route, why)) << why;
+  start(rep, route);
   Truth t;
   const RunResult r = drive(rep, t);
   ASSERT_TRUE(r.arrived);
@@ -239,8 +247,7 @@ TEST(Repeat, WithoutLandmarksTheAlongTrackErrorOfOdometryRemains) {
   RepeatConfig cfg;
   cfg.use_landmarks = false;
   Repeat rep(cfg);
-  std::string why;
-  ASSERT_TRUE(rep.begin(route, why)) << why;
+  start(rep, route);
   Truth t;
   t.scale_err = 0.02;
   ASSERT_TRUE(drive(rep, t).arrived);
@@ -253,8 +260,7 @@ TEST(Repeat, WithoutLandmarksTheAlongTrackErrorOfOdometryRemains) {
 TEST(Repeat, AMissedLandmarkIsLookedForAgainThenTheUserIsToldAndTheDogGoesOn) {
   const Route route = straight_route();
   Repeat rep;
-  std::string why;
-  ASSERT_TRUE(rep.begin(route, why)) << why;
+  start(rep, route);
   Truth t;
   t.landmark_visible = false;
   const RunResult r = drive(rep, t);
@@ -269,8 +275,7 @@ TEST(Repeat, AMissedLandmarkIsLookedForAgainThenTheUserIsToldAndTheDogGoesOn) {
 TEST(Repeat, ABoxOnThePathIsPassedOnTheSideAwayFromTheCurb) {
   const Route route = straight_route(false);
   Repeat rep;
-  std::string why;
-  ASSERT_TRUE(rep.begin(route, why)) << why;
+  start(rep, route);
   Truth t;
   t.box = true;
   double min_y = 0;
@@ -301,8 +306,7 @@ TEST(Repeat, NoRoomOnTheSidewalkMeansStopWaitAndLookAgain) {
   RepeatConfig cfg;
   cfg.blocked_wait_ms = 2000;
   Repeat rep(cfg);
-  std::string why;
-  ASSERT_TRUE(rep.begin(route, why)) << why;
+  start(rep, route);
   Truth t;
   t.box = true;
   const RunResult r = drive(rep, t, 60);
@@ -328,8 +332,7 @@ TEST(Repeat, AWayAroundTowardTheCurbKeepsTheBandMarginOutsideDist1) {
   for (const Case c : {Case{lim - 0.04, true}, Case{lim + 0.04, false}}) {
     const Route route = straight_route(false, 0.2f, 0.45f);
     Repeat rep(cfg);
-    std::string why;
-    ASSERT_TRUE(rep.begin(route, why)) << why;
+    start(rep, route);
     Truth t;
     t.box = true;
     t.box_c = {6.0, c.need_off_m - cfg.half_width_m - cfg.avoid_margin_m - t.box_r};
@@ -350,8 +353,7 @@ TEST(Repeat, AWayAroundTowardTheCurbKeepsTheBandMarginOutsideDist1) {
 TEST(Repeat, TheNextLegsCurbSeenBeforeABendIsNotTakenForALostCurb) {
   const Route route = bent_route(25 * kPi / 180);
   Repeat rep;
-  std::string why;
-  ASSERT_TRUE(rep.begin(route, why)) << why;
+  start(rep, route);
   Truth t;
   t.bent = true;
   const RunResult r = drive(rep, t, 120);
@@ -374,28 +376,19 @@ TEST(Repeat, APersonCrossingInFrontIsWaitedForNotSteppedAround) {
     SCOPED_TRACE(testing::Message() << c.speed_m_s << " m/s from x = " << c.start_x_m);
     const Route route = straight_route(false);
     Repeat rep;
-    std::string why;
-    ASSERT_TRUE(rep.begin(route, why)) << why;
+    start(rep, route);
     Truth t;
     t.box = true;
     t.box_c = {6.0, 1.4};  // on the curb's side, waiting to cross
-    bool arrived = false, crossing = false;
-    std::uint32_t frame = 0;
-    for (int k = 0; k < 120 * 20 && !arrived; ++k) {
-      if (!crossing && t.pose.x_m > c.start_x_m) {
+    bool crossing = false;
+    const RunResult r = drive(rep, t, 120, true, [&](Truth& w) {
+      if (!crossing && w.pose.x_m > c.start_x_m) {
         crossing = true;
-        t.box_v = {0.0, -c.speed_m_s};
+        w.box_v = {0.0, -c.speed_m_s};
       }
-      if (t.box_c.y < -3.0) t.box_v = {0.0, 0.0};  // across, and off the sidewalk
-      PerceptionResult r;
-      const bool fresh = k % 5 == 0;
-      if (fresh) r = t.see(rep.request(), frame++);
-      const MissionTick mt = rep.update(k * 50, t.odo, fresh ? &r : nullptr);
-      if (rep.phase() == RepeatPhase::ready) rep.go(k * 50);
-      arrived = rep.phase() == RepeatPhase::arrived;
-      t.step(mt.cmd, 0.05);
-    }
-    EXPECT_TRUE(arrived);
+      if (w.box_c.y < -3.0) w.box_v = {0.0, 0.0};  // across, and off the sidewalk
+    });
+    EXPECT_TRUE(r.arrived);
     EXPECT_GT(t.min_box_clear, 0.19 + 0.05) << "the body came this close to the person";
     EXPECT_GE(rep.stats().moving_waits, 1);
     EXPECT_LT(std::hypot(t.pose.x_m - 22, t.pose.y_m), 0.25);
@@ -408,8 +401,7 @@ TEST(Repeat, APersonCrossingInFrontIsWaitedForNotSteppedAround) {
 TEST(Repeat, TheMapsOwnHydrantSeenBesideThePathIsNotAnObstacle) {
   const Route route = straight_route(true);
   Repeat rep;
-  std::string why;
-  ASSERT_TRUE(rep.begin(route, why)) << why;
+  start(rep, route);
   Truth t;
   t.box = true;
   t.box_c = {11.7, 0.72};
@@ -425,8 +417,7 @@ TEST(Repeat, TheMapsOwnHydrantSeenBesideThePathIsNotAnObstacle) {
 TEST(Repeat, NothingMovesUntilTheStartPoseIsConfirmed) {
   const Route route = straight_route();
   Repeat rep;
-  std::string why;
-  ASSERT_TRUE(rep.begin(route, why)) << why;
+  start(rep, route);
   Truth t;
   t.curb_offset = 0.45;  // the curb is not where the route starts: this is not the start
   const RunResult r = drive(rep, t, 10);
@@ -531,8 +522,7 @@ auto round_box(Vec2 c, double r) {
 TEST(Repeat, ABumpIntoSomethingTheCameraMissedBacksOffAndGoesAroundIt) {
   const Route route = straight_route(false);
   Repeat rep;
-  std::string why;
-  ASSERT_TRUE(rep.begin(route, why)) << why;
+  start(rep, route);
   Truth t;
   const UnseenRun u = drive_into_unseen(rep, t, 200, round_box({6.0, 0.0}, 0.2));
   ASSERT_TRUE(u.arrived);
@@ -547,8 +537,7 @@ TEST(Repeat, ABumpIntoSomethingTheCameraMissedBacksOffAndGoesAroundIt) {
 TEST(Repeat, AWideBoxIsPassedByItsSeenEdgeNotByItsNearestPoint) {
   const Route route = straight_route(false);
   Repeat rep;
-  std::string why;
-  ASSERT_TRUE(rep.begin(route, why)) << why;
+  start(rep, route);
   Truth t;
   t.rect = true;
   const UnseenRun u = drive_into_unseen(rep, t, 200, [&t](const Pose2& p) { return t.rect_gap(p) < 0.22; });
@@ -568,8 +557,7 @@ TEST(Repeat, ATouchBesideWhatTheCameraSawJoinsItAndNoSecondTryGoesThroughTheSame
   RepeatConfig cfg;
   cfg.blocked_wait_ms = 3000;
   Repeat rep(cfg);
-  std::string why;
-  ASSERT_TRUE(rep.begin(route, why)) << why;
+  start(rep, route);
   Truth t;
   t.rect = true;
   t.seen_y_min = -0.1;
@@ -590,8 +578,7 @@ TEST(Repeat, AnUnseenBarrierAcrossTheSidewalkIsTouchedAFewTimesAtMostThenTheDogW
   RepeatConfig cfg;
   cfg.blocked_wait_ms = 3000;
   Repeat rep(cfg);
-  std::string why;
-  ASSERT_TRUE(rep.begin(route, why)) << why;
+  start(rep, route);
   Truth t;
   const double wall_x = 6.0;
   const UnseenRun u = drive_into_unseen(rep, t, 240, [wall_x](const Pose2& p) { return p.x_m + 0.22 > wall_x && p.x_m < wall_x + 0.1; });
@@ -607,8 +594,7 @@ TEST(Repeat, AnUnseenBarrierAcrossTheSidewalkIsTouchedAFewTimesAtMostThenTheDogW
 TEST(Repeat, AnUnseenBoxBesideTheCurbIsPassedAfterATouchOrTwo) {
   const Route route = straight_route(false);
   Repeat rep;
-  std::string why;
-  ASSERT_TRUE(rep.begin(route, why)) << why;
+  start(rep, route);
   Truth t;
   const UnseenRun u = drive_into_unseen(rep, t, 240, round_box({6.0, 0.35}, 0.35));
   EXPECT_TRUE(u.arrived);

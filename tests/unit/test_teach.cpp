@@ -50,6 +50,15 @@ TEST(TeachPlan, ParsesVerbsAndRefusesBadLinesWithTheirNumber) {
 }
 
 // The dog's truth: a straight curb at y = 1.0; odometry 1 % long; a hydrant at (7.7, 0.72).
+// Begins teaching into `route` with the plan's verbs queued (the plan must parse).
+void queue_plan(Teacher& teacher, Route& route, const std::string& text) {
+  TeachPlan plan;
+  std::string why;
+  ASSERT_TRUE(parse_teach_plan(text, plan, why)) << why;
+  teacher.begin(route, 0);
+  for (const auto& c : plan) ASSERT_TRUE(teacher.push(c));
+}
+
 struct Truth {
   Pose2 pose, odo;
   Vec2 hydrant{7.7, 0.72};
@@ -193,13 +202,9 @@ TEST(Teacher, ACurbLostForAWhileStopsTheDogUnlessTheTrainersStopIsNear) {
   const Case cases[] = {{4.5, 7.6, 1}, {5.8, 10.0, 0}, {1e9, 10.0, 0}};
   for (const Case& k : cases) {
     SCOPED_TRACE(k.seen_until_x);
-    TeachPlan plan;
-    std::string why;
-    ASSERT_TRUE(parse_teach_plan("guidedog_teach 1\nroute t\ncurb left\ncurb_colour 1.0\nfollow_curb 10\nsave\n", plan, why)) << why;
     Route route;
     Teacher teacher({}, nullptr);
-    teacher.begin(route, 0);
-    for (const auto& c : plan) ASSERT_TRUE(teacher.push(c));
+    queue_plan(teacher, route, "guidedog_teach 1\nroute t\ncurb left\ncurb_colour 1.0\nfollow_curb 10\nsave\n");
     Truth t;
     t.curb_until_x = k.seen_until_x;
     run_until_saved(teacher, t);
@@ -254,13 +259,9 @@ TEST(Teacher, TheNextFollowReturnsToTheHeldDistanceAfterTheDogWasMovedOffIt) {
 // Something across the sidewalk the trainer did not stop for: the base stalls against it. The verb
 // stops with a message and the plan goes on (here to its save) instead of pushing for ever.
 TEST(Teacher, AStallAgainstSomethingStopsTheVerbAndTellsTheTrainer) {
-  TeachPlan plan;
-  std::string why;
-  ASSERT_TRUE(parse_teach_plan("guidedog_teach 1\nroute t\ncurb left\ncurb_colour 1.0\nfollow_curb 10\nsave\n", plan, why)) << why;
   Route route;
   Teacher teacher({}, nullptr);
-  teacher.begin(route, 0);
-  for (const auto& c : plan) ASSERT_TRUE(teacher.push(c));
+  queue_plan(teacher, route, "guidedog_teach 1\nroute t\ncurb left\ncurb_colour 1.0\nfollow_curb 10\nsave\n");
   Truth t;
   t.wall_x = 5.0;
   run_until_saved(teacher, t);
@@ -271,13 +272,9 @@ TEST(Teacher, AStallAgainstSomethingStopsTheVerbAndTellsTheTrainer) {
 }
 
 TEST(Teacher, FollowingTheCurbBeforeLearningItsColourIsAnErrorNotAMove) {
-  TeachPlan plan;
-  std::string why;
-  ASSERT_TRUE(parse_teach_plan("guidedog_teach 1\nroute t\nfollow_curb 6\nsave\n", plan, why)) << why;
   Route route;
   Teacher teacher({}, nullptr);
-  teacher.begin(route, 0);
-  for (const auto& c : plan) ASSERT_TRUE(teacher.push(c));
+  queue_plan(teacher, route, "guidedog_teach 1\nroute t\nfollow_curb 6\nsave\n");
   Truth t;
   double moved = 0;
   for (int k = 0; k < 200 && !teacher.saved(); ++k) {
