@@ -279,8 +279,12 @@ std::string mission_report(const ReportOptions& o) {
       const bool curb_ok = half - (hi + pass) >= route.dist1_m + rules.curb_band_margin_m;
       const bool passage = away_ok || curb_ok;
       boxes.push_back({{"s_m", s_lo}, {"lateral_m", {lo, hi}}, {"passage", passage}});
-      // Waiting in front of it at the end (within 2.5 m before it).
-      const bool waiting = m["repeat"].value("phase", std::string()) == "blocked" && end_s < s_lo && end_s > s_lo - 2.5;
+      // Waiting in front of it at the end (within 2.5 m before it): blocked, or between two blocked waits
+      // (standing for the second look, the last event still the wait).
+      const nlohmann::json& evs = m.value("events", nlohmann::json::array());
+      const bool last_blocked = !evs.empty() && (evs.back().value("kind", std::string()) == "blocked" || evs.back().value("kind", std::string()) == "obstacle");
+      const bool waiting = (m["repeat"].value("phase", std::string()) == "blocked" || last_blocked) && !m.value("final_state", std::string()).empty() &&
+                           m.value("final_state", std::string()) != "arrived" && end_s < s_lo && end_s > s_lo - 2.5;
       blocked_without_passage |= waiting && !passage;
     }
   }

@@ -57,6 +57,7 @@ bool Repeat::begin(const Route& route, std::string& why) {
   touched_.clear();
   touched_next_ = last_touch_ = 0;
   last_seen_ms_ = -1;
+  last_seen_moving_ = stepping_back_ = stepped_back_ = false;
   first_sight_ms_ = -1;
   awaiting_second_ = false;
   for (std::size_t i = 0; i < n.size(); ++i)
@@ -291,6 +292,7 @@ bool Repeat::touched_in_way(const Pose2& est, double ahead_m, InWay& nearest) co
 const Repeat::InWay& Repeat::remember_seen(const Pose2& est, const PerceptionResult& r, std::int64_t now_ms) {
   last_seen_ = seen_in_way(est, r);
   last_seen_ms_ = now_ms;
+  last_seen_moving_ = stepped_back_ = false;
   return last_seen_;
 }
 
@@ -342,6 +344,25 @@ bool Repeat::return_clear(const Vec2& post) const {
     a = wps_[j].pos;
     ++j;
   }
+}
+
+// What the dog stopped for, seen standing still, now too near to be looked at again (the obstacle window
+// starts 0.8 m ahead, and after turning toward a detour the thing may be beside the body): it is still
+// there, and driving on because the camera no longer sees it runs into it (default variant 1012, after a
+// blocked wait 0.65 m from a box). Ahead along the segment and within the camera's blind reach.
+bool Repeat::seen_standing_near(const Pose2& est, std::int64_t now_ms) const {
+  if (last_seen_ms_ < 0 || last_seen_moving_ || stepped_back_) return false;
+  const Vec2 a = segment_start(), d = sub(wps_[k_].pos, a);
+  const double len = norm(d);
+  if (len < 1e-6) return false;
+  const Vec2 u{d.x / len, d.y / len}, pos = pos_of(est);
+  bool near = false;
+  for (const Vec2& p : {last_seen_.near, last_seen_.left, last_seen_.right}) {
+    const double along = dot(sub(p, pos), u);
+    near |= along > -cfg_.half_length_m && norm(sub(p, pos)) < cfg_.camera_blind_m + 0.3;
+  }
+  (void)now_ms;
+  return near;
 }
 
 bool Repeat::bend_in_view(const Pose2& est) const {
@@ -533,6 +554,7 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
         first_sight_ms_ = now_ms;
         awaiting_second_ = false;
         ow = remember_seen(e, *fresh, now_ms);
+        last_seen_moving_ = moving;
         in_way = true;
       } else if (awaiting_second_) {
         if (!fresh) break;  // still standing for the second look
@@ -623,6 +645,15 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
       break;
     }
     case RepeatPhase::blocked: {
+      if (stepping_back_) {
+        if (std::hypot(odometry.x_m - backoff_from_.x_m, odometry.y_m - backoff_from_.y_m) < cfg_.step_back_m && now_ms - phase_ms_ < 6000) {
+          t.cmd.v_m_s = -0.1;
+          break;
+        }
+        stepping_back_ = false;
+        stepped_back_ = true;  // the next look from here decides (what was seen stays for joining a touch)
+        phase_ms_ = now_ms - cfg_.blocked_wait_ms;
+      }
       if (backing_off_) {
         if (std::hypot(odometry.x_m - backoff_from_.x_m, odometry.y_m - backoff_from_.y_m) < 0.25 && now_ms - phase_ms_ < 5000) {
           t.cmd.v_m_s = -0.1;
@@ -643,7 +674,35 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
           break;
         }
       }
-      // Stopped; after the wait, look again from here (the detector decides whether the way is clear).
+      // Stopped; after the wait, look again from here (the detector decides whether the way is clear),
+      // unless what stopped it stands where the camera cannot look again: then around it, or wait on.
+      if (now_ms - phase_ms_ >= cfg_.blocked_wait_ms && k_ < wps_.size() && seen_standing_near(pe_.estimate(odometry), now_ms)) {
+        const Pose2 e = pe_.estimate(odometry);
+        // With the last touch if it was beside what was seen (the part the camera missed).
+        InWay around[2] = {last_seen_, last_seen_};
+        std::size_t n = 1;
+        if (!touched_.empty()) {
+          const MapObstacle& touch = touched_[last_touch_];
+          around[1] = touch_in_way(e, touch.c, touch.r);
+          double gap = 1e9;
+          for (const Vec2& q : {last_seen_.near, last_seen_.left, last_seen_.right}) gap = std::min(gap, norm(sub(touch.c, q)));
+          if (gap < 2 * cfg_.obstacle_radius_m) n = 2;
+        }
+        phase_ms_ = now_ms;
+        if (plan_detour(e, around, n)) {
+          phase_ = RepeatPhase::avoid;
+          t.cue = Cue::obstacle_avoiding;
+          for (const Vec2& p : detour_) log_.add({EventKind::avoidance_node, now_ms, e, e, p, -1});
+        } else {
+          // No way around from here: step back until the camera can look at it again, then look.
+          ++stats_.blocked;
+          t.cue = Cue::blocked_waiting;
+          log_.add({EventKind::blocked, now_ms, e, e, last_seen_.near, -1});
+          backoff_from_ = odometry;
+          stepping_back_ = true;
+        }
+        break;
+      }
       if (now_ms - phase_ms_ >= cfg_.blocked_wait_ms) {
         phase_ = RepeatPhase::drive;
         look_first_ = true;

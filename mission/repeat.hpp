@@ -44,6 +44,7 @@ struct RepeatConfig {
   double moving_m_s = 0.45;
   int sighting_pair_ms = 800;        // two sightings at most this far apart are compared
   double same_thing_m = 1.2;         // ... and at most this far apart are the same thing
+  double step_back_m = 0.4;          // too near to look at again and no way around: back this far, then look
   double map_known_m = 0.35;         // a sighting this close to a hydrant, pole or fixed obstacle of the map is that
   int start_frames = 12;             // frames to confirm the start pose before telling the user
   bool use_landmarks = true;         // false: the same run without position fixes (for comparison)
@@ -114,6 +115,7 @@ class Repeat {
   bool return_clear(const Vec2& post) const;  // the way back onto the route from a detour's last node
   Vec2 segment_start() const;
   bool bend_in_view(const Pose2& est) const;  // the route turns within the curb window's reach ahead
+  bool seen_standing_near(const Pose2& est, std::int64_t now_ms) const;  // see repeat.cpp
   void set_request_for_drive();
 
   RepeatConfig cfg_;
@@ -136,6 +138,7 @@ class Repeat {
   // 2 when `touch` is close to what the camera saw last (and recently): plan around both; else 1.
   std::size_t with_seen_near(const InWay& touch, const Pose2& est, std::int64_t now_ms) const;
   std::int64_t last_seen_ms_ = -1;
+  bool last_seen_moving_ = false;    // the second look saw it move (a person): not remembered as standing
   Vec2 first_sight_;                 // the unconfirmed sighting in the way (route frame) and when
   std::int64_t first_sight_ms_ = -1;
   bool awaiting_second_ = false;
@@ -147,7 +150,7 @@ class Repeat {
   RepeatStats stats_;
   MissionLog log_;
   int frames_ = 0, found_ = 0, retry_ = 0;
-  bool turning_ = false, look_first_ = false, bumped_ = false, avoiding_ = false, backing_off_ = false;
+  bool turning_ = false, look_first_ = false, bumped_ = false, avoiding_ = false, backing_off_ = false, stepping_back_ = false, stepped_back_ = false;
   Vec2 avoided_c_;
   double avoided_r_ = 0;
   Pose2 backoff_from_;
