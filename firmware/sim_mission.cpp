@@ -253,6 +253,13 @@ std::string mission_report(const ReportOptions& o) {
   bool blocked_without_passage = false;
   {
     const mission::RepeatConfig rules;
+    // Ended waiting: blocked, or between two blocked waits (standing for the second look, the last event
+    // still the wait), and not arrived.
+    const nlohmann::json evs = m.value("events", nlohmann::json::array());
+    const std::string last_kind = evs.empty() ? std::string() : evs.back().value("kind", std::string());
+    const std::string final_state = m.value("final_state", std::string());
+    const bool ended_waiting = (m["repeat"].value("phase", std::string()) == "blocked" || last_kind == "blocked" || last_kind == "obstacle") &&
+                               !final_state.empty() && final_state != "arrived";
     const double pass = rules.half_width_m + rules.avoid_margin_m;
     double end_s = 0, end_l = 0;
     world.route_coords(rep.back().x, rep.back().y, end_s, end_l);
@@ -279,12 +286,8 @@ std::string mission_report(const ReportOptions& o) {
       const bool curb_ok = half - (hi + pass) >= route.dist1_m + rules.curb_band_margin_m;
       const bool passage = away_ok || curb_ok;
       boxes.push_back({{"s_m", s_lo}, {"lateral_m", {lo, hi}}, {"passage", passage}});
-      // Waiting in front of it at the end (within 2.5 m before it): blocked, or between two blocked waits
-      // (standing for the second look, the last event still the wait).
-      const nlohmann::json& evs = m.value("events", nlohmann::json::array());
-      const bool last_blocked = !evs.empty() && (evs.back().value("kind", std::string()) == "blocked" || evs.back().value("kind", std::string()) == "obstacle");
-      const bool waiting = (m["repeat"].value("phase", std::string()) == "blocked" || last_blocked) && !m.value("final_state", std::string()).empty() &&
-                           m.value("final_state", std::string()) != "arrived" && end_s < s_lo && end_s > s_lo - 2.5;
+      // Waiting in front of it at the end (within 2.5 m before it).
+      const bool waiting = ended_waiting && end_s < s_lo && end_s > s_lo - 2.5;
       blocked_without_passage |= waiting && !passage;
     }
   }

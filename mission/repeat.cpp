@@ -304,10 +304,20 @@ std::size_t Repeat::with_seen_near(const InWay& touch, const Pose2& est, std::in
   if (last_seen_ms_ < 0) return 1;
   const bool unseeable = to_vehicle(est, last_seen_.near).x < cfg_.camera_blind_m;
   if (now_ms - last_seen_ms_ > cfg_.seen_memory_ms && !unseeable) return 1;
+  return beside_seen({touch.near, touch.left, touch.right}) ? 2 : 1;
+}
+
+bool Repeat::beside_seen(std::initializer_list<Vec2> pts) const {
   double gap = 1e9;
-  for (const Vec2& p : {touch.near, touch.left, touch.right})
+  for (const Vec2& p : pts)
     for (const Vec2& q : {last_seen_.near, last_seen_.left, last_seen_.right}) gap = std::min(gap, norm(sub(p, q)));
-  return gap < 2 * cfg_.obstacle_radius_m ? 2 : 1;
+  return gap < 2 * cfg_.obstacle_radius_m;
+}
+
+void Repeat::enter_avoid(std::int64_t now_ms, const Pose2& est, MissionTick& t) {
+  phase_ = RepeatPhase::avoid;
+  t.cue = Cue::obstacle_avoiding;
+  for (const Vec2& p : detour_) log_.add({EventKind::avoidance_node, now_ms, est, est, p, -1});
 }
 
 double Repeat::map_clearance(const Vec2& p0, const Vec2& p1) const {
@@ -350,7 +360,7 @@ bool Repeat::return_clear(const Vec2& post) const {
 // starts 0.8 m ahead, and after turning toward a detour the thing may be beside the body): it is still
 // there, and driving on because the camera no longer sees it runs into it (default variant 1012, after a
 // blocked wait 0.65 m from a box). Ahead along the segment and within the camera's blind reach.
-bool Repeat::seen_standing_near(const Pose2& est, std::int64_t now_ms) const {
+bool Repeat::seen_standing_near(const Pose2& est) const {
   if (last_seen_ms_ < 0 || last_seen_moving_ || stepped_back_) return false;
   const Vec2 a = segment_start(), d = sub(wps_[k_].pos, a);
   const double len = norm(d);
@@ -361,7 +371,6 @@ bool Repeat::seen_standing_near(const Pose2& est, std::int64_t now_ms) const {
     const double along = dot(sub(p, pos), u);
     near |= along > -cfg_.half_length_m && norm(sub(p, pos)) < cfg_.camera_blind_m + 0.3;
   }
-  (void)now_ms;
   return near;
 }
 
@@ -581,9 +590,7 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
           t.cue = Cue::blocked_waiting;
           log_.add({EventKind::blocked, now_ms, e, e, og, -1});
         } else if (plan_detour(e, around, n)) {
-          phase_ = RepeatPhase::avoid;
-          t.cue = Cue::obstacle_avoiding;
-          for (const Vec2& p : detour_) log_.add({EventKind::avoidance_node, now_ms, e, e, p, -1});
+          enter_avoid(now_ms, e, t);
         } else {
           phase_ = RepeatPhase::blocked;
           ++stats_.blocked;
@@ -668,15 +675,13 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
         const MapObstacle& touch = touched_[last_touch_];
         InWay around[2] = {touch_in_way(e, touch.c, touch.r), last_seen_};
         if (k_ < wps_.size() && plan_detour(e, around, with_seen_near(around[0], e, now_ms))) {
-          phase_ = RepeatPhase::avoid;
-          t.cue = Cue::obstacle_avoiding;
-          for (const Vec2& p : detour_) log_.add({EventKind::avoidance_node, now_ms, e, e, p, -1});
+          enter_avoid(now_ms, e, t);
           break;
         }
       }
       // Stopped; after the wait, look again from here (the detector decides whether the way is clear),
       // unless what stopped it stands where the camera cannot look again: then around it, or wait on.
-      if (now_ms - phase_ms_ >= cfg_.blocked_wait_ms && k_ < wps_.size() && seen_standing_near(pe_.estimate(odometry), now_ms)) {
+      if (now_ms - phase_ms_ >= cfg_.blocked_wait_ms && k_ < wps_.size() && seen_standing_near(pe_.estimate(odometry))) {
         const Pose2 e = pe_.estimate(odometry);
         // With the last touch if it was beside what was seen (the part the camera missed).
         InWay around[2] = {last_seen_, last_seen_};
@@ -684,15 +689,11 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
         if (!touched_.empty()) {
           const MapObstacle& touch = touched_[last_touch_];
           around[1] = touch_in_way(e, touch.c, touch.r);
-          double gap = 1e9;
-          for (const Vec2& q : {last_seen_.near, last_seen_.left, last_seen_.right}) gap = std::min(gap, norm(sub(touch.c, q)));
-          if (gap < 2 * cfg_.obstacle_radius_m) n = 2;
+          if (beside_seen({touch.c})) n = 2;
         }
         phase_ms_ = now_ms;
         if (plan_detour(e, around, n)) {
-          phase_ = RepeatPhase::avoid;
-          t.cue = Cue::obstacle_avoiding;
-          for (const Vec2& p : detour_) log_.add({EventKind::avoidance_node, now_ms, e, e, p, -1});
+          enter_avoid(now_ms, e, t);
         } else {
           // No way around from here: step back until the camera can look at it again, then look.
           ++stats_.blocked;

@@ -3,6 +3,7 @@
 // obstacles and poles on the path planned around, what the detector finds in the way stepped around on
 // the sidewalk (Fig 6.15) or waited for. Pure: time, odometry and perception results are arguments.
 #pragma once
+#include <initializer_list>
 #include <cstdint>
 #include <string>
 
@@ -115,7 +116,9 @@ class Repeat {
   bool return_clear(const Vec2& post) const;  // the way back onto the route from a detour's last node
   Vec2 segment_start() const;
   bool bend_in_view(const Pose2& est) const;  // the route turns within the curb window's reach ahead
-  bool seen_standing_near(const Pose2& est, std::int64_t now_ms) const;  // see repeat.cpp
+  bool seen_standing_near(const Pose2& est) const;  // see repeat.cpp
+  bool beside_seen(std::initializer_list<Vec2> pts) const;  // any of them within 2 obstacle radii of what was seen last
+  void enter_avoid(std::int64_t now_ms, const Pose2& est, MissionTick& t);  // the detour planned: cue and log it
   void set_request_for_drive();
 
   RepeatConfig cfg_;
