@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <iterator>
 
 namespace gd::mission {
 namespace {
@@ -57,9 +58,12 @@ bool Repeat::begin(const Route& route, std::string& why) {
   touched_.clear();
   touched_next_ = last_touch_ = 0;
   last_seen_ms_ = -1;
-  last_seen_moving_ = stepping_back_ = stepped_back_ = false;
+  last_seen_moving_ = stepping_back_ = stepped_back_ = stopped_on_detour_ = false;
   first_sight_ms_ = -1;
   awaiting_second_ = false;
+  avoided_n_ = 0;
+  standing_.clear();
+  standing_next_ = 0;
   for (std::size_t i = 0; i < n.size(); ++i)
     if (n[i].type == NodeType::fixed_obstacle || n[i].type == NodeType::light_pole || n[i].type == NodeType::hydrant)
       (void)map_obs_.push_back({pos_of(n[i].pose), n[i].radius_m});
@@ -255,8 +259,9 @@ bool Repeat::obstacle_in_way(const Pose2& est, const PerceptionResult& r, double
   for (const MapObstacle& m : map_obs_)
     if (norm(sub(g0, m.c)) < m.r + cfg_.map_known_m) return false;
   // The obstacle being stepped around is seen again and again, from its side and its corner, while the
-  // dog passes it: that is not a new obstacle.
-  if (avoiding_) {
+  // dog passes it: that is not a new obstacle. Outside the detour (after a wait for something else, or
+  // on the way back) it is in the way again and must be planned around again.
+  if (avoiding_ && phase_ == RepeatPhase::avoid) {
     const Vec2 g = to_parent(est, r.obstacle_v);
     if (norm(sub(g, avoided_c_)) < avoided_r_ + 0.45) return false;
   }
@@ -289,11 +294,44 @@ bool Repeat::touched_in_way(const Pose2& est, double ahead_m, InWay& nearest) co
   return found;
 }
 
-const Repeat::InWay& Repeat::remember_seen(const Pose2& est, const PerceptionResult& r, std::int64_t now_ms) {
+const Repeat::InWay& Repeat::remember_seen(const Pose2& est, const PerceptionResult& r, std::int64_t now_ms, bool moving) {
   last_seen_ = seen_in_way(est, r);
   last_seen_ms_ = now_ms;
-  last_seen_moving_ = stepped_back_ = false;
+  last_seen_moving_ = moving;
+  stepped_back_ = false;
+  if (!moving) {
+    // The same thing seen again (its nearest point within 0.3 m) replaces its older sighting.
+    std::size_t slot = standing_.size();
+    for (std::size_t i = 0; i < standing_.size(); ++i)
+      if (norm(sub(standing_[i].w.near, last_seen_.near)) < 0.3) slot = i;
+    if (slot < standing_.size()) standing_[slot] = {last_seen_, now_ms};
+    else if (!standing_.full()) (void)standing_.push_back({last_seen_, now_ms});
+    else standing_[standing_next_++ % standing_.size()] = {last_seen_, now_ms};
+  }
   return last_seen_;
+}
+
+void Repeat::forget_standing_not_seen(const Pose2& est, const PerceptionResult& r) {
+  // The detector reports the nearest thing in its window: one remembered well inside the window with
+  // nothing reported, or only something farther, is not there any more (a person walked on);
+  // hidden behind what it reports, it is as good as seen again. Outside the window the camera cannot
+  // tell: forgotten after standing_memory_ms, so that a wait ends in a new try instead of lasting for
+  // ever for something that may have gone (the try's own look stops it if it has not). Passed by 2 m:
+  // forgotten.
+  const double seen_range_m = r.obstacle_found ? norm(r.obstacle_v) : 1e9;
+  for (std::size_t i = 0; i < standing_.size();) {
+    const Vec2 v = to_vehicle(est, standing_[i].w.near);
+    const bool in_window = v.x > cfg_.camera_blind_m && v.x < cfg_.obstacle_window_far_m - 0.2 && std::abs(v.y) < cfg_.obstacle_window_half_m - 0.1;
+    const bool hidden = seen_range_m <= norm(v) + cfg_.standing_range_tol_m;
+    if (in_window && hidden) standing_[i].t_ms = now_ms_;
+    const bool gone = in_window && !hidden;
+    if (gone || v.x < -2.0 || now_ms_ - standing_[i].t_ms > cfg_.standing_memory_ms) {
+      standing_[i] = standing_.back();
+      standing_.pop_back();
+    } else {
+      ++i;
+    }
+  }
 }
 
 std::size_t Repeat::with_seen_near(const InWay& touch, const Pose2& est, std::int64_t now_ms) const {
@@ -332,6 +370,7 @@ double Repeat::map_clearance(const Vec2& p0, const Vec2& p1) const {
   };
   for (const MapObstacle& m : map_obs_) gap(m);
   for (const MapObstacle& m : touched_) gap(m);
+  for (const Vec2& p : keep_clear_) gap({p, 0.0});
   return best;
 }
 
@@ -395,7 +434,29 @@ bool Repeat::bend_in_view(const Pose2& est) const {
   return false;
 }
 
-bool Repeat::plan_detour(const Pose2& est, const InWay* obs, std::size_t n) {
+bool Repeat::plan_detour(const Pose2& est, const InWay* given, std::size_t n_given) {
+  assert(n_given > 0);
+  // What was seen standing lately: beside what is in the way, part of it; apart from it, kept clear of.
+  InWay obs[kMaxAround];
+  n_given = std::min(n_given, kMaxAround - decltype(standing_)::kCapacity);
+  std::copy(given, given + n_given, obs);
+  std::size_t n = n_given;
+  keep_clear_.clear();
+  for (const SeenStanding& s : standing_) {
+    double gap = 1e9;
+    for (std::size_t i = 0; i < n_given; ++i)
+      for (const Vec2& p : {given[i].near, given[i].left, given[i].right})
+        for (const Vec2& q : {s.w.near, s.w.left, s.w.right}) gap = std::min(gap, norm(sub(p, q)));
+    if (gap < 2 * cfg_.obstacle_radius_m) obs[n++] = s.w;
+    else
+      for (const Vec2& q : {s.w.near, s.w.left, s.w.right}) (void)keep_clear_.push_back(q);
+  }
+  const bool ok = plan_detour_around(est, obs, n);
+  keep_clear_.clear();
+  return ok;
+}
+
+bool Repeat::plan_detour_around(const Pose2& est, const InWay* obs, std::size_t n) {
   assert(n > 0);
   const Vec2 a = segment_start(), b = wps_[k_].pos, d = sub(b, a);
   const double len = norm(d);
@@ -438,6 +499,8 @@ bool Repeat::plan_detour(const Pose2& est, const InWay* obs, std::size_t n) {
     const double mid_along = 0.5 * (along_lo + along_hi), mid_lat = 0.5 * (lat_lo + lat_hi);
     avoided_c_ = add_scaled(add_scaled(a, u, mid_along), nn, mid_lat);
     avoided_r_ = 0.5 * std::hypot(along_hi - along_lo, lat_hi - lat_lo);
+    avoided_n_ = std::min(n, std::size(avoided_obs_));
+    std::copy(obs, obs + avoided_n_, avoided_obs_);
     return true;
   }
   return false;
@@ -481,12 +544,15 @@ void Repeat::next_waypoint(std::int64_t now_ms, MissionTick& t) {
 MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const PerceptionResult* fresh) {
   MissionTick t;
   odo_ = odometry;
+  now_ms_ = now_ms;
   if (!route_) return t;
   const Pose2 est = pe_.estimate(odometry);
   const Node& start = route_->nodes[0];
   if (avoiding_ && to_vehicle(est, avoided_c_).x < -(cfg_.obstacle_radius_m + 0.5)) avoiding_ = false;  // passed it
+  if (fresh && req_.obstacle) forget_standing_not_seen(est, *fresh);
   if (bumped_ && (phase_ == RepeatPhase::drive || phase_ == RepeatPhase::avoid || phase_ == RepeatPhase::localize)) {
     const bool was_driving = phase_ == RepeatPhase::drive;
+    stopped_on_detour_ = phase_ == RepeatPhase::avoid;
     phase_ = RepeatPhase::blocked;
     phase_ms_ = now_ms;
     backoff_from_ = odometry;
@@ -562,8 +628,7 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
         first_sight_ = g;
         first_sight_ms_ = now_ms;
         awaiting_second_ = false;
-        ow = remember_seen(e, *fresh, now_ms);
-        last_seen_moving_ = moving;
+        ow = remember_seen(e, *fresh, now_ms, moving);
         in_way = true;
       } else if (awaiting_second_) {
         if (!fresh) break;  // still standing for the second look
@@ -585,6 +650,7 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
         if (!touch_first && moving) {
           // A person or a vehicle: wait for it to pass, then look again.
           phase_ = RepeatPhase::blocked;
+          stopped_on_detour_ = false;
           ++stats_.blocked;
           ++stats_.moving_waits;
           t.cue = Cue::blocked_waiting;
@@ -593,6 +659,7 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
           enter_avoid(now_ms, e, t);
         } else {
           phase_ = RepeatPhase::blocked;
+          stopped_on_detour_ = false;
           ++stats_.blocked;
           t.cue = Cue::blocked_waiting;
           log_.add({EventKind::blocked, now_ms, e, e, og, -1});
@@ -629,7 +696,8 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
         curb_update(now_ms, odometry, *fresh, route_->nodes[static_cast<std::size_t>(w.curb_node)], cfg_.curb_gain);
       const Pose2 e = pe_.estimate(odometry);
       if (fresh && obstacle_in_way(e, *fresh, cfg_.obstacle_blocked_m)) {
-        (void)remember_seen(e, *fresh, now_ms);
+        (void)remember_seen(e, *fresh, now_ms, false);
+        stopped_on_detour_ = true;
         phase_ = RepeatPhase::blocked;
         phase_ms_ = now_ms;
         ++stats_.blocked;
@@ -680,18 +748,24 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
         }
       }
       // Stopped; after the wait, look again from here (the detector decides whether the way is clear),
-      // unless what stopped it stands where the camera cannot look again: then around it, or wait on.
-      if (now_ms - phase_ms_ >= cfg_.blocked_wait_ms && k_ < wps_.size() && seen_standing_near(pe_.estimate(odometry))) {
+      // unless what stopped it stands where the camera cannot look again, or the dog stopped on a detour
+      // around something that is still beside it: then around all of it from memory, or wait on.
+      const bool standing_near = k_ < wps_.size() && seen_standing_near(pe_.estimate(odometry));
+      const bool on_detour = k_ < wps_.size() && stopped_on_detour_ && avoiding_ && avoided_n_ > 0;
+      if (now_ms - phase_ms_ >= cfg_.blocked_wait_ms && (standing_near || on_detour)) {
         const Pose2 e = pe_.estimate(odometry);
+        InWay around[kMaxAround];
+        std::size_t n = 0;
+        if (on_detour)
+          for (std::size_t i = 0; i < avoided_n_ && n + 2 < kMaxAround; ++i) around[n++] = avoided_obs_[i];
+        if (standing_near) around[n++] = last_seen_;
         // With the last touch if it was beside what was seen (the part the camera missed).
-        InWay around[2] = {last_seen_, last_seen_};
-        std::size_t n = 1;
-        if (!touched_.empty()) {
+        if (!touched_.empty() && standing_near) {
           const MapObstacle& touch = touched_[last_touch_];
-          around[1] = touch_in_way(e, touch.c, touch.r);
-          if (beside_seen({touch.c})) n = 2;
+          if (beside_seen({touch.c})) around[n++] = touch_in_way(e, touch.c, touch.r);
         }
         phase_ms_ = now_ms;
+        stopped_on_detour_ = false;  // once: from here on the camera and what it remembers decide
         if (plan_detour(e, around, n)) {
           enter_avoid(now_ms, e, t);
         } else {

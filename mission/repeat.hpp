@@ -31,6 +31,9 @@ struct RepeatConfig {
   double touch_radius_m = 0.15;      // what a stall touched, around the body's front: kept clear of
   int seen_memory_ms = 15000;        // a touch this soon after the camera saw something near it is that thing
   double camera_blind_m = 1.0;       // nearer than this ahead the obstacle window cannot look (it starts at 0.8 m)
+  double obstacle_window_far_m = 3.0, obstacle_window_half_m = 0.8;  // its far edge and half width (perception's)
+  int standing_memory_ms = 30000;    // what was seen standing and is out of the window's sight since is forgotten
+  double standing_range_tol_m = 0.1;  // ... and in sight, it is gone when the nearest thing reported is this much farther
   double curb_gain = 0.3;            // share of a curb innovation taken per frame while moving
   double curb_gate_heading_rad = 0.12, curb_gate_distance_m = 0.25;  // bigger innovations are not this curb
   double curb_window_far_m = 2.5;    // the curb window's far edge ahead (perception's CurbWindowSpec)
@@ -112,6 +115,7 @@ class Repeat {
   bool obstacle_in_way(const Pose2& est, const PerceptionResult& r, double ahead_m) const;
   // A way around all of `obs` (one thing, or a touch with what the camera saw there).
   bool plan_detour(const Pose2& est, const InWay* obs, std::size_t n);
+  bool plan_detour_around(const Pose2& est, const InWay* obs, std::size_t n);  // all of obs, nothing else seen
   double map_clearance(const Vec2& p0, const Vec2& p1) const;
   bool return_clear(const Vec2& post) const;  // the way back onto the route from a detour's last node
   Vec2 segment_start() const;
@@ -137,7 +141,19 @@ class Repeat {
   // What the camera last saw in the way: a touch near it is the same thing, and the way around the
   // touch must go around all of it.
   InWay last_seen_;
-  const InWay& remember_seen(const Pose2& est, const PerceptionResult& r, std::int64_t now_ms);
+  const InWay& remember_seen(const Pose2& est, const PerceptionResult& r, std::int64_t now_ms, bool moving);
+  // What the camera saw standing in the way and has not looked at again since: a detour around one thing must
+  // not run into another one seen a moment before (a box and a bin beside it, the second seen first
+  // from the detour), and one within two obstacle radii of it is part of the same thing. Full: the oldest goes.
+  struct SeenStanding {
+    InWay w;
+    std::int64_t t_ms = 0;
+  };
+  FixedVector<SeenStanding, 4> standing_;
+  std::size_t standing_next_ = 0;
+  std::int64_t now_ms_ = 0;
+  FixedVector<Vec2, 3 * 4> keep_clear_;
+  void forget_standing_not_seen(const Pose2& est, const PerceptionResult& r);  // while planning: the points of what was seen standing apart from it
   // 2 when `touch` is close to what the camera saw last (and recently): plan around both; else 1.
   std::size_t with_seen_near(const InWay& touch, const Pose2& est, std::int64_t now_ms) const;
   std::int64_t last_seen_ms_ = -1;
@@ -153,9 +169,15 @@ class Repeat {
   RepeatStats stats_;
   MissionLog log_;
   int frames_ = 0, found_ = 0, retry_ = 0;
-  bool turning_ = false, look_first_ = false, bumped_ = false, avoiding_ = false, backing_off_ = false, stepping_back_ = false, stepped_back_ = false;
+  bool turning_ = false, look_first_ = false, bumped_ = false, avoiding_ = false, backing_off_ = false, stepping_back_ = false, stepped_back_ = false,
+       stopped_on_detour_ = false;  // blocked on the way around something: it is still beside the dog
   Vec2 avoided_c_;
   double avoided_r_ = 0;
+  // What the detour being driven goes around (up to what plan_detour was given): still there when the
+  // dog stops on the way for something else, and planned around again from there.
+  static constexpr std::size_t kMaxAround = 12;  // things one detour goes around at most
+  InWay avoided_obs_[kMaxAround];
+  std::size_t avoided_n_ = 0;
   Pose2 backoff_from_;
   int rejected_run_ = 0;
   double last_rej_dth_ = 0, last_rej_dd_ = 0;

@@ -113,6 +113,7 @@ struct Truth {
   bool rect = false;
   Vec2 rect_lo{6.0, -0.45}, rect_hi{6.4, 0.1};
   double seen_y_min = -1e9;
+  double blind_m = 0.5;  // the obstacle window's near edge ahead (the real one starts at 0.8 m)
   double curb_offset = 0;  // the curb somewhere else than taught (start confirmation)
   // Or the sidewalk bends left by bend_rad at x = 10 (bent_route()): the curb beyond the bend is the
   // line 1 m left of the second leg, and the curb window (0.9-2.5 m ahead) sees it from 2 m before the
@@ -176,7 +177,7 @@ struct Truth {
     if (req.obstacle && box) {
       const Vec2 c = to_vehicle(pose, box_c);
       const double d = std::hypot(c.x, c.y);
-      if (c.x > 0.5 && c.x < 3.0 && std::abs(c.y) < 0.8 + box_r) {
+      if (c.x > blind_m && c.x < 3.0 && std::abs(c.y) < 0.8 + box_r) {
         r.obstacle_found = true;
         r.obstacle_v = {c.x - box_r * c.x / d, c.y - box_r * c.y / d};
         // The bottom points farthest left and right, as far as the window (+-0.8 m) reaches.
@@ -187,7 +188,9 @@ struct Truth {
     if (req.obstacle && rect) {
       const Vec2 near{std::clamp(pose.x_m, rect_lo.x, rect_hi.x), std::clamp(pose.y_m, std::max(rect_lo.y, seen_y_min), rect_hi.y)};
       const Vec2 nv = to_vehicle(pose, near);
-      if (nv.x > 0.5 && nv.x < 3.0 && std::abs(nv.y) < 0.8) {
+      // Both in view: the detector reports the nearer.
+      const bool nearer = !r.obstacle_found || std::hypot(nv.x, nv.y) < std::hypot(r.obstacle_v.x, r.obstacle_v.y);
+      if (nv.x > blind_m && nv.x < 3.0 && std::abs(nv.y) < 0.8 && nearer) {
         r.obstacle_found = true;
         r.obstacle_v = nv;
         const Vec2 lv = to_vehicle(pose, {rect_lo.x, rect_hi.y}), rv = to_vehicle(pose, {rect_lo.x, std::max(rect_lo.y, seen_y_min)});
@@ -529,6 +532,45 @@ TEST(Repeat, ABumpIntoSomethingTheCameraMissedBacksOffAndGoesAroundIt) {
   EXPECT_GE(rep.stats().bumps, 1);
   EXPECT_LE(rep.stats().bumps, 3);  // around it after the first touch, not into it again and again
   EXPECT_LT(std::hypot(t.pose.x_m - 22, t.pose.y_m), 0.25);
+}
+
+// Stepping around a box, the dog meets a second thing standing beside its detour (a bin) and stops
+// within 1.1 m of it. When the wait is over, the box it was stepping around stands beside it, too near
+// for the obstacle window (from 0.8 m) to see, and the detector, reporting only the nearest thing,
+// shows the bin, not the box: driving on toward the waypoint, or around the bin alone (toward the
+// curb), runs into the box (default variant 1012 drove into a box 0.65 m away after a blocked wait).
+// Both are still there: with no room around both on this sidewalk, the dog waits, telling the user.
+// When the bin is taken away, the camera sees its place empty, and the dog steps around the box.
+TEST(Repeat, WhatWasSteppedAroundIsStillThereAfterAWaitForSomethingElse) {
+  const Route route = straight_route(false);
+  struct Case {
+    double bin_gone_s;  // when the bin is taken away (never: 1e9)
+    bool arrives;
+  };
+  for (const Case c : {Case{1e9, false}, Case{30.0, true}}) {
+    SCOPED_TRACE(c.bin_gone_s);
+    Repeat rep;
+    start(rep, route);
+    Truth t;
+    t.blind_m = 0.8;
+    t.box = true;  // (6, 0), 0.25 m: stepped around on the right, the side away from the curb
+    t.rect = true;
+    t.rect_lo = {5.3, -0.95};  // the bin beside that detour: no room to pass right of both
+    t.rect_hi = {5.5, -0.75};
+    int tick = 0;
+    double min_x_after_first_stop = 1e9, first_stop_x = 0;
+    const RunResult r = drive(rep, t, 120, true, [&](Truth& w) {
+      if (++tick * 0.05 > c.bin_gone_s) w.rect_lo = w.rect_hi = {100, 100};
+      if (rep.phase() == RepeatPhase::blocked && first_stop_x == 0) first_stop_x = w.pose.x_m;
+      if (first_stop_x != 0) min_x_after_first_stop = std::min(min_x_after_first_stop, w.pose.x_m);
+    });
+    EXPECT_EQ(r.arrived, c.arrives);
+    EXPECT_GE(r.blocked_cues, c.arrives ? 1 : 3);
+    EXPECT_GT(t.min_box_clear, 0.22 + 0.05) << "came within 5 cm of the box or the bin";
+    EXPECT_GT(t.min_curb, 0.7 - 0.05);
+    // It may step back to look again, not again and again.
+    EXPECT_GT(min_x_after_first_stop, first_stop_x - 1.0);
+  }
 }
 
 // A box wider than its nearest point shows (0.55 m across, its nearest point straight ahead): passed by
