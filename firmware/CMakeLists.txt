@@ -1,7 +1,7 @@
 # guidedog: the one firmware binary; its tools are subcommands. Board tools come with the linked board.
 # gd_firmware: the firmware's object graph and loop (dog.cpp) with the vision side, shared by the binary and
 # the tests that run the whole firmware (allocation counting); gd_firmware_sim: the simulator's tools.
-add_library(gd_firmware STATIC dog.cpp perception.cpp drive_plan.cpp base_check.cpp)
+add_library(gd_firmware STATIC dog.cpp console_link.cpp perception.cpp drive_plan.cpp base_check.cpp)
 target_include_directories(gd_firmware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gd_firmware PUBLIC gd_hal_iface gd_pioneer gd_serial gd_vision gd_mission yaml-cpp nlohmann_json::nlohmann_json ${OpenCV_LIBS} PRIVATE gd_warnings)
 target_include_directories(gd_firmware SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -12,6 +12,8 @@ CommandFn add_run_command(CLI::App& app);
 CommandFn add_teach_command(CLI::App& app);
 CommandFn add_pano_calibrate_command(CLI::App& app);
 CommandFn add_calibrate_command(CLI::App& app);
+// `guidedog console`: the trainer's end of the trainer mode's console socket.
+void add_console_command(CLI::App& app, std::vector<std::pair<CLI::App*, CommandFn>>& out);
 // Commissioning tools for the real devices (every build): base-check, camera-check, buttons-check, check-config.
 void add_device_commands(CLI::App& app, std::vector<std::pair<CLI::App*, CommandFn>>& out);
 // Tools that only the linked board provides (sim: render, check-scene).

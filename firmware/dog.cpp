@@ -23,6 +23,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "console_link.hpp"
 #include "drive_plan.hpp"
 #include "hal/linux/service_notify.hpp"
 #include "hal/pioneer/arcos_base_link.hpp"
@@ -92,7 +93,13 @@ struct Dog {
   mission::ButtonDebouncer debouncer{30, 2000};
   hal::ServiceNotifier notifier;
   bool stop_down = false, go_pressed = false, finished = false, fresh = false;
-  bool trainer_handoff = false;  // the select button's long press in a repeat run: exit 7, devices free
+  // The trainer mode of a repeat run (the select button's long press while the dog waits): teaching
+  // inside this run, the verbs from `guidedog console` on the console socket. A saved route ends the run
+  // (exit 8: the service restarts and repeats it); abort goes back to waiting for the user.
+  mission::Teacher* trainer = nullptr;  // the repeat run's teacher, used only in the trainer mode
+  mission::Route* taught = nullptr;     // the route being taught (teach run or trainer mode)
+  mission::Route* trainer_route = nullptr;
+  bool trainer_mode = false, trainer_abort = false;
   bool select_suppressed = false;
   std::int64_t connected_ms = -1, finish_at_ms = -1, start_cue_ms = -1, last_frame_ms = 0, last_print_ms = 0;
   std::int64_t resume_at_ms = -1;  // the user's go after a safe stop: the starting cue plays first
@@ -113,9 +120,7 @@ struct Dog {
   std::uint32_t last_msg = 0;
   int snapshots = 0, tick = 0;
   int dump_frame = std::getenv("GUIDEDOG_DUMP_FRAME") ? std::atoi(std::getenv("GUIDEDOG_DUMP_FRAME")) : -1;
-  std::array<char, 512> console_buf{};
-  std::size_t console_n = 0;
-  bool console_eof = false;
+  ConsoleLink console;
 
   Dog(const DogOptions& opt, hal::Clock& c, hal::Camera& cam, hal::Handle& h, hal::ArcosBaseLink& l, std::vector<TrackRow>& t,
       std::vector<hal::TrackPoint>& bt)
@@ -142,37 +147,63 @@ struct Dog {
   struct Learn : mission::StateBehaviour {
     Dog* d = nullptr;
     void enter(std::int64_t now_ms) override {
-      if (!d->teacher) {
-        // The trainer mode from the handle (a long press of select while the dog waits): this run hands
-        // the dog over. The base stays at rest, the cue plays, then the firmware ends with exit 7 so that
-        // the trainer's `guidedog teach --console` (over ssh) gets the camera, the base and the handle.
-        d->sm->set_camera_needed(false);
+      if (!d->teacher && d->trainer) {
+        // The trainer mode from the handle: the dog stays at rest until the trainer's verbs come.
         d->link.stop();
-        d->trainer_handoff = true;
-        d->finish_at_ms = now_ms + 1000;
-        std::printf("  %7.2f s  trainer mode: handing the dog to the trainer (guidedog teach --console; then restart the firmware)\n", now_ms * 1e-3);
+        if (!d->console.listen(d->o.console_socket.c_str())) {
+          std::printf("  %7.2f s  trainer mode refused: %s\n", now_ms * 1e-3, d->console.why());
+          d->cues.play(mission::Cue::fault, now_ms);
+          d->trainer_abort = true;  // back to waiting for the user at the first update
+        } else {
+          d->trainer_mode = true;
+          d->trainer->begin(*d->trainer_route, now_ms);
+          d->teacher = d->trainer;
+          std::printf("  %7.2f s  trainer mode: teaching from the console (guidedog console --socket %s)\n", now_ms * 1e-3, d->console.path());
+        }
         std::fflush(stdout);
-        return;
       }
-      d->sm->set_camera_needed(true);
-      if (!d->o.quiet) std::printf("  %7.2f s  learn: teaching the route\n", now_ms * 1e-3);
+      d->sm->set_camera_needed(d->teacher != nullptr);
+      if (d->teacher && !d->o.quiet) std::printf("  %7.2f s  learn: teaching the route\n", now_ms * 1e-3);
     }
     bool update(std::int64_t now_ms, mission::Trigger& fire) override {
-      if (!d->teacher) {
+      if (d->trainer_abort || !d->teacher) {
         d->link.set_velocity(0, 0);
-        return false;
+        fire = mission::Trigger::teach_done;
+        return true;
       }
       d->teacher->set_bumped(d->link.state().stalled);
+      if (d->vision && d->taught) d->vision->set_curb_side(d->taught->curb_side);  // the trainer's `curb` verb
       const mission::MissionTick t = d->teacher->update(now_ms, d->odometry(), d->take_fresh());
       d->apply(t, now_ms);
       if (d->teacher->message_seq() != d->last_msg) {
         d->last_msg = d->teacher->message_seq();
         std::printf("  %7.2f s  teach: %s\n", now_ms * 1e-3, d->teacher->message());
         std::fflush(stdout);
+        if (d->trainer_mode) {
+          d->console.reply("teach: ");
+          d->console.reply(d->teacher->message());
+          d->console.reply("\n");
+        }
       }
       if (!t.fire) return false;
       fire = t.trigger;
       return true;
+    }
+    void exit(std::int64_t now_ms) override {
+      if (!d->trainer_mode && !d->trainer_abort) return;
+      if (d->trainer_abort) {
+        // Aborted (or refused): nothing taught is kept; the dog waits for the user again.
+        d->teacher = nullptr;
+        d->trainer_mode = d->trainer_abort = false;
+        d->console.close();
+        d->cues.play(mission::Cue::acknowledged, now_ms);
+        std::printf("  %7.2f s  trainer mode ended without saving; waiting for the user\n", now_ms * 1e-3);
+        std::fflush(stdout);
+      } else if (d->teacher && d->teacher->saved()) {
+        d->console.reply("guidedog: the route is saved when the run ends (then the firmware restarts and repeats it)\n");
+        d->console.close();
+      }
+      // A fault (the stop button, the link) leaves the trainer mode on: teaching goes on after the go.
     }
   } learn;
   // Navigate, avoid and localize: the repeat's phases, one behaviour.
@@ -288,32 +319,31 @@ struct Dog {
     if (!o.quiet) std::printf("  %7.2f s  route %d selected: %s\n", now_ms * 1e-3, selected + 1, (*route_names)[static_cast<std::size_t>(selected)].c_str());
   }
 
-  void console_poll() {
-    if (!o.console || console_eof) return;
-    pollfd p{0, POLLIN, 0};
-    if (::poll(&p, 1, 0) <= 0) return;
-    const ssize_t n = ::read(0, console_buf.data() + console_n, console_buf.size() - 1 - console_n);
-    if (n <= 0) { console_eof = true; return; }
-    console_n += static_cast<std::size_t>(n);
-    for (;;) {
-      char* nl = static_cast<char*>(std::memchr(console_buf.data(), '\n', console_n));
-      if (!nl) {
-        if (console_n >= console_buf.size() - 1) console_n = 0;  // an over-long line: dropped
-        break;
-      }
-      const std::string line(console_buf.data(), static_cast<std::size_t>(nl - console_buf.data()));
-      const std::size_t rest = console_n - static_cast<std::size_t>(nl - console_buf.data()) - 1;
-      std::memmove(console_buf.data(), nl + 1, rest);
-      console_n = rest;
-      if (line == "help") { std::printf("%s", mission::teach_help()); continue; }
-      mission::TeachCommand c;
-      std::string why;
-      if (!mission::parse_teach_line(line, c, why)) { std::printf("teach: %s\n", why.c_str()); continue; }
-      if (c.verb == mission::TeachVerb::none) continue;
-      if (!teacher->push(c)) std::printf("teach: the queue is full\n");
+  // One line from the trainer's console: help, abort (the trainer mode only) or a teach verb.
+  static void on_console_line(void* c, std::string_view line) {
+    Dog& x = *static_cast<Dog*>(c);
+    while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.remove_suffix(1);
+    if (line == "help") {
+      x.console.reply(mission::teach_help());
+      if (x.trainer_mode) x.console.reply("abort                            end the trainer mode without saving\n");
+      return;
     }
-    std::fflush(stdout);
+    if (line == "abort" && x.trainer_mode) {
+      x.trainer_abort = true;
+      return;
+    }
+    mission::TeachCommand cmd;
+    mission::TeachWhy why{};
+    if (!mission::parse_teach_line(line, cmd, why)) {
+      x.console.reply("teach: ");
+      x.console.reply(why.data());
+      x.console.reply("\n");
+      return;
+    }
+    if (cmd.verb == mission::TeachVerb::none) return;
+    if (!x.teacher->push(cmd)) x.console.reply("teach: the queue is full\n");
   }
+  void console_poll() { console.poll(&Dog::on_console_line, this); }
 
   static void task_link(void* c, std::int64_t now_us) { static_cast<Dog*>(c)->link.poll(now_us); }
   // The service watchdog: pinged from the loop itself, so a hung loop is what stops the pings.
@@ -328,7 +358,8 @@ struct Dog {
     x.debouncer.sample(now_ms, raw, edges);
     for (const mission::ButtonEdge& e : edges) {
       if (e.button == hal::Button::stop && e.event == mission::ButtonEvent::down) x.stop_down = true;
-      if (e.button == hal::Button::select && e.event == mission::ButtonEvent::long_press && x.repeat && x.sm->state() == mission::State::idle) {
+      if (e.button == hal::Button::select && e.event == mission::ButtonEvent::long_press && x.repeat && x.trainer && x.sm->state() == mission::State::idle &&
+          !x.repeat->underway()) {
         x.cues.play(mission::Cue::acknowledged, now_ms);
         x.sm->fire(mission::Trigger::teach, now_ms);  // idle -> learn: the trainer mode
         x.select_suppressed = true;                    // its release is not also a route step
@@ -374,7 +405,7 @@ struct Dog {
     }
     const mission::PerceptionRequest* req = nullptr;
     if (x.teacher && s == mission::State::learn) req = &x.teacher->request();
-    if (x.repeat && x.selected >= 0 && s != mission::State::safe_stop && s != mission::State::arrived) req = &x.repeat->request();
+    else if (x.repeat && x.selected >= 0 && s != mission::State::safe_stop && s != mission::State::arrived) req = &x.repeat->request();
     if (!req) return;  // nothing asked of the camera (a scripted drive takes its own snapshots)
     hal::FrameView f;
     const hal::Status st = x.camera.acquire(f, 0);
@@ -403,7 +434,7 @@ struct Dog {
     Dog& x = *static_cast<Dog*>(c);
     const std::int64_t now_ms = now_us / 1000;
     const hal::BaseState& st = x.link.state();
-    if (x.teacher) x.console_poll();
+    if (x.teacher && x.console.open()) x.console_poll();
     mission::HealthInputs in;
     in.now_ms = now_ms;
     in.stop_down = x.stop_down;
@@ -429,9 +460,8 @@ struct Dog {
       if (x.exec && now_ms - x.connected_ms >= 1300) x.sm->fire(mission::Trigger::go, now_ms);
       if (x.teacher) {
         if (x.teacher->saved()) { x.finished = true; return; }
-        x.sm->fire(mission::Trigger::teach, now_ms);  // `guidedog teach` is the trainer mode
-      }
-      if (x.repeat && x.repeat->underway()) {
+        x.sm->fire(mission::Trigger::teach, now_ms);  // `guidedog teach` is the trainer mode (and back after a safe stop)
+      } else if (x.repeat && x.repeat->underway()) {
         // Back in idle after a safe stop in the middle of the route: the go the user gave (clearing the
         // fault) goes on from where the dog stands, after the starting cue.
         if (x.go_pressed && x.resume_at_ms < 0) {
@@ -470,7 +500,7 @@ struct Dog {
       if (x.track.size() < x.track.capacity()) x.track.push_back({now_ms, odo, x.repeat ? x.repeat->estimate(odo) : odo});
       if (x.board_track.size() < x.board_track.capacity()) x.board_track.push_back({now_us, st.odometry});
     }
-    if (x.repeat && !x.o.quiet && now_ms - x.last_print_ms >= 10000 && x.sm->state() != mission::State::idle) {
+    if (x.repeat && !x.o.quiet && now_ms - x.last_print_ms >= 10000 && x.sm->state() != mission::State::idle && x.sm->state() != mission::State::learn) {
       x.last_print_ms = now_ms;
       const mission::Pose2 e = x.repeat->estimate(x.odometry());
       std::printf("  %7.2f s  %-9s %-16s estimate (%6.2f, %6.2f, %6.1f deg)  fixes %d  avoided %d\n", now_ms * 1e-3, mission::to_string(x.sm->state()),
@@ -583,9 +613,15 @@ int run_dog(const DogOptions& o) {
     teacher.begin(*route, clock.now_us() / 1000);
     for (const auto& c : teach_plan) (void)teacher.push(c);
     dog.teacher = &teacher;
+    dog.taught = route.get();
+    if (o.console) dog.console.use_stdin();
   }
   if (o.mode == Mode::repeat) {
     dog.repeat = &repeat;
+    if (!o.console_socket.empty()) {
+      dog.trainer = &teacher;
+      dog.trainer_route = dog.taught = route.get();
+    }
     dog.routes = &routes;
     dog.route_names = &route_names;
   }
@@ -677,7 +713,8 @@ int run_dog(const DogOptions& o) {
                    {"landmark_found", pc.landmark_found}, {"exposure_changes", pc.exposure_changes}, {"exposure_gave_up", pc.exposure_gave_up}};
   }
   const mission::MissionLog* log = nullptr;
-  if (o.mode == Mode::teach) {
+  const bool taught_in_trainer_mode = o.mode == Mode::repeat && dog.trainer_mode && teacher.saved();
+  if (o.mode == Mode::teach || taught_in_trainer_mode) {
     log = &teacher.log();
     const mission::TeachStats& ts = teacher.stats();
     j["teach"] = {{"nodes", route->nodes.size()}, {"landmarks", ts.landmarks}, {"fixed_obstacles", ts.fixed_obstacles}, {"curb_nodes", ts.curb_nodes},
@@ -698,7 +735,7 @@ int run_dog(const DogOptions& o) {
       rc = fault ? 4 : 3;
     }
   }
-  if (o.mode == Mode::repeat) {
+  if (o.mode == Mode::repeat && !taught_in_trainer_mode) {
     log = &repeat.log();
     const mission::RepeatStats& rs = repeat.stats();
     j["route"] = dog.selected >= 0 ? route_names[static_cast<std::size_t>(dog.selected)] : "";
@@ -712,7 +749,7 @@ int run_dog(const DogOptions& o) {
   }
   if (o.mode == Mode::scripted) rc = fault ? 4 : (dog.finished && sm.state() == mission::State::arrived) ? 0 : 3;
   if (terminated && !fault && o.mode != Mode::teach) rc = 0;  // a stop the service manager asked for is a clean exit
-  if (dog.trainer_handoff && !fault) rc = 7;
+  if (taught_in_trainer_mode && rc == 0) rc = 8;  // the service restarts on it and repeats the new route
   if (log) {
     nlohmann::json ev = nlohmann::json::array();
     for (const mission::MissionEvent& e : log->events)

@@ -16,6 +16,7 @@ struct DogOptions {
   std::string plan;          // scripted: the drive plan (commissioning, tests)
   std::string teach_plan;    // teach: the plan file of trainer's verbs ("" with console)
   bool console = false;      // teach: the verbs come from standard input (the trainer over ssh)
+  std::string console_socket;  // repeat: where the trainer mode listens for `guidedog console` ("" : no trainer mode)
   std::string route;         // repeat: the route's name ("" : the user selects with the select button)
   std::string state_dir = "state";  // the CLI leaves it empty for the board's default (Board::default_state_dir)
   std::string calibration;   // default: state_dir/calibration.json
@@ -32,7 +33,7 @@ struct DogOptions {
 
 // Exit codes: 0 done (arrived, or the route taught and saved), 3 time limit, 4 a fault (safe stop),
 // 5 teaching finished with errors (the route saved without what failed), 6 nothing to do (no route),
-// 7 handed to the trainer (the select button's long press while waiting).
+// 8 a route taught and saved in the trainer mode of a repeat run (the service restarts to repeat it).
 int run_dog(const DogOptions& o);
 
 }  // namespace gd::firmware

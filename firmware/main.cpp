@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   pano = app.get_subcommand("pano-calibrate");
   gd::firmware::CommandFn calibrate_fn = gd::firmware::add_calibrate_command(app);
   CLI::App* calibrate = app.get_subcommand("calibrate");
+  gd::firmware::add_console_command(app, commands);
   gd::firmware::add_device_commands(app, commands);
   gd::firmware::add_board_tools(app, commands);
   try {

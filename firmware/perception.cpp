@@ -30,13 +30,25 @@ Perception::Perception(const vision::PanoCalibration& cal, int curb_side, hal::E
   gm_->reset(vision::obstacle_window(cal_, rect.near_m, rect.far_ext_m, rect.half_width_m * rect.far_ext_m / rect.far_m));
   vision::build_geometric(cal_, *gm_);
   lut_->build(*gm_, *rays_, rect);
+  build_curb_side();
+  debug_ = std::getenv("GUIDEDOG_VISION_DEBUG") != nullptr;
+}
+
+void Perception::set_curb_side(int curb_side) {
+  const int side = curb_side >= 0 ? 1 : -1;
+  if (side == side_) return;
+  side_ = side;
+  build_curb_side();
+}
+
+void Perception::build_curb_side() {
+  // The curb grid and the ground window lie on the curb's side (fixed tables: rebuilt in place).
   vision::CurbWindowSpec spec;
   spec.side = side_;
   grid_->build(cal_, spec);
   ground_win_ = side_ > 0 ? vision::ground_window(cal_, spec.x0_m, spec.x1_m, spec.lat0_m, spec.lat1_m)
                           : vision::ground_window(cal_, spec.x0_m, spec.x1_m, -spec.lat1_m, -spec.lat0_m);
   ground_win_ = vision::clip_window(ground_win_, cal_.width_px, cal_.height_px);
-  debug_ = std::getenv("GUIDEDOG_VISION_DEBUG") != nullptr;
 }
 
 // The trainer says how far the curb is; its colour is what lies just beyond that on the ground grid

@@ -27,11 +27,15 @@ class Perception {
   Perception(const vision::PanoCalibration& cal, int curb_side, hal::ExposureRange range);
   // One frame. Sets exposure_request_ms > 0 when the camera should change its exposure.
   void process(const hal::FrameView& f, const mission::PerceptionRequest& req, mission::PerceptionResult& out, float& exposure_request_ms);
+  // The trainer's `curb left|right` while teaching: the curb window moves to that side (no heap).
+  void set_curb_side(int curb_side);
+  int curb_side() const { return side_; }
   const PerceptionCounters& counters() const { return n_; }
   const vision::PanoCalibration& calibration() const { return cal_; }
 
  private:
   void learn_curb_colour(const vision::RgbView& img, double lateral_m, mission::PerceptionResult& out);
+  void build_curb_side();
 
   vision::PanoCalibration cal_;
   int side_;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <sstream>
 
@@ -57,41 +58,63 @@ const char* teach_help() {
          "save                             end the route here and save it\n";
 }
 
-bool parse_teach_line(const std::string& line, TeachCommand& out, std::string& why) {
+namespace {
+// The next blank-separated token of `rest` (empty at the end); `rest` moves past it.
+std::string_view next_token(std::string_view& rest) {
+  std::size_t b = 0;
+  while (b < rest.size() && (rest[b] == ' ' || rest[b] == '\t' || rest[b] == '\r')) ++b;
+  std::size_t e = b;
+  while (e < rest.size() && rest[e] != ' ' && rest[e] != '\t' && rest[e] != '\r') ++e;
+  const std::string_view tok = rest.substr(b, e - b);
+  rest.remove_prefix(e);
+  return tok;
+}
+template <typename... A>
+bool fail(TeachWhy& why, const char* fmt, A... a) {
+  std::snprintf(why.data(), why.size(), fmt, a...);
+  return false;
+}
+int len(std::string_view v) { return static_cast<int>(std::min<std::size_t>(v.size(), 64)); }
+}  // namespace
+
+bool parse_teach_line(std::string_view line, TeachCommand& out, TeachWhy& why) {
   out = {};
-  std::string s = line.substr(0, line.find('#'));
-  std::istringstream in(s);
-  std::string verb;
-  if (!(in >> verb)) return true;  // blank or comment
+  why[0] = '\0';
+  std::string_view rest = line.substr(0, line.find('#'));
+  const std::string_view verb = next_token(rest);
+  if (verb.empty()) return true;  // blank or comment
   const VerbSpec* spec = nullptr;
   for (const VerbSpec& v : kVerbs)
     if (verb == v.name) spec = &v;
-  if (!spec) {
-    why = "unknown verb '" + verb + "' (help lists them)";
-    return false;
-  }
+  if (!spec) return fail(why, "unknown verb '%.*s' (help lists them)", len(verb), verb.data());
   out.verb = spec->verb;
   if (spec->text) {
-    std::string t;
-    if (!(in >> t)) { why = verb + ": needs a name"; return false; }
-    if (t.size() >= out.text.size()) { why = verb + ": name too long"; return false; }
-    std::memcpy(out.text.data(), t.c_str(), t.size() + 1);
-    if (spec->verb == TeachVerb::curb_side && t != "left" && t != "right") { why = "curb: left or right"; return false; }
+    const std::string_view t = next_token(rest);
+    if (t.empty()) return fail(why, "%s: needs a name", spec->name);
+    if (t.size() >= out.text.size()) return fail(why, "%s: name too long", spec->name);
+    std::memcpy(out.text.data(), t.data(), t.size());
+    out.text[t.size()] = '\0';
+    if (spec->verb == TeachVerb::curb_side && t != "left" && t != "right") return fail(why, "curb: left or right");
   }
   std::array<double, 4 * 8 + 1> nums{};
   int n = 0;
-  std::string tok;
-  while (in >> tok) {
+  for (std::string_view tok = next_token(rest); !tok.empty(); tok = next_token(rest)) {
+    // strtod needs a terminated string: a number longer than 31 characters is not one.
+    std::array<char, 32> buf{};
+    double x = 0;
     char* end = nullptr;
-    const double x = std::strtod(tok.c_str(), &end);
-    if (end == tok.c_str() || *end != '\0' || !std::isfinite(x)) { why = verb + ": '" + tok + "' is not a number"; return false; }
-    if (n >= spec->max_numbers) { why = verb + ": too many numbers"; return false; }
+    if (tok.size() < buf.size()) {
+      std::memcpy(buf.data(), tok.data(), tok.size());
+      x = std::strtod(buf.data(), &end);
+    }
+    if (!end || end == buf.data() || *end != '\0' || !std::isfinite(x)) return fail(why, "%s: '%.*s' is not a number", spec->name, len(tok), tok.data());
+    if (n >= spec->max_numbers) return fail(why, "%s: too many numbers", spec->name);
     nums[static_cast<std::size_t>(n++)] = x;
   }
-  if (n < spec->min_numbers) { why = verb + ": needs " + std::to_string(spec->min_numbers) + " numbers"; return false; }
+  if (n < spec->min_numbers) return fail(why, "%s: needs %d numbers", spec->name, spec->min_numbers);
   out.count = n;
   if (spec->verb == TeachVerb::obstacle_px) {
-    if ((n - 1) % 4 != 0) { why = "obstacle_px: CLEARANCE then groups of COL_A ROW_A COL_B ROW_B"; return false; }
+    if ((n - 1) % 4 != 0) return fail(why, "obstacle_px: CLEARANCE then groups of COL_A ROW_A COL_B ROW_B");
     out.v[0] = nums[0];
     for (int i = 1; i + 3 < n + 1 && i < n; i += 4)
       (void)out.pairs.push_back({nums[static_cast<std::size_t>(i)], nums[static_cast<std::size_t>(i + 1)], nums[static_cast<std::size_t>(i + 2)],
@@ -100,9 +123,9 @@ bool parse_teach_line(const std::string& line, TeachCommand& out, std::string& w
     for (int i = 0; i < n; ++i) out.v[static_cast<std::size_t>(i)] = nums[static_cast<std::size_t>(i)];
   }
   const bool positive = spec->verb == TeachVerb::sidewalk || spec->verb == TeachVerb::curb_colour || spec->verb == TeachVerb::follow_curb;
-  if (positive && !(out.v[0] > 0)) { why = verb + ": must be positive"; return false; }
-  if (spec->verb == TeachVerb::follow_curb && n > 1 && !(out.v[1] > 0.1 && out.v[1] < 5)) { why = "follow_curb: the held distance is 0.1-5 m"; return false; }
-  if (spec->verb == TeachVerb::exposure && out.v[0] < 0) { why = "exposure: 0 (dynamic) or a time in ms"; return false; }
+  if (positive && !(out.v[0] > 0)) return fail(why, "%s: must be positive", spec->name);
+  if (spec->verb == TeachVerb::follow_curb && n > 1 && !(out.v[1] > 0.1 && out.v[1] < 5)) return fail(why, "follow_curb: the held distance is 0.1-5 m");
+  if (spec->verb == TeachVerb::exposure && out.v[0] < 0) return fail(why, "exposure: 0 (dynamic) or a time in ms");
   return true;
 }
 
@@ -132,9 +155,9 @@ bool parse_teach_plan(const std::string& text, TeachPlan& out, std::string& why)
       continue;
     }
     TeachCommand c;
-    std::string w;
+    TeachWhy w{};
     if (!parse_teach_line(body, c, w)) {
-      why = "line " + std::to_string(ln) + ": " + w;
+      why = "line " + std::to_string(ln) + ": " + w.data();
       return false;
     }
     if (c.verb == TeachVerb::none) continue;
@@ -198,7 +221,9 @@ bool Teacher::add_node(const Node& n, std::int64_t now_ms) {
 
 void Teacher::fail(std::int64_t now_ms, const char* what) {
   ++stats_.errors;
-  say("line %d: %s", queue_[cur_].line, what);
+  // A verb from the console has no plan line.
+  if (queue_[cur_].line > 0) say("line %d: %s", queue_[cur_].line, what);
+  else say("%s", what);
   log_.add({EventKind::teach_error, now_ms, last_odo_, last_odo_, {}, queue_[cur_].line});
   finish_command();
 }
@@ -272,7 +297,8 @@ MissionTick Teacher::step_follow(std::int64_t now_ms, const Pose2& odo, const Pe
         if (!line_valid_) {
           fail(now_ms, "follow_curb: no curb in view where it was taught to be");
         } else {
-          say("line %d: follow_curb: the curb is not in view here; going on along the last curb line", c.line);
+          if (c.line > 0) say("line %d: follow_curb: the curb is not in view here; going on along the last curb line", c.line);
+          else say("follow_curb: the curb is not in view here; going on along the last curb line");
           if (hold_m_ > 0) d0_ = hold_m_;
           have_prev_ = false;
           sub_ = 1;

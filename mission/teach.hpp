@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <string_view>
 
 #include "fixed_vector.hpp"
 #include "guidance.hpp"
@@ -35,8 +36,10 @@ using TeachPlan = FixedVector<TeachCommand, kMaxTeachCommands>;
 
 // The verbs with their arguments, as the console prints them.
 const char* teach_help();
-// One line: a verb and its arguments; a blank or comment ('#') line gives verb none. False with the reason.
-bool parse_teach_line(const std::string& line, TeachCommand& out, std::string& why);
+// One line: a verb and its arguments; a blank or comment ('#') line gives verb none. False with the
+// reason. No heap: the trainer's console is read inside the loop.
+using TeachWhy = std::array<char, 128>;
+bool parse_teach_line(std::string_view line, TeachCommand& out, TeachWhy& why);
 // A plan file: "guidedog_teach 1" on its first line, then one verb per line. False with "line N: reason".
 bool parse_teach_plan(const std::string& text, TeachPlan& out, std::string& why);
 

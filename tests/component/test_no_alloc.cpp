@@ -8,6 +8,7 @@
 #include "hal/pioneer/arcos_base_link.hpp"
 #include "mission/handle_ui.hpp"
 #include "mission/state_machine.hpp"
+#include "mission/teach.hpp"
 #include "sim_dog.hpp"
 #include "task_loop.hpp"
 
@@ -23,6 +24,34 @@ TEST(NoAlloc, CountingWorks) {
   g_counting = false;
   delete v;
   EXPECT_GE(g_allocations.load(), 1);  // the counter itself can fail
+}
+
+// The trainer's console is read inside the loop (the trainer mode): a line and its reply, good or bad,
+// parse without the heap, and a bad one still says what is wrong.
+TEST(NoAlloc, AConsoleLineParsesWithoutTheHeap) {
+  struct Line { const char* text; bool ok; const char* says; };
+  const Line lines[] = {
+      {"follow_curb 3.5 1.1   # to the corner", true, ""},
+      {"obstacle_px 0.1 10 20 11 21 30 40 31 41", true, ""},
+      {"route a_much_longer_route_name_ok", true, ""},
+      {"fly_to_the_moon_with_a_very_long_verb_name_indeed 3", false, "unknown verb 'fly_to_the_moon"},
+      {"turn 1234567890123456789012345678901234567890", false, "is not a number"},
+      {"turn 9x", false, "turn: '9x' is not a number"},
+      {"route a_name_that_is_longer_than_thirty_one_chars", false, "route: name too long"},
+      {"learn_pole 1", false, "learn_pole: needs 2 numbers"},
+      {"curb up", false, "curb: left or right"},
+  };
+  for (const Line& l : lines) {
+    mission::TeachCommand c;
+    mission::TeachWhy why{};
+    g_allocations = 0;
+    g_counting = true;
+    const bool ok = mission::parse_teach_line(l.text, c, why);
+    g_counting = false;
+    EXPECT_EQ(g_allocations.load(), 0) << l.text;
+    EXPECT_EQ(ok, l.ok) << l.text << ": " << why.data();
+    EXPECT_NE(std::string(why.data()).find(l.says), std::string::npos) << l.text << ": " << why.data();
+  }
 }
 
 TEST(NoAlloc, SimulatedDogCycleIsAllocationFree) {

@@ -3,8 +3,16 @@
 // route, nor through a repeat that the user's stop button ends in a safe stop. Counted through a replaced operator new, armed by the firmware's own loop-start hook.
 #include <gtest/gtest.h>
 
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <thread>
 
 #include "../alloc_counter.hpp"
 #include "../test_files.hpp"
@@ -58,7 +66,37 @@ TEST(DogNoAlloc, AWholeTeachAndRepeatAllocateNothingAfterStartUp) {
   const std::string sm = test::slurp((dir / "stopped" / "mission.json").string());
   EXPECT_NE(sm.find("\"fault\": \"stop button\""), std::string::npos) << sm;
   EXPECT_NE(sm.find("\"final_state\": \"arrived\""), std::string::npos);
-  EXPECT_EQ(loops, 3);
+  // The trainer mode: a long press of select while waiting, then the trainer's verbs over the console
+  // socket (a client thread of raw system calls, so that it allocates nothing itself), taught and saved
+  // in the same loop: still without the heap (the route file is written after the loop).
+  firmware::DogOptions trainer = rep;
+  trainer.auto_go = false;
+  trainer.board.no_dynamic = true;
+  trainer.board.presses = "select@4:2600";
+  trainer.out_dir = (dir / "trainer").string();
+  trainer.console_socket = (dir / "console.sock").string();
+  trainer.max_time_s = 400;
+  const std::string sock = trainer.console_socket;
+  static const char kVerbs[] = "help\nbogus\nroute taught_here\ncurb left\nsidewalk 2.0\ncurb_colour 1.0\nfollow_curb 3.0\nsave\n";
+  std::thread client([path = sock.c_str()] {
+    sockaddr_un a{};
+    a.sun_family = AF_UNIX;
+    std::strncpy(a.sun_path, path, sizeof(a.sun_path) - 1);
+    struct stat st {};
+    for (int i = 0; i < 600 && ::stat(path, &st) != 0; ++i) ::usleep(50000);
+    const int fd = ::socket(AF_UNIX, SOCK_STREAM, 0);
+    if (fd < 0 || ::connect(fd, reinterpret_cast<const sockaddr*>(&a), sizeof(a)) != 0) return;
+    (void)::send(fd, kVerbs, sizeof(kVerbs) - 1, MSG_NOSIGNAL);
+    char buf[1024];
+    while (::read(fd, buf, sizeof(buf)) > 0) {
+    }
+    ::close(fd);
+  });
+  EXPECT_EQ(firmware::run_dog(trainer), 8);
+  client.join();
+  EXPECT_EQ(g_allocations.load(), 0) << "heap allocations inside the loop in the trainer mode";
+  EXPECT_TRUE(fs::exists(dir / "state" / "routes" / "taught_here.route.json"));
+  EXPECT_EQ(loops, 4);
   // The repeat did the work that is being counted: it arrived, having fixed its position at a landmark.
   const std::string m = test::slurp((dir / "repeat" / "mission.json").string());
   EXPECT_NE(m.find("\"final_state\": \"arrived\""), std::string::npos);

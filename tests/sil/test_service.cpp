@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "../test_files.hpp"
+#include "mission/route_file.hpp"
 
 namespace gd {
 namespace {
@@ -214,7 +215,12 @@ TEST(Service, TheLinuxBoardTakesItsStateDirectoryFromTheConfiguration) {
   EXPECT_NE(test::slurp(out).find("base.baud: 1234"), std::string::npos) << test::slurp(out);
 }
 
-TEST(Service, ALongPressOfSelectHandsTheDogToTheTrainer) {
+// The trainer mode inside the running firmware: waiting for go, the user holds select for 2.6 s; the dog
+// stays at rest and listens on its console socket; the trainer's `guidedog console` (over ssh) sends
+// teach verbs, the same loop teaches them, and `save` ends the run with exit 8 (the unit restarts the
+// firmware on it, which then repeats the new route). `abort` ends the trainer mode without saving and
+// the dog waits for the user again; a short press of select is a route step, not the trainer mode.
+TEST(Service, ALongPressOfSelectIsTheTrainerModeTaughtFromTheConsole) {
   const fs::path dir = test::temp_path("gd_trainer_mode");
   fs::remove_all(dir);
   fs::create_directories(dir);
@@ -225,18 +231,42 @@ TEST(Service, ALongPressOfSelectHandsTheDogToTheTrainer) {
   sh(kBin + " teach --scene short --width 640 --no-dynamic --plan " + (dir / "plan").string() + " --state-dir " + state + " --out " +
      (dir / "teach").string() + " --quiet > " + log + " 2>&1");  // 5 is fine: a landmark it could not learn at this size
   ASSERT_TRUE(fs::exists(dir / "state/routes/short.route.json")) << test::slurp(log);
-  // Waiting for go, the user holds select for 2.6 s: the trainer mode. The dog does not move, the firmware
-  // says so and ends with 7 (the unit neither fails nor restarts on it).
-  const std::string run = kBin + " run --scene short --width 640 --no-dynamic --state-dir " + state + " --out " + (dir / "run").string();
-  EXPECT_EQ(sh(run + " --press select@4:2600 --max-time 30 > " + log + " 2>&1"), 7) << test::slurp(log);
-  const std::string out = test::slurp(log);
-  EXPECT_NE(out.find("trainer mode: handing the dog to the trainer"), std::string::npos) << out;
-  EXPECT_NE(out.find("travelled 0.0 m"), std::string::npos) << out;
+  const std::string sock = (dir / "console.sock").string(), client = (dir / "client.txt").string();
+  const std::string run = kBin + " run --scene short --width 640 --no-dynamic --state-dir " + state + " --out " + (dir / "run").string() +
+                          " --console-socket " + sock;
+  // The trainer connects once the socket is there (the stepped clock runs ahead of the wall clock).
+  auto trainer = [&](const std::string& lines) {
+    { std::ofstream(dir / "verbs") << lines; }
+    return "(for i in $(seq 100); do [ -S " + sock + " ] && break; sleep 0.1; done; " + kBin + " console --socket " + sock + " < " +
+           (dir / "verbs").string() + " > " + client + " 2>&1) & ";
+  };
+  const std::string verbs = "help\nbogus 1\nroute corner\ncurb left\nsidewalk 2.0\ncurb_colour 1.0\nfollow_curb 3.0\nsave\n";
+  EXPECT_EQ(sh(trainer(verbs) + run + " --press select@4:2600 --max-time 600 > " + log + " 2>&1; rc=$?; wait; exit $rc"), 8) << test::slurp(log);
+  const std::string out = test::slurp(log), said = test::slurp(client);
+  EXPECT_NE(out.find("trainer mode: teaching from the console"), std::string::npos) << out;
+  EXPECT_NE(said.find("follow_curb DISTANCE_M"), std::string::npos) << said;  // help
+  EXPECT_NE(said.find("unknown verb 'bogus'"), std::string::npos) << said;     // a typo is answered, not fatal
+  EXPECT_NE(said.find("curb_following at (3.0"), std::string::npos) << said;   // the follow taught a node 3 m on
+  EXPECT_NE(said.find("trainer mode ended"), std::string::npos) << said;
+  mission::Route taught;
+  const mission::RouteStatus st = mission::load_route((dir / "state/routes/corner.route.json").string(), taught);
+  ASSERT_TRUE(st.ok) << st.reason;
+  ASSERT_EQ(taught.nodes.size(), 3u);
+  EXPECT_NEAR(taught.nodes[1].pose.x_m, 3.0, 0.15);
+  EXPECT_TRUE(fs::exists(dir / "state/routes/short.route.json"));  // the other route is still there
+  EXPECT_FALSE(fs::exists(sock));                                  // the socket goes with the trainer mode
+  // Abort: nothing saved, the dog waits for the user again (the run goes on to its time limit, at rest).
+  fs::remove(dir / "state/routes/corner.route.json");
+  EXPECT_EQ(sh(trainer("route other\nabort\n") + run + " --press select@4:2600 --max-time 60 > " + log + " 2>&1; rc=$?; wait; exit $rc"), 3) << test::slurp(log);
+  EXPECT_NE(test::slurp(log).find("trainer mode ended without saving; waiting for the user"), std::string::npos) << test::slurp(log);
+  EXPECT_NE(test::slurp(log).find("travelled 0.0 m"), std::string::npos) << test::slurp(log);
+  EXPECT_FALSE(fs::exists(dir / "state/routes/other.route.json"));
   // A short press of select is a route step, not the trainer mode: the run goes on to its time limit.
   EXPECT_EQ(sh(run + " --press select@4:300 --max-time 8 > " + log + " 2>&1"), 3) << test::slurp(log);
   EXPECT_EQ(test::slurp(log).find("trainer mode"), std::string::npos);
   const std::string unit = test::slurp(kSrc + "/hal/linux/systemd/guidedog.service");
-  EXPECT_NE(unit.find("RestartPreventExitStatus=6 7"), std::string::npos);
+  EXPECT_NE(unit.find("RestartForceExitStatus=8"), std::string::npos);
+  EXPECT_NE(unit.find("--console-socket /run/guidedog/console.sock"), std::string::npos);
 }
 
 // TARGET=user@host flash.sh against a stand-in dog: ssh runs the command here, systemctl "starts" the
