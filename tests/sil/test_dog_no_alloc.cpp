@@ -1,6 +1,6 @@
 // The whole firmware (dog.cpp: task table, state machine, vision, teach, repeat, handle) on the simulated
 // dog: after start-up, nothing allocates on the heap through a whole teach and a whole repeat of the short
-// route, nor through a repeat that the user's stop button ends in a safe stop. Counted through a replaced operator new, armed by the firmware's own loop-start hook.
+// route, nor through a repeat that the user's stop button ends in a safe stop, nor in the trainer mode. Counted through a replaced operator new, armed by the firmware's own loop-start hook.
 #include <gtest/gtest.h>
 
 #include <sys/socket.h>
@@ -66,10 +66,43 @@ TEST(DogNoAlloc, AWholeTeachAndRepeatAllocateNothingAfterStartUp) {
   const std::string sm = test::slurp((dir / "stopped" / "mission.json").string());
   EXPECT_NE(sm.find("\"fault\": \"stop button\""), std::string::npos) << sm;
   EXPECT_NE(sm.find("\"final_state\": \"arrived\""), std::string::npos);
-  // The trainer mode: a long press of select while waiting, then the trainer's verbs over the console
-  // socket (a client thread of raw system calls, so that it allocates nothing itself), taught and saved
-  // in the same loop: still without the heap (the route file is written after the loop).
-  firmware::DogOptions trainer = rep;
+  EXPECT_EQ(loops, 3);
+  // The repeat did the work that is being counted: it arrived, having fixed its position at a landmark.
+  const std::string m = test::slurp((dir / "repeat" / "mission.json").string());
+  EXPECT_NE(m.find("\"final_state\": \"arrived\""), std::string::npos);
+  EXPECT_EQ(m.find("\"landmark_fixes\": 0,"), std::string::npos);
+}
+
+
+// The trainer mode: a long press of select while the dog waits at the start of a route, then the
+// trainer's verbs over the console socket (a client thread of raw system calls, so that it allocates
+// nothing itself), taught and saved in the same loop: no heap either (the route file is written after
+// the loop). Its own test: a route to wait at is taught first, quickly.
+TEST(DogNoAlloc, TheTrainerModeTaughtFromTheConsoleAllocatesNothing) {
+  const fs::path dir = test::temp_path("gd_trainer_no_alloc");
+  fs::remove_all(dir);
+  fs::create_directories(dir / "state");
+  ASSERT_TRUE(vision::save_calibration((dir / "state" / "calibration.json").string(), firmware::calibrate_at_sim_site()).ok);
+  {
+    std::ofstream f(dir / "tiny.plan");
+    f << "guidedog_teach 1\nroute tiny\ncurb left\nsidewalk 2.0\ncurb_colour 1.0\nfollow_curb 1.0\nsave\n";
+  }
+  long loops = 0;
+  auto arm = [&] { g_allocations = 0; g_counting = true; ++loops; };
+  auto disarm = [] { g_counting = false; };
+  firmware::DogOptions teach;
+  teach.mode = firmware::DogOptions::Mode::teach;
+  teach.board.scene = "short";
+  teach.board.no_dynamic = true;
+  teach.teach_plan = (dir / "tiny.plan").string();
+  teach.state_dir = (dir / "state").string();
+  teach.out_dir = (dir / "teach").string();
+  teach.quiet = true;
+  ASSERT_EQ(firmware::run_dog(teach), 0);
+  teach.on_loop_start = arm;
+  teach.on_loop_end = disarm;
+  firmware::DogOptions trainer = teach;
+  trainer.mode = firmware::DogOptions::Mode::repeat;
   trainer.auto_go = false;
   trainer.board.no_dynamic = true;
   trainer.board.presses = "select@4:2600";
@@ -96,11 +129,7 @@ TEST(DogNoAlloc, AWholeTeachAndRepeatAllocateNothingAfterStartUp) {
   client.join();
   EXPECT_EQ(g_allocations.load(), 0) << "heap allocations inside the loop in the trainer mode";
   EXPECT_TRUE(fs::exists(dir / "state" / "routes" / "taught_here.route.json"));
-  EXPECT_EQ(loops, 4);
-  // The repeat did the work that is being counted: it arrived, having fixed its position at a landmark.
-  const std::string m = test::slurp((dir / "repeat" / "mission.json").string());
-  EXPECT_NE(m.find("\"final_state\": \"arrived\""), std::string::npos);
-  EXPECT_EQ(m.find("\"landmark_fixes\": 0,"), std::string::npos);
+  EXPECT_EQ(loops, 1);
 }
 
 }  // namespace
