@@ -100,6 +100,8 @@ struct Dog {
   mission::Route* taught = nullptr;     // the route being taught (teach run or trainer mode)
   mission::Route* trainer_route = nullptr;
   bool trainer_mode = false, trainer_abort = false;
+  bool trainer_moved = false;       // aborted after the dog had moved: the run ends (exit 9) to start over
+  mission::Pose2 trainer_start_odo;  // the odometry when the trainer mode began
   bool select_suppressed = false;
   std::int64_t connected_ms = -1, finish_at_ms = -1, start_cue_ms = -1, last_frame_ms = 0, last_print_ms = 0;
   std::int64_t resume_at_ms = -1;  // the user's go after a safe stop: the starting cue plays first
@@ -156,6 +158,7 @@ struct Dog {
           d->trainer_abort = true;  // back to waiting for the user at the first update
         } else {
           d->trainer_mode = true;
+          d->trainer_start_odo = d->odometry();
           d->trainer->begin(*d->trainer_route, now_ms);
           d->teacher = d->trainer;
           std::printf("  %7.2f s  trainer mode: teaching from the console (guidedog console --socket %s)\n", now_ms * 1e-3, d->console.path());
@@ -192,12 +195,24 @@ struct Dog {
     void exit(std::int64_t now_ms) override {
       if (!d->trainer_mode && !d->trainer_abort) return;
       if (d->trainer_abort) {
-        // Aborted (or refused): nothing taught is kept; the dog waits for the user again.
+        // Aborted (or refused): nothing taught is kept; the dog waits for the user again, where the
+        // route it was waiting at starts. Moved by the teaching, it no longer stands there (the route's
+        // estimate begins at the odometry's origin): the run ends, and the restarted firmware waits
+        // for the dog to be put at a route's start, as after boot.
+        const mission::Pose2 p = d->odometry();
+        const bool moved = d->trainer_mode && (std::hypot(p.x_m - d->trainer_start_odo.x_m, p.y_m - d->trainer_start_odo.y_m) > 0.1 ||
+                                               std::abs(p.heading_rad - d->trainer_start_odo.heading_rad) > 5 * kDeg);
         d->teacher = nullptr;
         d->trainer_mode = d->trainer_abort = false;
         d->console.close();
         d->cues.play(mission::Cue::acknowledged, now_ms);
-        std::printf("  %7.2f s  trainer mode ended without saving; waiting for the user\n", now_ms * 1e-3);
+        if (moved) {
+          d->trainer_moved = true;
+          d->finish_at_ms = now_ms + 1000;
+          std::printf("  %7.2f s  trainer mode ended without saving; the dog was moved: the firmware starts over (put it at a route's start)\n", now_ms * 1e-3);
+        } else {
+          std::printf("  %7.2f s  trainer mode ended without saving; waiting for the user\n", now_ms * 1e-3);
+        }
         std::fflush(stdout);
       } else if (d->teacher && d->teacher->saved()) {
         d->console.reply("guidedog: the route is saved when the run ends (then the firmware restarts and repeats it)\n");
@@ -750,6 +765,7 @@ int run_dog(const DogOptions& o) {
   if (o.mode == Mode::scripted) rc = fault ? 4 : (dog.finished && sm.state() == mission::State::arrived) ? 0 : 3;
   if (terminated && !fault && o.mode != Mode::teach) rc = 0;  // a stop the service manager asked for is a clean exit
   if (taught_in_trainer_mode && rc == 0) rc = 8;  // the service restarts on it and repeats the new route
+  if (dog.trainer_moved && !fault) rc = 9;       // ... and starts over on this one
   if (log) {
     nlohmann::json ev = nlohmann::json::array();
     for (const mission::MissionEvent& e : log->events)

@@ -33,7 +33,8 @@ struct DogOptions {
 
 // Exit codes: 0 done (arrived, or the route taught and saved), 3 time limit, 4 a fault (safe stop),
 // 5 teaching finished with errors (the route saved without what failed), 6 nothing to do (no route),
-// 8 a route taught and saved in the trainer mode of a repeat run (the service restarts to repeat it).
+// 8 a route taught and saved in the trainer mode of a repeat run (the service restarts to repeat it),
+// 9 the trainer mode aborted after the dog had moved (the service restarts: the dog is put at a start).
 int run_dog(const DogOptions& o);
 
 }  // namespace gd::firmware

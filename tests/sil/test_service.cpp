@@ -261,11 +261,21 @@ TEST(Service, ALongPressOfSelectIsTheTrainerModeTaughtFromTheConsole) {
   EXPECT_NE(test::slurp(log).find("trainer mode ended without saving; waiting for the user"), std::string::npos) << test::slurp(log);
   EXPECT_NE(test::slurp(log).find("travelled 0.0 m"), std::string::npos) << test::slurp(log);
   EXPECT_FALSE(fs::exists(dir / "state/routes/other.route.json"));
+  // Abort after the teaching moved the dog: it no longer stands where the route starts, so the run ends
+  // with 9 (the unit restarts it to wait for the dog to be put at a start), nothing saved.
+  // (abort is taken at once, so the trainer sends it once the follow has taught its node)
+  const std::string moved_then_abort = "(for i in $(seq 100); do [ -S " + sock + " ] && break; sleep 0.1; done; " +
+                                       "(printf 'route other\\ncurb left\\nsidewalk 2.0\\ncurb_colour 1.0\\nfollow_curb 2.0\\n'; " +
+                                       "for i in $(seq 1200); do grep -q 'curb_following at' " + client + " && break; sleep 0.1; done; echo abort) | " +
+                                       kBin + " console --socket " + sock + " > " + client + " 2>&1) & ";
+  EXPECT_EQ(sh(moved_then_abort + run + " --press select@4:2600 --max-time 900 > " + log + " 2>&1; rc=$?; wait; exit $rc"), 9) << test::slurp(log);
+  EXPECT_NE(test::slurp(log).find("the dog was moved: the firmware starts over"), std::string::npos) << test::slurp(log);
+  EXPECT_FALSE(fs::exists(dir / "state/routes/other.route.json"));
   // A short press of select is a route step, not the trainer mode: the run goes on to its time limit.
   EXPECT_EQ(sh(run + " --press select@4:300 --max-time 8 > " + log + " 2>&1"), 3) << test::slurp(log);
   EXPECT_EQ(test::slurp(log).find("trainer mode"), std::string::npos);
   const std::string unit = test::slurp(kSrc + "/hal/linux/systemd/guidedog.service");
-  EXPECT_NE(unit.find("RestartForceExitStatus=8"), std::string::npos);
+  EXPECT_NE(unit.find("RestartForceExitStatus=8 9"), std::string::npos);
   EXPECT_NE(unit.find("--console-socket /run/guidedog/console.sock"), std::string::npos);
 }
 
