@@ -279,6 +279,33 @@ TEST(Service, ALongPressOfSelectIsTheTrainerModeTaughtFromTheConsole) {
   EXPECT_NE(unit.find("--console-socket /run/guidedog/console.sock"), std::string::npos);
 }
 
+// `guidedog teach --console`: the verbs typed on standard input (here piped). On the stress street the
+// curb is gray and on the right (hal/sim/scenes/stress.yaml): `curb right` must move the curb window there
+// before the colour is learned (it used to stay on the left, where no verb had been read at start-up,
+// and the dog learned what lies 1 m to its left, hue 65-94 deg, as the curb and followed it).
+TEST(Service, TeachingFromTheConsoleLearnsTheCurbOnTheSideTheTrainerSays) {
+  const fs::path dir = test::temp_path("gd_teach_console");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string state = (dir / "state").string(), log = (dir / "log.txt").string();
+  ASSERT_EQ(sh(kBin + " sim-calibrate --state-dir " + state + " --width 640 > " + log + " 2>&1"), 0) << test::slurp(log);
+  const std::string verbs = "route right_side\ncurb right\nsidewalk 2.0\ncurb_colour 1.0\nfollow_curb 2.0\nsave\n";
+  { std::ofstream(dir / "verbs") << verbs; }
+  ASSERT_EQ(sh(kBin + " teach --console --scene stress --width 640 --no-dynamic --state-dir " + state + " --out " + (dir / "teach").string() +
+               " < " + (dir / "verbs").string() + " > " + log + " 2>&1"),
+            0)
+      << test::slurp(log);
+  mission::Route r;
+  const mission::RouteStatus st = mission::load_route((dir / "state/routes/right_side.route.json").string(), r);
+  ASSERT_TRUE(st.ok) << st.reason;
+  EXPECT_EQ(r.curb_side, -1);
+  ASSERT_GE(r.nodes.size(), 2u);
+  const mission::ColourParams& c = r.nodes[1].params.colour;
+  EXPECT_TRUE(c.any_hue) << "learned a coloured curb: hue " << c.h_min_deg << "-" << c.h_max_deg;
+  EXPECT_LT(c.s_max, 0.1);  // gray
+  EXPECT_NEAR(r.nodes[1].pose.x_m, 2.0, 0.1);
+}
+
 // TARGET=user@host flash.sh against a stand-in dog: ssh runs the command here, systemctl "starts" the
 // installed binary (its check-config must pass) and journalctl reports what that printed at error priority.
 struct FakeDog {
