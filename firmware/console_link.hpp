@@ -33,6 +33,11 @@ class ConsoleLink {
   // To the trainer (the connected client, or standard output); a reply that does not fit the socket
   // now is dropped rather than waited for: the loop never blocks on the trainer.
   void reply(std::string_view text);
+  void reply_line(std::string_view prefix, std::string_view text) {  // prefix, text and a newline
+    reply(prefix);
+    reply(text);
+    reply("\n");
+  }
   // Ends the trainer mode: the client is told and disconnected, the socket file removed.
   void close();
 

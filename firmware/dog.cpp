@@ -183,9 +183,7 @@ struct Dog {
         std::printf("  %7.2f s  teach: %s\n", now_ms * 1e-3, d->teacher->message());
         std::fflush(stdout);
         if (d->trainer_mode) {
-          d->console.reply("teach: ");
-          d->console.reply(d->teacher->message());
-          d->console.reply("\n");
+          d->console.reply_line("teach: ", d->teacher->message());
         }
       }
       if (!t.fire) return false;
@@ -350,9 +348,7 @@ struct Dog {
     mission::TeachCommand cmd;
     mission::TeachWhy why{};
     if (!mission::parse_teach_line(line, cmd, why)) {
-      x.console.reply("teach: ");
-      x.console.reply(why.data());
-      x.console.reply("\n");
+      x.console.reply_line("teach: ", why.data());
       return;
     }
     if (cmd.verb == mission::TeachVerb::none) return;

@@ -24,26 +24,30 @@ namespace gd {
 namespace {
 namespace fs = std::filesystem;
 
-TEST(DogNoAlloc, AWholeTeachAndRepeatAllocateNothingAfterStartUp) {
-  const fs::path dir = test::temp_path("gd_dog_no_alloc");
+// A fresh state directory with the simulated calibration, a teach plan `plan_text`, and the options
+// of a quiet teaching of it on the short street (without its pedestrians and boxes).
+firmware::DogOptions teach_on_short_street(const fs::path& dir, const std::string& plan_text) {
   fs::remove_all(dir);
   fs::create_directories(dir / "state");
-  ASSERT_TRUE(vision::save_calibration((dir / "state" / "calibration.json").string(), firmware::calibrate_at_sim_site()).ok);
-  {
-    std::ofstream f(dir / "short.plan");
-    f << firmware::teach_plan_for_scene("short", 0);
-  }
-  long loops = 0;
-  auto arm = [&] { g_allocations = 0; g_counting = true; ++loops; };
-  auto disarm = [] { g_counting = false; };
+  EXPECT_TRUE(vision::save_calibration((dir / "state" / "calibration.json").string(), firmware::calibrate_at_sim_site()).ok);
+  { std::ofstream(dir / "teach.plan") << plan_text; }
   firmware::DogOptions teach;
   teach.mode = firmware::DogOptions::Mode::teach;
   teach.board.scene = "short";
   teach.board.no_dynamic = true;
-  teach.teach_plan = (dir / "short.plan").string();
+  teach.teach_plan = (dir / "teach.plan").string();
   teach.state_dir = (dir / "state").string();
   teach.out_dir = (dir / "teach").string();
   teach.quiet = true;
+  return teach;
+}
+
+TEST(DogNoAlloc, AWholeTeachAndRepeatAllocateNothingAfterStartUp) {
+  const fs::path dir = test::temp_path("gd_dog_no_alloc");
+  firmware::DogOptions teach = teach_on_short_street(dir, firmware::teach_plan_for_scene("short", 0));
+  long loops = 0;
+  auto arm = [&] { g_allocations = 0; g_counting = true; ++loops; };
+  auto disarm = [] { g_counting = false; };
   teach.on_loop_start = arm;
   teach.on_loop_end = disarm;
   ASSERT_EQ(firmware::run_dog(teach), 0);
@@ -80,24 +84,11 @@ TEST(DogNoAlloc, AWholeTeachAndRepeatAllocateNothingAfterStartUp) {
 // the loop). Its own test: a route to wait at is taught first, quickly.
 TEST(DogNoAlloc, TheTrainerModeTaughtFromTheConsoleAllocatesNothing) {
   const fs::path dir = test::temp_path("gd_trainer_no_alloc");
-  fs::remove_all(dir);
-  fs::create_directories(dir / "state");
-  ASSERT_TRUE(vision::save_calibration((dir / "state" / "calibration.json").string(), firmware::calibrate_at_sim_site()).ok);
-  {
-    std::ofstream f(dir / "tiny.plan");
-    f << "guidedog_teach 1\nroute tiny\ncurb left\nsidewalk 2.0\ncurb_colour 1.0\nfollow_curb 1.0\nsave\n";
-  }
+  firmware::DogOptions teach =
+      teach_on_short_street(dir, "guidedog_teach 1\nroute tiny\ncurb left\nsidewalk 2.0\ncurb_colour 1.0\nfollow_curb 1.0\nsave\n");
   long loops = 0;
   auto arm = [&] { g_allocations = 0; g_counting = true; ++loops; };
   auto disarm = [] { g_counting = false; };
-  firmware::DogOptions teach;
-  teach.mode = firmware::DogOptions::Mode::teach;
-  teach.board.scene = "short";
-  teach.board.no_dynamic = true;
-  teach.teach_plan = (dir / "tiny.plan").string();
-  teach.state_dir = (dir / "state").string();
-  teach.out_dir = (dir / "teach").string();
-  teach.quiet = true;
   ASSERT_EQ(firmware::run_dog(teach), 0);
   teach.on_loop_start = arm;
   teach.on_loop_end = disarm;
