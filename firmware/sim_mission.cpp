@@ -263,8 +263,22 @@ std::string mission_report(const ReportOptions& o) {
     const double pass = rules.half_width_m + rules.avoid_margin_m;
     double end_s = 0, end_l = 0;
     world.route_coords(rep.back().x, rep.back().y, end_s, end_l);
+    // What the map keeps the dog clear of, by the truth: raised sewer covers with the plan's avoidance
+    // distance (teach_plan_for_scene's 0.10 m), hydrants, poles. A way past a box through one of them is
+    // no way (stress variant 1017: a box 0.8 m past a sewer cover).
+    struct Keep { double s, l, r; };
+    std::vector<Keep> keep;
+    auto add_keep = [&](const sim::Vec2& p, double r) {
+      double sm = 0, lm = 0;
+      world.route_coords(p.x, p.y, sm, lm);
+      keep.push_back({sm, side * lm, r});
+    };
+    for (const auto& c : scene.sewers)
+      if (c.handle_height_m >= 0.03) add_keep(c.pos_gcs, 0.5 * c.diameter_m + 0.10);
+    for (const auto& h : scene.hydrants) add_keep(h.pos_gcs, 0.5 * h.body_diameter_m);
+    for (const auto& p : scene.poles) add_keep(p.pos_gcs, 0.5 * p.diameter_m);
     for (const sim::Box& b : scene.boxes) {
-      double lo = 1e9, hi = -1e9, s_lo = 1e9;
+      double lo = 1e9, hi = -1e9, s_lo = 1e9, s_hi = -1e9;
       for (const double cx : {-0.5, 0.5})
         for (const double cy : {-0.5, 0.5}) {
           const double x = b.pos_gcs.x + cx * b.length_m * std::cos(b.yaw_rad) - cy * b.width_m * std::sin(b.yaw_rad);
@@ -274,6 +288,7 @@ std::string mission_report(const ReportOptions& o) {
           lo = std::min(lo, side * lm);  // lateral toward the curb positive
           hi = std::max(hi, side * lm);
           s_lo = std::min(s_lo, sm);
+          s_hi = std::max(s_hi, sm);
         }
       // Where the taught path ran there (toward the curb positive).
       double path_l = 0, best = 1e9;
@@ -282,8 +297,16 @@ std::string mission_report(const ReportOptions& o) {
         world.route_coords(q.x, q.y, sm, lm);
         if (std::abs(sm - s_lo) < best) { best = std::abs(sm - s_lo); path_l = side * lm; }
       }
-      const bool away_ok = lo - pass >= path_l - (route.free_m - rules.half_width_m);
-      const bool curb_ok = half - (hi + pass) >= route.dist1_m + rules.curb_band_margin_m;
+      // The dog's detour: a line beside the box from 0.6 m before it to 0.6 m after it.
+      auto clear_at = [&](double l) {
+        for (const Keep& k : keep) {
+          const double ds = std::max({0.0, s_lo - 0.6 - k.s, k.s - (s_hi + 0.6)});
+          if (std::hypot(ds, k.l - l) - k.r - rules.half_width_m < 0.05) return false;
+        }
+        return true;
+      };
+      const bool away_ok = lo - pass >= path_l - (route.free_m - rules.half_width_m) && clear_at(lo - pass);
+      const bool curb_ok = half - (hi + pass) >= route.dist1_m + rules.curb_band_margin_m && clear_at(hi + pass);
       const bool passage = away_ok || curb_ok;
       boxes.push_back({{"s_m", s_lo}, {"lateral_m", {lo, hi}}, {"passage", passage}});
       // Waiting in front of it at the end (within 2.5 m before it).

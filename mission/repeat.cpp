@@ -58,7 +58,7 @@ bool Repeat::begin(const Route& route, std::string& why) {
   touched_.clear();
   touched_next_ = last_touch_ = 0;
   last_seen_ms_ = -1;
-  last_seen_moving_ = stepping_back_ = stepped_back_ = stopped_on_detour_ = false;
+  last_seen_moving_ = stepping_back_ = stepped_back_ = stopped_on_detour_ = curb_barred_ = false;
   first_sight_ms_ = -1;
   awaiting_second_ = false;
   avoided_n_ = 0;
@@ -173,6 +173,26 @@ MissionTick Repeat::resume(std::int64_t now_ms) {
 }
 
 Vec2 Repeat::segment_start() const { return k_ > 0 ? wps_[k_ - 1].pos : wps_[0].pos; }
+
+const Node* Repeat::curb_node_near(const Vec2& p) const {
+  // The taught curb node nearest to p: its line is the curb there (the curb bends at the route's bends).
+  // None within reach: no curb was taught there (a blind segment).
+  const Node* best = nullptr;
+  double best_d = cfg_.curb_node_reach_m;
+  for (const Node& n : route_->nodes) {
+    if (n.curb_distance_m <= 0) continue;
+    const double d = norm(sub(pos_of(n.pose), p));
+    if (d < best_d) { best_d = d; best = &n; }
+  }
+  return best;
+}
+
+double Repeat::curb_room_m(const Node& n, const Vec2& p) const {
+  const Line2 l = line_from_measurement(n.pose, n.curb_heading_rad, n.curb_distance_m, route_->curb_side);
+  double th = 0, d = 0;
+  measure_line(l, Pose2{p.x, p.y, 0}, route_->curb_side, th, d);
+  return d;
+}
 
 void Repeat::set_request_for_drive() {
   req_ = {};
@@ -475,20 +495,32 @@ bool Repeat::plan_detour_around(const Pose2& est, const InWay* obs, std::size_t 
     along_lo = std::min(along_lo, near_along);
     along_hi = std::max(along_hi, near_along + obs[i].depth_m);
   }
-  const int cn = wps_[k_].curb_node;
   const int side = route_->curb_side;
-  const double curb_d = cn >= 0 ? route_->nodes[static_cast<std::size_t>(cn)].curb_distance_m : route_->dist2_m;
   const double pass = cfg_.half_width_m + cfg_.avoid_margin_m;  // from its edge to the body's centre line
   const double along_p = dot(sub(pos_of(est), a), u);
   // Fig 6.15: beside it on the side away from the curb unless that leaves the sidewalk, else toward the
   // curb if the safe band allows; and neither way may touch what the map knows (a hydrant, a pole).
+  // Both limits are distances from the taught curb line, not offsets from this segment: the segment
+  // may itself be a way around a fixed obstacle, already toward the curb (stress variant 1017 planned
+  // its detour 0.49 m from the curb so, beside a sewer cover, and rubbed along the curb 19 times).
   const double away = -side;
-  const double lim_away = route_->free_m - cfg_.half_width_m, lim_curb = curb_d - route_->dist1_m - cfg_.curb_band_margin_m;
+  const double room_min = route_->dist1_m + cfg_.curb_band_margin_m;
   for (const double dir : {away, static_cast<double>(side)}) {
+    if (dir == side && curb_barred_) continue;
     const double off = (dir > 0 ? lat_hi : lat_lo) + dir * pass;
-    if (dir * off > (dir == away ? lim_away : lim_curb)) continue;
     const Vec2 pre = add_scaled(add_scaled(a, u, std::max(along_p + 0.3, along_lo - 0.6)), nn, off);
     const Vec2 post = add_scaled(add_scaled(a, u, along_hi + 0.6), nn, off);
+    bool on_sidewalk = true;
+    for (const Vec2& p : {pre, post}) {
+      if (const Node* cn = curb_node_near(p)) {
+        const double room = curb_room_m(*cn, p);
+        on_sidewalk = on_sidewalk && room >= room_min && room <= cn->curb_distance_m + route_->free_m - cfg_.half_width_m;
+      } else {
+        // No curb taught near (a blind crossing): the band does not bind; the sidewalk's width from the path.
+        on_sidewalk = on_sidewalk && dir * off <= (dir == away ? route_->free_m - cfg_.half_width_m : route_->dist2_m - room_min);
+      }
+    }
+    if (!on_sidewalk) continue;
     if (map_clearance(pos_of(est), pre) < 0.05 || map_clearance(pre, post) < 0.05 || !return_clear(post)) continue;
     detour_.clear();
     (void)detour_.push_back(pre);
@@ -511,6 +543,7 @@ void Repeat::next_waypoint(std::int64_t now_ms, MissionTick& t) {
   const Pose2 est = pe_.estimate(odo_);
   log_.add({EventKind::node_reached, now_ms, est, est, w.pos, w.node});
   phase_ms_ = now_ms;
+  curb_barred_ = false;
   frames_ = found_ = 0;
   if (k_ + 1 == wps_.size()) {
     phase_ = RepeatPhase::arrived;
@@ -695,6 +728,22 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
       if (fresh && w.curb_node >= 0 && fresh->curb_found && fresh->exposure_settled)
         curb_update(now_ms, odometry, *fresh, route_->nodes[static_cast<std::size_t>(w.curb_node)], cfg_.curb_gain);
       const Pose2 e = pe_.estimate(odometry);
+      // The curb seen inside Dist1 on a detour: the plan was made on an estimate that was off across
+      // the sidewalk. Stop there rather than step nearer to the road.
+      const bool too_near_curb = fresh && fresh->curb_found && w.curb_node >= 0 && fresh->curb_distance_m < route_->dist1_m;
+      if (too_near_curb) {
+        // The estimate (or the map) is off across the sidewalk by more than the band's margin, and a fix
+        // the gate refuses cannot say which: no way around toward the curb from here until the next
+        // waypoint; away from it, or wait.
+        curb_barred_ = true;
+        stopped_on_detour_ = true;
+        phase_ = RepeatPhase::blocked;
+        phase_ms_ = now_ms;
+        ++stats_.blocked;
+        t.cue = Cue::blocked_waiting;
+        log_.add({EventKind::blocked, now_ms, e, e, pos_of(e), -1});
+        break;
+      }
       if (fresh && obstacle_in_way(e, *fresh, cfg_.obstacle_blocked_m)) {
         (void)remember_seen(e, *fresh, now_ms, false);
         stopped_on_detour_ = true;

@@ -50,6 +50,7 @@ struct RepeatConfig {
   double same_thing_m = 1.2;         // ... and at most this far apart are the same thing
   double step_back_m = 0.4;          // too near to look at again and no way around: back this far, then look
   double map_known_m = 0.35;         // a sighting this close to a hydrant, pole or fixed obstacle of the map is that
+  double curb_node_reach_m = 4.0;    // a taught curb line describes the curb this far from its node
   int start_frames = 12;             // frames to confirm the start pose before telling the user
   bool use_landmarks = true;         // false: the same run without position fixes (for comparison)
 };
@@ -117,6 +118,8 @@ class Repeat {
   bool plan_detour(const Pose2& est, const InWay* obs, std::size_t n);
   bool plan_detour_around(const Pose2& est, const InWay* obs, std::size_t n);  // all of obs, nothing else seen
   double map_clearance(const Vec2& p0, const Vec2& p1) const;
+  const Node* curb_node_near(const Vec2& p) const;          // null where no curb was taught near p
+  double curb_room_m(const Node& n, const Vec2& p) const;  // from n's taught curb line to p, toward the sidewalk
   bool return_clear(const Vec2& post) const;  // the way back onto the route from a detour's last node
   Vec2 segment_start() const;
   bool bend_in_view(const Pose2& est) const;  // the route turns within the curb window's reach ahead
@@ -171,6 +174,7 @@ class Repeat {
   int frames_ = 0, found_ = 0, retry_ = 0;
   bool turning_ = false, look_first_ = false, bumped_ = false, avoiding_ = false, backing_off_ = false, stepping_back_ = false, stepped_back_ = false,
        stopped_on_detour_ = false;  // blocked on the way around something: it is still beside the dog
+  bool curb_barred_ = false;  // the curb seen inside Dist1 on a detour: none toward it until the next waypoint
   Vec2 avoided_c_;
   double avoided_r_ = 0;
   // What the detour being driven goes around (up to what plan_detour was given): still there when the

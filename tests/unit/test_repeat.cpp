@@ -349,6 +349,63 @@ TEST(Repeat, AWayAroundTowardTheCurbKeepsTheBandMarginOutsideDist1) {
   }
 }
 
+// The same band beside a fixed obstacle: the taught path steps toward the curb around a sewer cover
+// (right of the path, the sidewalk narrow on the right), and a box stands on that avoidance segment.
+// The band is the distance from the taught curb line, not an offset from the segment the dog is on
+// (which is already 0.29 m toward the curb): stress variant 1017 planned its detour from such a segment
+// 0.49 m from the curb (Dist1 0.53 m) and rubbed along the curb. A table: the box leaves the band's room
+// (the dog goes around and arrives) or 4 cm less (it waits, never nearer the curb than the band).
+TEST(Repeat, AWayAroundOnAnAvoidanceSegmentKeepsTheBandFromTheCurbItself) {
+  const RepeatConfig cfg;
+  Node cover;
+  cover.type = NodeType::fixed_obstacle;
+  cover.pose = {15, -0.3, 0};
+  cover.radius_m = 0.4f;
+  const double dist1 = 0.45, lim = kCurbY - dist1 - cfg.curb_band_margin_m;  // the centre's limit, y
+  struct Case {
+    double box_hi_y;  // the box's edge toward the curb
+    bool passes;
+  };
+  for (const Case c : {Case{lim - cfg.half_width_m - cfg.avoid_margin_m - 0.04, true}, Case{lim - cfg.half_width_m - cfg.avoid_margin_m + 0.04, false}}) {
+    Route with = straight_route_with(cover);
+    with.dist1_m = static_cast<float>(dist1);
+    with.free_m = 0.2f;
+    Repeat rep(cfg);
+    start(rep, with);
+    ASSERT_EQ(rep.waypoint_count(), 4u + 2u);  // the cover's avoidance nodes, toward the curb
+    Truth t;
+    t.box = true;
+    t.box_c = {15.9, c.box_hi_y - t.box_r};
+    t.watch = {cover.pose.x_m, cover.pose.y_m};
+    const RunResult r = drive(rep, t, 120);
+    EXPECT_EQ(r.arrived, c.passes) << "box edge at y " << c.box_hi_y;
+    EXPECT_GT(t.min_curb, dist1 + cfg.curb_band_margin_m - 0.03) << "box edge at y " << c.box_hi_y;
+    EXPECT_GT(t.min_box_clear, cfg.half_width_m + 0.05);
+    EXPECT_GT(t.min_watch - cfg.half_width_m, 0.3 + 0.05) << "the body went over the cover";
+    if (!c.passes) {
+      EXPECT_GE(r.blocked_cues, 1);
+    }
+  }
+}
+
+// On a detour toward the curb the camera sees the curb inside Dist1: the estimate was off across the
+// sidewalk (here the curb juts out 0.3 m from x = 11 on, beyond what a curb fix takes while stepping
+// around). The dog stops there and waits rather than step nearer to the road.
+TEST(Repeat, TheCurbSeenInsideTheBandOnADetourStopsTheDog) {
+  const RepeatConfig cfg;
+  const Route route = straight_route(false, 0.2f, 0.45f);
+  Repeat rep(cfg);
+  start(rep, route);
+  Truth t;
+  t.box = true;
+  t.box_c = {13.0, 0.40 - cfg.half_width_m - cfg.avoid_margin_m - t.box_r};  // passed at y 0.40 (allowed: 0.47)
+  const RunResult r = drive(rep, t, 60, true, [](Truth& w) { w.curb_offset = w.pose.x_m > 11.0 ? -0.3 : 0.0; });
+  EXPECT_FALSE(r.arrived);
+  EXPECT_GE(r.blocked_cues, 1);
+  EXPECT_GT(t.min_curb, 0.45 - 0.05);  // the limit: Dist1 minus 5 cm
+  EXPECT_GT(t.min_box_clear, cfg.half_width_m + 0.05);
+}
+
 // Nearing a bend, the curb window sees the next leg's curb, turned by the bend: refused by the gate,
 // and in a row of agreeing refusals like a curb the estimate had lost. Taken as a re-acquisition it
 // turned the estimate by the bend's angle and the dog drove into the curb (default variant 1003: a
