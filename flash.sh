@@ -65,9 +65,11 @@ case "${1:-}" in
     install_tree "$stage/root" "$bin"
     tar -C "$stage/root" -czf "$stage/guidedog.tgz" .
     echo "flash.sh: copying to $host"
-    $ssh_cmd "$host" "cat > /tmp/guidedog-flash.tgz" < "$stage/guidedog.tgz"
+    # A name of its own on the dog: two flashes at once (or two tests) must not overwrite each other's tree.
+    remote_tgz=$($ssh_cmd "$host" "mktemp /tmp/guidedog-flash.XXXXXX") || { echo "flash.sh: cannot make a file on $host" >&2; exit 1; }
+    $ssh_cmd "$host" "cat > $remote_tgz" < "$stage/guidedog.tgz"
     echo "flash.sh: installing and restarting guidedog on $host"
-    if $ssh_cmd "$host" "$sudo sh -s -- /tmp/guidedog-flash.tgz; rc=\$?; rm -f /tmp/guidedog-flash.tgz; exit \$rc" < toolchain/remote_install.sh; then
+    if $ssh_cmd "$host" "$sudo sh -s -- $remote_tgz; rc=\$?; rm -f $remote_tgz; exit \$rc" < toolchain/remote_install.sh; then
       echo "flash.sh: $host runs the new firmware"
     else
       echo "flash.sh: the new firmware did not come up on $host (rolled back where it could)" >&2
