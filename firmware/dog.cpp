@@ -19,6 +19,7 @@
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <span>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -27,6 +28,7 @@
 #include "drive_plan.hpp"
 #include "hal/linux/service_notify.hpp"
 #include "hal/pioneer/arcos_base_link.hpp"
+#include "hal/pioneer/sonar_ring.hpp"
 #include "mission/handle_ui.hpp"
 #include "mission/repeat.hpp"
 #include "mission/route_file.hpp"
@@ -140,6 +142,20 @@ struct Dog {
     link.set_velocity(t.cmd.v_m_s, t.cmd.w_rad_s);
     if (t.cue != mission::Cue::none) cues.play(t.cue, now_ms);
   }
+  // The front array's readings of the last 300 ms that echoed (5 m: nothing), as vehicle-frame points.
+  std::array<mission::Vec2, arcos::kFrontSonars> echoes{};
+  std::span<const mission::Vec2> front_echoes(std::int64_t now_ms) {
+    std::size_t n = 0;
+    const auto& sonar = link.state().sonar;
+    for (int i = 0; i < arcos::kFrontSonars; ++i) {
+      const hal::SonarRange& r = sonar[static_cast<std::size_t>(i)];
+      if (r.at_us < 0 || now_ms * 1000 - r.at_us > 300000 || r.range_m >= arcos::kSonarMaxRangeM - 0.01) continue;
+      double x = 0, y = 0;
+      arcos::sonar_point(arcos::kP3dxSonars[static_cast<std::size_t>(i)], r.range_m, x, y);
+      echoes[n++] = {x, y};
+    }
+    return {echoes.data(), n};
+  }
   const mission::PerceptionResult* take_fresh() {
     if (!fresh) return nullptr;
     fresh = false;
@@ -226,6 +242,7 @@ struct Dog {
     bool update(std::int64_t now_ms, mission::Trigger& fire) override {
       if (!d->repeat) return d->scripted(now_ms, fire);
       d->repeat->set_bumped(d->link.state().stalled);
+      d->repeat->set_near_echoes(d->front_echoes(now_ms));
       const mission::MissionTick t = d->repeat->update(now_ms, d->odometry(), d->take_fresh());
       d->apply(t, now_ms);
       if (t.fire && !d->o.quiet && t.trigger != mission::Trigger::avoided)

@@ -528,6 +528,7 @@ bool Repeat::plan_detour_around(const Pose2& est, const InWay* obs, std::size_t 
     detour_i_ = 0;
     detour_from_ = pos_of(est);
     avoiding_ = true;
+    detour_toward_curb_ = dir == side;
     const double mid_along = 0.5 * (along_lo + along_hi), mid_lat = 0.5 * (lat_lo + lat_hi);
     avoided_c_ = add_scaled(add_scaled(a, u, mid_along), nn, mid_lat);
     avoided_r_ = 0.5 * std::hypot(along_hi - along_lo, lat_hi - lat_lo);
@@ -593,6 +594,22 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
     remember_touch(est);
     ++stats_.bumps;
     ++stats_.blocked;
+    t.cue = Cue::blocked_waiting;
+    if (was_driving) {
+      t.fire = true;
+      t.trigger = Trigger::obstacle;
+    }
+    log_.add({EventKind::blocked, now_ms, est, est, pos_of(est), -1});
+    return t;
+  }
+  // Something right in front, where the camera cannot look: stop, tell the user, wait and look again.
+  if ((phase_ == RepeatPhase::drive || phase_ == RepeatPhase::avoid) && near_gap_m() < cfg_.near_stop_m) {
+    const bool was_driving = phase_ == RepeatPhase::drive;
+    stopped_on_detour_ = phase_ == RepeatPhase::avoid;
+    phase_ = RepeatPhase::blocked;
+    phase_ms_ = now_ms;
+    ++stats_.blocked;
+    ++stats_.near_stops;
     t.cue = Cue::blocked_waiting;
     if (was_driving) {
       t.fire = true;
@@ -728,9 +745,11 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
       if (fresh && w.curb_node >= 0 && fresh->curb_found && fresh->exposure_settled)
         curb_update(now_ms, odometry, *fresh, route_->nodes[static_cast<std::size_t>(w.curb_node)], cfg_.curb_gain);
       const Pose2 e = pe_.estimate(odometry);
-      // The curb seen inside Dist1 on a detour: the plan was made on an estimate that was off across
-      // the sidewalk. Stop there rather than step nearer to the road.
-      const bool too_near_curb = fresh && fresh->curb_found && w.curb_node >= 0 && fresh->curb_distance_m < route_->dist1_m;
+      // The curb seen inside Dist1 on a detour toward it: the plan was made on an estimate that was off
+      // across the sidewalk. Stop there rather than step nearer to the road. (On a detour away from the
+      // curb such a sighting is something else: stopping for it made stress variant 1005 re-plan from a
+      // drifting memory until it drove into the box.)
+      const bool too_near_curb = fresh && fresh->curb_found && w.curb_node >= 0 && detour_toward_curb_ && fresh->curb_distance_m < route_->dist1_m;
       if (too_near_curb) {
         // The estimate (or the map) is off across the sidewalk by more than the band's margin, and a fix
         // the gate refuses cannot say which: no way around toward the curb from here until the next
@@ -928,7 +947,22 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
       break;
     }
   }
+  // No faster than the base can stop from before an echo ahead comes within the stop distance.
+  if ((phase_ == RepeatPhase::drive || phase_ == RepeatPhase::avoid) && t.cmd.v_m_s > 0) {
+    const double room = std::max(0.0, near_gap_m() - cfg_.near_stop_m);
+    t.cmd.v_m_s = std::min(t.cmd.v_m_s, std::sqrt(2 * cfg_.base_decel_m_s2 * room));
+  }
   return t;
+}
+
+double Repeat::near_gap_m() const {
+  // On the last leg, what stands beyond the route's end (a door, a wall) is where the dog stops anyway.
+  double beyond_m = 1e9;
+  if (route_ && k_ + 1 == wps_.size() && phase_ == RepeatPhase::drive) beyond_m = norm(sub(wps_[k_].pos, pos_of(pe_.estimate(odo_)))) + cfg_.half_length_m + 0.05;
+  double gap = 1e9;
+  for (const Vec2& p : near_)
+    if (p.x > 0 && p.x < beyond_m && std::abs(p.y) < cfg_.half_width_m + cfg_.near_side_m) gap = std::min(gap, p.x - cfg_.half_length_m);
+  return gap;
 }
 
 }  // namespace gd::mission

@@ -4,6 +4,7 @@
 // the sidewalk (Fig 6.15) or waited for. Pure: time, odometry and perception results are arguments.
 #pragma once
 #include <initializer_list>
+#include <span>
 #include <cstdint>
 #include <string>
 
@@ -50,6 +51,12 @@ struct RepeatConfig {
   double same_thing_m = 1.2;         // ... and at most this far apart are the same thing
   double step_back_m = 0.4;          // too near to look at again and no way around: back this far, then look
   double map_known_m = 0.35;         // a sighting this close to a hydrant, pole or fixed obstacle of the map is that
+  // The base's sonar, nearer than the camera can look (its obstacle window starts 0.8 m ahead): an echo
+  // inside the body's width this close ahead of its front stops the dog (a person who stepped in front
+  // of it and waits there); farther, the speed is what the base can stop from before that.
+  double near_stop_m = 0.25;
+  double near_side_m = 0.05;         // the width looked at: the body's and this much more each side
+  double base_decel_m_s2 = 0.3;      // the base's deceleration (ARCOS default; the firmware does not change it)
   double curb_node_reach_m = 4.0;    // a taught curb line describes the curb this far from its node
   int start_frames = 12;             // frames to confirm the start pose before telling the user
   bool use_landmarks = true;         // false: the same run without position fixes (for comparison)
@@ -60,7 +67,7 @@ const char* to_string(RepeatPhase p);
 
 struct RepeatStats {
   int landmark_fixes = 0, landmarks_missed = 0, landmark_rejected = 0;
-  int obstacles_avoided = 0, blocked = 0, bumps = 0, moving_waits = 0;
+  int obstacles_avoided = 0, blocked = 0, bumps = 0, moving_waits = 0, near_stops = 0;
   int curb_fixes = 0, curb_rejected = 0, curb_reacquired = 0, curb_calibrations = 0;
 };
 
@@ -86,6 +93,12 @@ class Repeat {
   // The base reports its wheels stalled against something (a touch the camera did not see): stop, tell
   // the user, wait and look again, as when blocked.
   void set_bumped(bool stalled) { bumped_ = stalled; }
+  // The front sonar's fresh echoes as points in the vehicle frame (x ahead, y left), for the next tick.
+  void set_near_echoes(std::span<const Vec2> points_v) {
+    near_.clear();
+    for (const Vec2& p : points_v)
+      if (!near_.push_back(p)) break;
+  }
   RepeatPhase phase() const { return phase_; }
   bool start_confirmed() const { return phase_ != RepeatPhase::confirm_start; }
   Pose2 estimate(const Pose2& odometry) const { return pe_.estimate(odometry); }
@@ -174,7 +187,9 @@ class Repeat {
   int frames_ = 0, found_ = 0, retry_ = 0;
   bool turning_ = false, look_first_ = false, bumped_ = false, avoiding_ = false, backing_off_ = false, stepping_back_ = false, stepped_back_ = false,
        stopped_on_detour_ = false;  // blocked on the way around something: it is still beside the dog
-  bool curb_barred_ = false;  // the curb seen inside Dist1 on a detour: none toward it until the next waypoint
+  FixedVector<Vec2, 16> near_;  // sonar echoes, vehicle frame
+  double near_gap_m() const;     // from the body's front to the nearest echo inside its width; 1e9: none
+  bool curb_barred_ = false, detour_toward_curb_ = false;  // the curb seen inside Dist1 on a detour: none toward it until the next waypoint
   Vec2 avoided_c_;
   double avoided_r_ = 0;
   // What the detour being driven goes around (up to what plan_detour was given): still there when the

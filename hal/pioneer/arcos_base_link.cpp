@@ -184,6 +184,10 @@ void ArcosBaseLink::on_packet(const arcos::Packet& p, std::int64_t now_us) {
         state_.battery_v = (s.optional_fields >= 1 ? s.battery_x10_dv : s.battery_dv) * 0.1;
         state_.motors_enabled = (s.flags & 1) != 0;
         state_.stalled = (s.stall_bumpers & 0x0101) != 0;
+        for (int i = 0; i < s.sonar_count; ++i) {
+          const arcos::SonarReading& r = s.sonar[static_cast<std::size_t>(i)];
+          if (r.number < hal::kMaxSonars) state_.sonar[r.number] = {r.range_mm * 1e-3, now_us};  // RangeConvFactor 1.0
+        }
         state_.connected = true;
         state_.last_sip_us = now_us;
         ++state_.sips;

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "hal/pioneer/sip.hpp"
+#include "hal/pioneer/sonar_ring.hpp"
 #include "noise.hpp"
 #include "world.hpp"
 
@@ -315,8 +316,18 @@ void PioneerSim::send_sip(std::int64_t now_us) {
   s.battery_dv = static_cast<std::uint8_t>(battery_dv_);
   s.stall_bumpers = stalled_ ? 0x0101 : 0;
   s.flags = static_cast<std::uint16_t>((motors_enabled_ ? 1 : 0) | 0x1E);
-  s.sonar_count = 16;
-  for (int i = 0; i < 16; ++i) s.sonar[i] = {static_cast<std::uint8_t>(i), 5000};  // no sonar model: max range
+  // All 16 transducers every SIP, ranged in the world from the true pose (a real ring fires in turn and
+  // reports a few per SIP; AMRISim without a map reports 5000 mm, as here without a world).
+  s.sonar_count = static_cast<std::uint8_t>(arcos::kP3dxSonars.size());
+  const double c = std::cos(true_pose_.heading_rad), sn = std::sin(true_pose_.heading_rad);
+  for (std::size_t i = 0; i < arcos::kP3dxSonars.size(); ++i) {
+    const arcos::SonarMount& m = arcos::kP3dxSonars[i];
+    double range_m = arcos::kSonarMaxRangeM;
+    if (world_)
+      range_m = world_->sonar_range_m(true_pose_.x_m + c * m.x_m - sn * m.y_m, true_pose_.y_m + sn * m.x_m + c * m.y_m, arcos::kSonarHeightM,
+                                      true_pose_.heading_rad + m.heading_deg * kDeg, arcos::kSonarHalfBeamDeg * kDeg, arcos::kSonarMaxRangeM);
+    s.sonar[i] = {static_cast<std::uint8_t>(i), static_cast<std::uint16_t>(std::lround(range_m * 1000))};
+  }
   s.digin = 0xFF;
   s.digout = 0xFF;
   s.optional_fields = 9;

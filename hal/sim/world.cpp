@@ -577,4 +577,35 @@ bool World::footprint_collides(const Pose2& pose, double hl, double hw, double c
   return false;
 }
 
+double World::sonar_range_m(double x_m, double y_m, double z_m, double heading_rad, double half_beam_rad, double max_m) const {
+  // 7 directions across the cone and 3 up and down; a prim's bounding circle outside the cone or beyond
+  // the range is skipped before any ray.
+  constexpr int kAcross = 7, kUp = 3;
+  const Vec3f o{static_cast<float>(x_m), static_cast<float>(y_m), static_cast<float>(z_m)};
+  double best = max_m;
+  for (int i = 0; i < static_cast<int>(prims_.size()); ++i) {
+    if (i == robot_prim_ || i == robot_prim_ + 1) continue;
+    const Prim& p = prims_[i];
+    const double top = p.kind == PrimKind::sphere ? p.cz + p.r : p.z1;
+    if (top <= 0.02) continue;  // the ground and what is painted or flush on it
+    const double dx = p.bx - x_m, dy = p.by - y_m, d = std::hypot(dx, dy);
+    if (d - p.br > best) continue;
+    if (d > p.br) {
+      const double off = std::abs(std::remainder(std::atan2(dy, dx) - heading_rad, 2 * kPi));
+      if (off - std::asin(std::min(1.0, p.br / d)) > half_beam_rad) continue;
+    }
+    for (int a = 0; a < kAcross; ++a) {
+      const double az = heading_rad + half_beam_rad * (2.0 * a / (kAcross - 1) - 1.0);
+      for (int e = 0; e < kUp; ++e) {
+        const double el = half_beam_rad * (e - 1);
+        const Vec3f dir{static_cast<float>(std::cos(el) * std::cos(az)), static_cast<float>(std::cos(el) * std::sin(az)), static_cast<float>(std::sin(el))};
+        Hit h;
+        h.t = static_cast<float>(best);
+        if (intersect(p, o, dir, 1e-3f, h, i)) best = std::min(best, static_cast<double>(h.t));
+      }
+    }
+  }
+  return best;
+}
+
 }  // namespace gd::sim

@@ -81,6 +81,10 @@ class World {
   bool footprint_collides(const Pose2& pose, double half_len_m, double half_wid_m, double clearance_m,
                           int& object_id) const;
   int robot_object_id() const { return robot_obj_; }
+  // A sonar transducer at (x, y, z) pointing along heading_rad (GCS): the range to the nearest surface
+  // in its cone (rays over the half beam, across and up and down), max_m if none. The ground, painted
+  // markings and the robot's own body do not echo; every other surface echoes (no specular misses).
+  double sonar_range_m(double x_m, double y_m, double z_m, double heading_rad, double half_beam_rad, double max_m) const;
   ObjectInfo object_info(int id) const { return id >= 0 && id < static_cast<int>(objects_.size()) ? objects_[static_cast<std::size_t>(id)] : ObjectInfo{}; }
 
  private:

@@ -8,7 +8,9 @@
 #include <cmath>
 #include <functional>
 #include <string>
+#include <vector>
 
+#include "hal/pioneer/sonar_ring.hpp"
 #include "mission/repeat.hpp"
 
 namespace gd::mission {
@@ -114,6 +116,9 @@ struct Truth {
   Vec2 rect_lo{6.0, -0.45}, rect_hi{6.4, 0.1};
   double seen_y_min = -1e9;
   double blind_m = 0.5;  // the obstacle window's near edge ahead (the real one starts at 0.8 m)
+  bool camera_sees_box = true;  // false: only the sonar does (it stands where the camera cannot look)
+  bool sonar = false;           // the front sonar ring ranges the round box
+  std::vector<Vec2> echoes_v;
   double curb_offset = 0;  // the curb somewhere else than taught (start confirmation)
   // Or the sidewalk bends left by bend_rad at x = 10 (bent_route()): the curb beyond the bend is the
   // line 1 m left of the second leg, and the curb window (0.9-2.5 m ahead) sees it from 2 m before the
@@ -174,7 +179,7 @@ struct Truth {
       r.landmark_found = true;
       r.landmark_v = to_vehicle(pose, {11.7, 0.72});
     }
-    if (req.obstacle && box) {
+    if (req.obstacle && box && camera_sees_box) {
       const Vec2 c = to_vehicle(pose, box_c);
       const double d = std::hypot(c.x, c.y);
       if (c.x > blind_m && c.x < 3.0 && std::abs(c.y) < 0.8 + box_r) {
@@ -202,6 +207,23 @@ struct Truth {
   }
 };
 
+// The front array's echoes from the round box: a transducer whose cone reaches it ranges its nearest
+// surface; the point is on the axis, as the firmware makes it.
+void sonar_echoes(Truth& t) {
+  t.echoes_v.clear();
+  if (!t.sonar || !t.box) return;
+  for (int i = 0; i < arcos::kFrontSonars; ++i) {
+    const arcos::SonarMount& m = arcos::kP3dxSonars[static_cast<std::size_t>(i)];
+    const Vec2 c = to_vehicle(t.pose, t.box_c);
+    const double dx = c.x - m.x_m, dy = c.y - m.y_m, d = std::hypot(dx, dy);
+    const double off = std::abs(wrap_angle(std::atan2(dy, dx) - m.heading_deg * kPi / 180));
+    if (d <= t.box_r || off - std::asin(std::min(1.0, t.box_r / d)) > arcos::kSonarHalfBeamDeg * kPi / 180) continue;
+    Vec2 p;
+    arcos::sonar_point(m, d - t.box_r, p.x, p.y);
+    t.echoes_v.push_back(p);
+  }
+}
+
 struct RunResult {
   int ticks = 0, missed_cues = 0, avoid_cues = 0, blocked_cues = 0;
   bool arrived = false;
@@ -215,6 +237,8 @@ RunResult drive(Repeat& rep, Truth& t, double max_s = 200, bool go = true, const
   for (int k = 0; k < static_cast<int>(max_s * 20); ++k) {
     const std::int64_t now = k * 50;
     if (world) world(t);
+    sonar_echoes(t);
+    rep.set_near_echoes(t.echoes_v);
     PerceptionResult r;
     const bool fresh = k % 5 == 0;
     if (fresh) r = t.see(rep.request(), frame++);
@@ -404,6 +428,41 @@ TEST(Repeat, TheCurbSeenInsideTheBandOnADetourStopsTheDog) {
   EXPECT_GE(r.blocked_cues, 1);
   EXPECT_GT(t.min_curb, 0.45 - 0.05);  // the limit: Dist1 minus 5 cm
   EXPECT_GT(t.min_box_clear, cfg.half_width_m + 0.05);
+}
+
+// A person steps in front of the dog where the camera cannot look (its obstacle window starts 0.8 m
+// ahead) and waits there: the front sonar stops the dog short of them, the user is told, and once the
+// person has stepped aside the dog goes on and arrives. A table: the camera blind to them the whole way
+// (only the sonar), or seeing them too (then it may also step around them): never a touch.
+TEST(Repeat, SomeoneStandingRightInFrontIsSeenByTheSonarAndWaitedFor) {
+  const RepeatConfig cfg;
+  for (const bool camera : {false, true}) {
+    const Route route = straight_route(false);
+    Repeat rep(cfg);
+    start(rep, route);
+    Truth t;
+    t.box = true;
+    t.sonar = true;
+    t.camera_sees_box = camera;
+    t.box_r = 0.225;
+    t.box_c = {1e3, 0};  // not there yet
+    int stood_ms = 0;
+    bool stepped_in = false;
+    const RunResult r = drive(rep, t, 120, true, [&](Truth& w) {
+      // 0.5 m ahead of the dog's front once it is past x = 5; steps aside after standing there 4 s.
+      if (!stepped_in && w.pose.x_m > 5.0) {
+        w.box_c = {w.pose.x_m + cfg.half_length_m + 0.5 + w.box_r, w.pose.y_m};
+        stepped_in = true;
+      }
+      if (stepped_in && (stood_ms += 50) > 4000) w.box_c.y = -1.5;
+    });
+    EXPECT_TRUE(r.arrived) << (camera ? "camera and sonar" : "sonar only");
+    if (!camera) {
+      EXPECT_GE(rep.stats().near_stops, 1);
+      EXPECT_GE(r.blocked_cues, 1);
+    }
+    EXPECT_GT(t.min_box_clear, cfg.half_length_m + 0.1) << (camera ? "camera and sonar" : "sonar only");
+  }
 }
 
 // Nearing a bend, the curb window sees the next leg's curb, turned by the bend: refused by the gate,

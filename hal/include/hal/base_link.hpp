@@ -1,5 +1,6 @@
 // The mobile base as the firmware sees it: velocity commands out, odometry and status in.
 #pragma once
+#include <array>
 #include <cstdint>
 
 #include "hal/status.hpp"
@@ -10,6 +11,14 @@ struct OdometryPose {
   double x_m = 0, y_m = 0, heading_rad = 0;  // robot odometry frame (reset at connect)
 };
 
+// One sonar transducer's last reading, by the number the robot gives it (its place on the body is the
+// robot's: hal/pioneer/sonar_ring.hpp for the P3-DX).
+struct SonarRange {
+  double range_m = 0;
+  std::int64_t at_us = -1;  // when it arrived; -1: never (a robot with its sonar off sends none)
+};
+inline constexpr int kMaxSonars = 16;
+
 struct BaseState {
   bool connected = false;        // handshake done and SIPs arriving
   bool motors_enabled = false;
@@ -18,6 +27,7 @@ struct BaseState {
   double left_vel_m_s = 0, right_vel_m_s = 0;
   double rotvel_rad_s = 0;
   double battery_v = 0;
+  std::array<SonarRange, kMaxSonars> sonar{};
   std::uint32_t sips = 0;
   std::int64_t last_sip_us = 0;
 };
