@@ -9,6 +9,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -144,9 +145,15 @@ struct Dog {
   }
   // The front array's readings of the last 300 ms that echoed (5 m: nothing), as vehicle-frame points.
   std::array<mission::Vec2, arcos::kFrontSonars> echoes{};
+  bool sonar_warned = false;
   std::span<const mission::Vec2> front_echoes(std::int64_t now_ms) {
     std::size_t n = 0;
     const auto& sonar = link.state().sonar;
+    if (!sonar_warned && link.state().sips > 20 && std::all_of(sonar.begin(), sonar.end(), [](const hal::SonarRange& r) { return r.at_us < 0; })) {
+      // A base with its sonar off or without a ring: the dog still sees from 0.8 m on, not nearer.
+      std::printf("  %7.2f s  warning: the base sends no sonar readings: nothing nearer than the camera's window is seen\n", now_ms * 1e-3);
+      sonar_warned = true;
+    }
     for (int i = 0; i < arcos::kFrontSonars; ++i) {
       const hal::SonarRange& r = sonar[static_cast<std::size_t>(i)];
       if (r.at_us < 0 || now_ms * 1000 - r.at_us > 300000 || r.range_m >= arcos::kSonarMaxRangeM - 0.01) continue;

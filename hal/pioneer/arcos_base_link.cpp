@@ -136,6 +136,7 @@ void ArcosBaseLink::on_packet(const arcos::Packet& p, std::int64_t now_us) {
       (void)arcos::decode_identity(p, identity_);  // names are for the log; a robot without them still drives
       send(arcos::command_int(arcos::OPEN, 1));
       send(arcos::command_int(arcos::ENABLE, 1));
+      send(arcos::command_int(arcos::SONAR, 1));  // on at OPEN on a P3 already; a robot left with it off is not
       send(arcos::command_int(arcos::SETV, static_cast<int>(cfg_.max_vel_m_s * 1000)));
       send(arcos::command_int(arcos::SETRV, static_cast<int>(cfg_.max_rotvel_rad_s * 180 / kPi)));
       phase_ = Phase::running;

@@ -187,8 +187,12 @@ void PioneerSim::handle(const arcos::Packet& p, std::int64_t now_us) {
       send_config();
       ++configs_;
       break;
+    case arcos::SONAR:
+      // The protocol document (3.x): SONAR 0 sets the SIP's sonar count to 0 and clears flag bits 1-4.
+      if (has_arg) sonar_on_ = arg != 0;
+      break;
     default:
-      break;  // SONAR, ENCODER, HOSTBAUD, BATTERYINFO, SAY...: accepted and ignored, like AMRISim
+      break;  // ENCODER, HOSTBAUD, BATTERYINFO, SAY...: accepted and ignored, like AMRISim
   }
 }
 
@@ -315,12 +319,12 @@ void PioneerSim::send_sip(std::int64_t now_us) {
   s.right_vel_mm_s = static_cast<std::int16_t>(std::lround((v_m_s_ + w_rad_s_ * params_.wheelbase_m / 2) * 1000));
   s.battery_dv = static_cast<std::uint8_t>(battery_dv_);
   s.stall_bumpers = stalled_ ? 0x0101 : 0;
-  s.flags = static_cast<std::uint16_t>((motors_enabled_ ? 1 : 0) | 0x1E);
+  s.flags = static_cast<std::uint16_t>((motors_enabled_ ? 1 : 0) | (sonar_on_ ? 0x1E : 0));
   // All 16 transducers every SIP, ranged in the world from the true pose (a real ring fires in turn and
   // reports a few per SIP; AMRISim without a map reports 5000 mm, as here without a world).
-  s.sonar_count = static_cast<std::uint8_t>(arcos::kP3dxSonars.size());
+  s.sonar_count = sonar_on_ ? static_cast<std::uint8_t>(arcos::kP3dxSonars.size()) : 0;
   const double c = std::cos(true_pose_.heading_rad), sn = std::sin(true_pose_.heading_rad);
-  for (std::size_t i = 0; i < arcos::kP3dxSonars.size(); ++i) {
+  for (std::size_t i = 0; i < s.sonar_count; ++i) {
     const arcos::SonarMount& m = arcos::kP3dxSonars[i];
     double range_m = arcos::kSonarMaxRangeM;
     if (world_)

@@ -77,6 +77,7 @@ class PioneerSim {
     return {target_v_, target_w_, target_heading_, heading_mode_, max_v_, max_w_, accel_, decel_, rot_accel_, rot_decel_};
   }
   void set_battery_dv(int dv) { battery_dv_ = dv; }
+  bool sonar_on() const { return sonar_on_; }
   void set_true_pose(const Pose2& p) { true_pose_ = p; }
 
   // Direct drive for tests of the physics (bypasses the serial protocol, same controller).
@@ -90,6 +91,7 @@ class PioneerSim {
   void physics(double dt);
 
   const World* world_;
+  bool sonar_on_ = true;  // ARCOS default at OPEN
   BaseParams params_;
   Odometry err_;
   std::uint64_t rng_;

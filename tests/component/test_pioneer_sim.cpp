@@ -138,6 +138,26 @@ TEST_F(RobotSide, SipsEvery100msReadBackByAnIndependentDecoder) {
   EXPECT_NEAR(last.th * 0.001534, robot_.odometry_pose().heading_rad, 0.002);
 }
 
+// The protocol document: SONAR 0 sets the SIP's sonar count to 0 and clears flag bits 1-4; SONAR 1 back.
+TEST_F(RobotSide, SonarOffSendsNoReadingsAndClearsTheArrayFlags) {
+  connect();
+  auto first_sip = [&](const std::vector<std::uint8_t>& out) {
+    const auto pk = packets(out);
+    EXPECT_FALSE(pk.empty());
+    return pk.empty() ? DocSip{} : doc_decode(pk.front());
+  };
+  send(hex("FA FB 06 1C 3B 00 00 1C 3B"));  // SONAR 0, the document's golden bytes
+  DocSip s = first_sip(send({}, 100000));
+  ASSERT_TRUE(s.ok);
+  EXPECT_EQ(s.sonar_n, 0);
+  EXPECT_EQ(s.flags & 0x1E, 0);
+  send(hex("FA FB 06 1C 3B 01 00 1D 3B"));  // SONAR 1
+  s = first_sip(send({}, 100000));
+  ASSERT_TRUE(s.ok);
+  EXPECT_EQ(s.sonar_n, 16);
+  EXPECT_EQ(s.flags & 0x1E, 0x1E);
+}
+
 TEST_F(RobotSide, DecodesEveryGoldenCommand) {
   connect();
   for (const auto& g : test::golden_commands()) {
