@@ -188,7 +188,7 @@ void Teacher::begin(Route& route, std::int64_t now_ms) {
   (void)route.nodes.push_back(start);
   queue_.clear();
   cur_ = 0;
-  sub_ = frames_ = found_ = 0;
+  sub_ = frames_ = found_ = curb_retry_ = 0;
   sub_ms_ = now_ms;
   stats_ = {};
   log_ = {};
@@ -230,7 +230,7 @@ void Teacher::fail(std::int64_t now_ms, const char* what) {
 
 void Teacher::finish_command() {
   ++cur_;
-  sub_ = frames_ = found_ = 0;
+  sub_ = frames_ = found_ = curb_retry_ = 0;
   req_ = {};
   req_.manual_exposure_ms = manual_exposure_ms_;
 }
@@ -586,6 +586,17 @@ MissionTick Teacher::update(std::int64_t now_ms, const Pose2& odo, const Percept
       break;
     case TeachVerb::calibrate_curb: {
       if (!curb_learned_) { fail(now_ms, "calibrate_curb: learn the curb's colour first (curb_colour)"); break; }
+      if (sub_ == 1) {
+        // A little further along the heading the trainer left it at, then look again (a corner's two
+        // legs, a driveway, a shadow's edge in the window are all a few tens of centimetres long).
+        if (std::hypot(odo.x_m - start_odo_.x_m, odo.y_m - start_odo_.y_m) < cfg_.curb_retry_step_m) {
+          t.cmd.v_m_s = 0.15;
+          t.cmd.w_rad_s = std::clamp(1.5 * wrap_angle(start_odo_.heading_rad - odo.heading_rad), -0.3, 0.3);
+          break;
+        }
+        sub_ = frames_ = found_ = 0;
+        break;
+      }
       curb_request();
       if (!fresh) break;
       ++frames_;
@@ -606,7 +617,14 @@ MissionTick Teacher::update(std::int64_t now_ms, const Pose2& odo, const Percept
         say("curb calibration node at (%.2f, %.2f) m: curb %.2f m, %.1f deg", odo.x_m, odo.y_m, n.curb_distance_m, n.curb_heading_rad / kDeg);
         finish_command();
       } else if (frames_ >= cfg_.frames_per_look) {
-        fail(now_ms, "calibrate_curb: no complete curb segment in view");
+        if (curb_retry_ < cfg_.curb_retries) {
+          ++curb_retry_;
+          say("calibrate_curb: no complete curb segment in view; %.1f m on and looking again", cfg_.curb_retry_step_m);
+          start_odo_ = odo;
+          sub_ = 1;
+        } else {
+          fail(now_ms, "calibrate_curb: no complete curb segment in view");
+        }
       }
       break;
     }

@@ -51,6 +51,8 @@ struct TeachConfig {
   double hydrant_radius_m = 0.125;  // a hydrant's body, when the trainer does not say
   double band_m = 0.3;              // Dist1 / Dist2: this much inside / outside the taught curb distances
   int frames_per_look = 12;
+  int curb_retries = 2;              // calibrate_curb: looks again this often, each this far on
+  double curb_retry_step_m = 0.3;
   double curb_node_spacing_m = 2.5;  // curb-following nodes this far apart along a followed curb
   double max_unseen_m = 3.0;         // following: stop when the curb has not been seen for this distance
   double finish_unseen_m = 1.5;      // ... unless the trainer's stop is no further than this
@@ -100,7 +102,7 @@ class Teacher {
   Route* route_ = nullptr;
   TeachPlan queue_;
   std::size_t cur_ = 0;
-  int sub_ = 0, frames_ = 0, found_ = 0, look_ = 0;
+  int sub_ = 0, frames_ = 0, found_ = 0, look_ = 0, curb_retry_ = 0;
   std::int64_t sub_ms_ = 0;
   PerceptionRequest req_;
   TaskParams curb_params_;

@@ -63,6 +63,7 @@ struct Truth {
   Pose2 pose, odo;
   Vec2 hydrant{7.7, 0.72};
   double curb_until_x = 1e9;  // beyond this the curb is not seen (a bend ahead, a shadow's edge)
+  double hide_lo_x = 1e9, hide_hi_x = 1e9;  // nor between these (a driveway, a corner in the window)
   bool wrong_line = false;    // every other curb reading is a line 1.86 m out in the vehicle frame (the
                               // window's far edge), wherever the dog is
   mutable int curb_reads = 0;
@@ -88,7 +89,7 @@ struct Truth {
       r.colour_learned = true;
       r.curb_colour = {350, 15, 0.4f, 1.0f, false, 0, 1};
     }
-    if (req.curb && pose.x_m < curb_until_x) {
+    if (req.curb && pose.x_m < curb_until_x && (pose.x_m < hide_lo_x || pose.x_m > hide_hi_x)) {
       r.curb_found = true;
       r.curb_heading_rad = wrap_angle(-pose.heading_rad);
       r.curb_distance_m = 1.0 - pose.y_m;
@@ -211,6 +212,32 @@ TEST(Teacher, ACurbLostForAWhileStopsTheDogUnlessTheTrainersStopIsNear) {
     ASSERT_TRUE(teacher.saved());
     EXPECT_EQ(teacher.stats().errors, k.errors);
     EXPECT_NEAR(t.odo.x_m, k.stop_x, 0.15);  // where it stopped, by its odometry
+  }
+}
+
+// A curb calibration where the window sees no complete curb segment (a corner, a driveway, a shadow's
+// edge): the dog looks again 0.3 m on, twice, as the trainer would move it, and the node is where it
+// found the curb; a curb hidden for longer than that is the trainer's error, the dog 0.6 m on at most.
+TEST(Teacher, ACurbCalibrationWithNoCurbInViewLooksAgainALittleFurtherOn) {
+  struct Case { double hidden_until_x; int errors; };
+  for (const Case k : {Case{5.4, 0}, Case{6.5, 1}}) {
+    SCOPED_TRACE(k.hidden_until_x);
+    Route route;
+    Teacher teacher({}, nullptr);
+    queue_plan(teacher, route, "guidedog_teach 1\nroute t\ncurb left\ncurb_colour 1.0\nfollow_curb 5\ncalibrate_curb\nsave\n");
+    Truth t;
+    t.hide_lo_x = 4.9;
+    t.hide_hi_x = k.hidden_until_x;
+    run_until_saved(teacher, t);
+    ASSERT_TRUE(teacher.saved());
+    EXPECT_EQ(teacher.stats().errors, k.errors);
+    EXPECT_EQ(teacher.stats().curb_nodes, 1 - k.errors);
+    EXPECT_LT(t.pose.x_m, 5.0 + 2 * 0.3 + 0.1);  // no further than the two steps
+    for (const Node& n : route.nodes)
+      if (n.type == NodeType::curb_calibration) {
+        EXPECT_GT(n.pose.x_m / 1.01, k.hidden_until_x);  // where the curb was seen (odometry reads 1 % long)
+        EXPECT_NEAR(n.curb_distance_m, 1.0, 0.02);
+      }
   }
 }
 
