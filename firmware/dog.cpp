@@ -143,7 +143,7 @@ struct Dog {
     link.set_velocity(t.cmd.v_m_s, t.cmd.w_rad_s);
     if (t.cue != mission::Cue::none) cues.play(t.cue, now_ms);
   }
-  // The front array's readings of the last 300 ms that echoed (5 m: nothing), as vehicle-frame points.
+  // The front array's recent readings that echoed (5 m: nothing), as vehicle-frame points.
   std::array<mission::Vec2, arcos::kFrontSonars> echoes{};
   bool sonar_warned = false;
   std::span<const mission::Vec2> front_echoes(std::int64_t now_ms) {
@@ -156,10 +156,14 @@ struct Dog {
     }
     for (int i = 0; i < arcos::kFrontSonars; ++i) {
       const hal::SonarRange& r = sonar[static_cast<std::size_t>(i)];
-      if (r.at_us < 0 || now_ms * 1000 - r.at_us > 300000 || r.range_m >= arcos::kSonarMaxRangeM - 0.01) continue;
+      // A P3's ring fires one transducer every 40 ms: a front one is read about every 320 ms. An older
+      // reading is moved back by what the dog drove since (at the wheels' speed now).
+      const double age_s = (now_ms * 1000 - r.at_us) * 1e-6;
+      if (r.at_us < 0 || age_s > 0.6 || r.range_m >= arcos::kSonarMaxRangeM - 0.01) continue;
       double x = 0, y = 0;
       arcos::sonar_point(arcos::kP3dxSonars[static_cast<std::size_t>(i)], r.range_m, x, y);
-      echoes[n++] = {x, y};
+      const double v_m_s = 0.5 * (link.state().left_vel_m_s + link.state().right_vel_m_s);
+      echoes[n++] = {x - std::max(0.0, v_m_s) * std::max(0.0, age_s), y};
     }
     return {echoes.data(), n};
   }
