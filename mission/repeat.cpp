@@ -68,6 +68,15 @@ bool Repeat::begin(const Route& route, std::string& why) {
     if (n[i].type == NodeType::fixed_obstacle || n[i].type == NodeType::light_pole || n[i].type == NodeType::hydrant)
       (void)map_obs_.push_back({pos_of(n[i].pose), n[i].radius_m});
   double last_curb_d = n[0].curb_distance_m > 0 ? n[0].curb_distance_m : route.dist2_m;
+  // The sidewalk's width from the curb: the trainer's free space was taken beyond the mean distance the
+  // path kept from the curb (teach.cpp), so that mean and it (a node's own distance varies by some cm).
+  {
+    double sum = 0;
+    int k = 0;
+    for (const Node& x : n)
+      if (x.curb_distance_m > 0) { sum += x.curb_distance_m; ++k; }
+    sidewalk_width_m_ = route.free_m + (k ? sum / k : route.dist2_m);
+  }
   for (std::size_t i = 0; i < n.size(); ++i) {
     if (!is_vehicle_pose(n[i].type)) {
       if ((n[i].type == NodeType::light_pole || n[i].type == NodeType::hydrant) && !wps_.empty() &&
@@ -514,7 +523,7 @@ bool Repeat::plan_detour_around(const Pose2& est, const InWay* obs, std::size_t 
     for (const Vec2& p : {pre, post}) {
       if (const Node* cn = curb_node_near(p)) {
         const double room = curb_room_m(*cn, p);
-        on_sidewalk = on_sidewalk && room >= room_min && room <= cn->curb_distance_m + route_->free_m - cfg_.half_width_m;
+        on_sidewalk = on_sidewalk && room >= room_min && room <= sidewalk_width_m_ - cfg_.half_width_m;
       } else {
         // No curb taught near (a blind crossing): the band does not bind; the sidewalk's width from the path.
         on_sidewalk = on_sidewalk && dir * off <= (dir == away ? route_->free_m - cfg_.half_width_m : route_->dist2_m - room_min);

@@ -189,7 +189,8 @@ class Repeat {
        stopped_on_detour_ = false;  // blocked on the way around something: it is still beside the dog
   FixedVector<Vec2, 16> near_;  // sonar echoes, vehicle frame
   double near_gap_m() const;     // from the body's front to the nearest echo inside its width; 1e9: none
-  bool curb_barred_ = false, detour_toward_curb_ = false;  // the curb seen inside Dist1 on a detour: none toward it until the next waypoint
+  bool curb_barred_ = false, detour_toward_curb_ = false;
+  double sidewalk_width_m_ = 0;  // from the curb line to the far edge (begin())  // the curb seen inside Dist1 on a detour: none toward it until the next waypoint
   Vec2 avoided_c_;
   double avoided_r_ = 0;
   // What the detour being driven goes around (up to what plan_detour was given): still there when the

@@ -465,6 +465,42 @@ TEST(Repeat, SomeoneStandingRightInFrontIsSeenByTheSonarAndWaitedFor) {
   }
 }
 
+// The far edge of the sidewalk is the trainer's width from the curb line, not a node's own distance
+// plus the free space: the taught path wanders a few cm (here one node 0.1 m nearer the curb, just
+// before a box), and a detour away from the curb that fits the sidewalk by 2 cm was refused so (stress
+// variant 1004 waited at the scene's box to the time limit). The box leaves 0.57 m to the far edge
+// (free space 0.9 m beyond the path): the dog passes it and keeps its body on the sidewalk.
+TEST(Repeat, TheSidewalksFarEdgeIsTheTrainersWidthFromTheCurb) {
+  const RepeatConfig cfg;
+  Route route = straight_route(false, 0.9f);
+  Route with;
+  ASSERT_TRUE(with.set_name("w"));
+  with.curb_side = route.curb_side;
+  with.dist1_m = route.dist1_m;
+  with.dist2_m = route.dist2_m;
+  with.free_m = route.free_m;
+  for (std::size_t i = 0; i < route.nodes.size(); ++i) {
+    if (i == 1) {
+      Node wiggle = route.nodes[1];
+      wiggle.pose = {5.0, 0.1, 0};
+      wiggle.curb_distance_m = static_cast<float>(kCurbY - 0.1);
+      ASSERT_TRUE(with.nodes.push_back(wiggle));
+    }
+    ASSERT_TRUE(with.nodes.push_back(route.nodes[i]));
+  }
+  Repeat rep(cfg);
+  start(rep, with);
+  Truth t;
+  t.box = true;
+  t.box_c = {6.2, -0.33 + t.box_r};  // its right edge 0.33 m right of the path: passed 0.67 m right
+  double min_y = 0;
+  const RunResult r = drive(rep, t, 120, true, [&](Truth& w) { min_y = std::min(min_y, w.pose.y_m); });
+  EXPECT_TRUE(r.arrived);
+  EXPECT_EQ(rep.stats().obstacles_avoided, 1);
+  EXPECT_GT(t.min_box_clear, cfg.half_width_m + 0.05);
+  EXPECT_GT(min_y - cfg.half_width_m, -0.9 - 0.03);  // the body on the sidewalk (its far edge y -0.9)
+}
+
 // Nearing a bend, the curb window sees the next leg's curb, turned by the bend: refused by the gate,
 // and in a row of agreeing refusals like a curb the estimate had lost. Taken as a re-acquisition it
 // turned the estimate by the bend's angle and the dog drove into the curb (default variant 1003: a
