@@ -519,11 +519,17 @@ bool Repeat::plan_detour_around(const Pose2& est, const InWay* obs, std::size_t 
     const double off = (dir > 0 ? lat_hi : lat_lo) + dir * pass;
     const Vec2 pre = add_scaled(add_scaled(a, u, std::max(along_p + 0.3, along_lo - 0.6)), nn, off);
     const Vec2 post = add_scaled(add_scaled(a, u, along_hi + 0.6), nn, off);
+    // Away from the curb, a segment between taught nodes also has the trainer's free space beyond it
+    // (the far edge from the curb line rests on a mean distance and a curb line drawn metres from its
+    // node: a few cm too little refused stress variant 1004's passable box); an inserted way around a
+    // fixed obstacle has only the far edge.
+    const bool taught_segment = wps_[k_].node >= 0 && (k_ == 0 || wps_[k_ - 1].node >= 0);
+    const bool path_room = dir == away && taught_segment && dir * off <= route_->free_m - cfg_.half_width_m;
     bool on_sidewalk = true;
     for (const Vec2& p : {pre, post}) {
       if (const Node* cn = curb_node_near(p)) {
         const double room = curb_room_m(*cn, p);
-        on_sidewalk = on_sidewalk && room >= room_min && room <= sidewalk_width_m_ - cfg_.half_width_m;
+        on_sidewalk = on_sidewalk && room >= room_min && (path_room || room <= sidewalk_width_m_ - cfg_.half_width_m);
       } else {
         // No curb taught near (a blind crossing): the band does not bind; the sidewalk's width from the path.
         on_sidewalk = on_sidewalk && dir * off <= (dir == away ? route_->free_m - cfg_.half_width_m : route_->dist2_m - room_min);
