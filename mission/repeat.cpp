@@ -671,7 +671,11 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
         const Vec2 sd = sub(w.pos, segment_start());
         const double seg_dir = std::atan2(sd.y, sd.x);
         const bool along = std::abs(wrap_angle(est.heading_rad - seg_dir)) < 0.26;
-        curb_update(now_ms, odometry, *fresh, route_->nodes[static_cast<std::size_t>(w.curb_node)], cfg_.curb_gain, along && !bend_in_view(est));
+        // Nor on a way around a fixed obstacle (inserted nodes at either end): the flat thing it goes
+        // around lies in or near the window, and agreeing sightings of its edge are not the curb (stress
+        // variant 1007 took one for a 0.54 m "fix" beside the sewer cover and drove onto the cover).
+        const bool taught_segment = w.node >= 0 && (k_ == 0 || wps_[k_ - 1].node >= 0);
+        curb_update(now_ms, odometry, *fresh, route_->nodes[static_cast<std::size_t>(w.curb_node)], cfg_.curb_gain, along && taught_segment && !bend_in_view(est));
       }
       const Pose2 e = pe_.estimate(odometry);
       // In the way: what the camera sees, or a place touched earlier that it did not see (the nearer).

@@ -120,6 +120,7 @@ struct Truth {
   bool sonar = false;           // the front sonar ring ranges the round box
   std::vector<Vec2> echoes_v;
   double curb_offset = 0;  // the curb somewhere else than taught (start confirmation)
+  double false_curb_m = 0, false_from_x = 1e9, false_to_x = 1e9;  // sightings that much nearer there (not the curb)
   // Or the sidewalk bends left by bend_rad at x = 10 (bent_route()): the curb beyond the bend is the
   // line 1 m left of the second leg, and the curb window (0.9-2.5 m ahead) sees it from 2 m before the
   // corner on.
@@ -170,6 +171,7 @@ struct Truth {
       r.curb_found = true;
       r.curb_heading_rad = wrap_angle(-pose.heading_rad);
       r.curb_distance_m = kCurbY + curb_offset - pose.y_m;
+      if (pose.x_m > false_from_x && pose.x_m < false_to_x) r.curb_distance_m -= false_curb_m;
       if (bent && leg_seen() == 2) {
         r.curb_heading_rad = wrap_angle(bend_rad - pose.heading_rad);
         r.curb_distance_m = curb_dist(2);
@@ -499,6 +501,33 @@ TEST(Repeat, TheSidewalksFarEdgeIsTheTrainersWidthFromTheCurb) {
   EXPECT_EQ(rep.stats().obstacles_avoided, 1);
   EXPECT_GT(t.min_box_clear, cfg.half_width_m + 0.05);
   EXPECT_GT(min_y - cfg.half_width_m, -0.9 - 0.03);  // the body on the sidewalk (its far edge y -0.9)
+}
+
+// On the way around a fixed obstacle (a sewer cover beside the path) the curb window's sightings agree
+// with each other and not with the estimate: the edge of something flat near the cover, not the curb.
+// They are not taken as a lost curb found again there (stress variant 1007 took such a "fix", 0.54 m,
+// and drove onto the cover); past the cover the curb is followed as before.
+TEST(Repeat, AgreeingCurbSightingsOnAWayAroundAFixedObstacleAreNotAReacquiredCurb) {
+  Node cover;
+  cover.type = NodeType::fixed_obstacle;
+  cover.pose = {15, -0.4, 0};
+  cover.radius_m = 0.4f;
+  const Route with = straight_route_with(cover);
+  Repeat rep;
+  start(rep, with);
+  Truth t;
+  t.false_curb_m = 0.5;
+  t.false_from_x = 13.5;
+  t.false_to_x = 16.5;
+  t.watch = {cover.pose.x_m, cover.pose.y_m};
+  double worst_lat_err = 0;
+  const RunResult r = drive(rep, t, 120, true, [&](Truth& w) {
+    if (w.pose.x_m > 12 && w.pose.x_m < 18) worst_lat_err = std::max(worst_lat_err, std::abs(rep.estimate(w.odo).y_m - w.pose.y_m));
+  });
+  EXPECT_TRUE(r.arrived);
+  EXPECT_LT(worst_lat_err, 0.15);
+  EXPECT_GT(t.min_watch - 0.19, 0.4 - 0.03);  // the body kept (nearly) the avoidance distance
+  EXPECT_EQ(rep.stats().curb_reacquired, 0);
 }
 
 // Nearing a bend, the curb window sees the next leg's curb, turned by the bend: refused by the gate,
