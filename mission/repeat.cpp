@@ -978,9 +978,19 @@ double Repeat::near_gap_m() const {
   // On the last leg, what stands beyond the route's end (a door, a wall) is where the dog stops anyway.
   double beyond_m = 1e9;
   if (route_ && k_ + 1 == wps_.size() && phase_ == RepeatPhase::drive) beyond_m = norm(sub(wps_[k_].pos, pos_of(pe_.estimate(odo_)))) + cfg_.half_length_m + 0.05;
+  // The map's own hydrants, poles and fixed obstacles are the plan's to pass (it keeps clear of them;
+  // turning onto a detour past one brings it in front for a moment): the sonar is for what the map and
+  // the camera do not know. Stress variant 1012 stood 286 times in front of its hydrant so.
+  const Pose2 est = route_ ? pe_.estimate(odo_) : Pose2{};
+  auto known = [&](const Vec2& v) {
+    const Vec2 g = to_parent(est, v);
+    for (const MapObstacle& m : map_obs_)
+      if (norm(sub(g, m.c)) < m.r + cfg_.map_known_m) return true;
+    return false;
+  };
   double gap = 1e9;
   for (const Vec2& p : near_)
-    if (p.x > 0 && p.x < beyond_m && std::abs(p.y) < cfg_.half_width_m + cfg_.near_side_m) gap = std::min(gap, p.x - cfg_.half_length_m);
+    if (p.x > 0 && p.x < beyond_m && std::abs(p.y) < cfg_.half_width_m + cfg_.near_side_m && !known(p)) gap = std::min(gap, p.x - cfg_.half_length_m);
   return gap;
 }
 

@@ -530,6 +530,40 @@ TEST(Repeat, AgreeingCurbSightingsOnAWayAroundAFixedObstacleAreNotAReacquiredCur
   EXPECT_EQ(rep.stats().curb_reacquired, 0);
 }
 
+// The sonar is for what the map and the camera do not know: an echo from the map's own hydrant in front
+// (a detour turning past it) does not stop the dog; the same echo where the map has nothing does.
+TEST(Repeat, AnEchoFromTheMapsOwnHydrantIsNotANearStop) {
+  Node hydrant;
+  hydrant.type = NodeType::hydrant;
+  hydrant.pose = {0.8, 0.0, 0};
+  hydrant.radius_m = 0.125f;
+  for (const bool on_map : {true, false}) {
+    Route route = straight_route(false);
+    Route with;
+    ASSERT_TRUE(with.set_name("h"));
+    with.curb_side = route.curb_side;
+    with.dist1_m = route.dist1_m;
+    with.dist2_m = route.dist2_m;
+    with.free_m = route.free_m;
+    for (std::size_t i = 0; i < route.nodes.size(); ++i) {
+      ASSERT_TRUE(with.nodes.push_back(route.nodes[i]));
+      if (i == 0 && on_map) {
+        ASSERT_TRUE(with.nodes.push_back(hydrant));
+      }
+    }
+    Repeat rep;
+    start(rep, with);
+    Truth t;
+    (void)drive(rep, t, 1.0, true);  // start confirmed by the curb, then the go
+    ASSERT_EQ(rep.phase(), RepeatPhase::drive);
+    const Vec2 echo_v = to_vehicle(t.pose, {0.8 - 0.125, 0.0});  // the hydrant's near side, 0.23 m from the front
+    rep.set_near_echoes(std::span<const Vec2>(&echo_v, 1));
+    (void)rep.update(2000, t.odo, nullptr);
+    EXPECT_EQ(rep.phase() == RepeatPhase::blocked, !on_map) << (on_map ? "the map's hydrant" : "something unknown");
+    EXPECT_EQ(rep.stats().near_stops, on_map ? 0 : 1);
+  }
+}
+
 // Nearing a bend, the curb window sees the next leg's curb, turned by the bend: refused by the gate,
 // and in a row of agreeing refusals like a curb the estimate had lost. Taken as a re-acquisition it
 // turned the estimate by the bend's angle and the dog drove into the curb (default variant 1003: a
