@@ -600,37 +600,17 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
   if (avoiding_ && to_vehicle(est, avoided_c_).x < -(cfg_.obstacle_radius_m + 0.5)) avoiding_ = false;  // passed it
   if (fresh && req_.obstacle) forget_standing_not_seen(est, *fresh);
   if (bumped_ && (phase_ == RepeatPhase::drive || phase_ == RepeatPhase::avoid || phase_ == RepeatPhase::localize)) {
-    const bool was_driving = phase_ == RepeatPhase::drive;
-    stopped_on_detour_ = phase_ == RepeatPhase::avoid;
-    phase_ = RepeatPhase::blocked;
-    phase_ms_ = now_ms;
     backoff_from_ = odometry;
     backing_off_ = true;  // off the thing it touched first, then around it (or wait)
     remember_touch(est);
     ++stats_.bumps;
-    ++stats_.blocked;
-    t.cue = Cue::blocked_waiting;
-    if (was_driving) {
-      t.fire = true;
-      t.trigger = Trigger::obstacle;
-    }
-    log_.add({EventKind::blocked, now_ms, est, est, pos_of(est), -1});
+    stop_blocked(now_ms, est, t);
     return t;
   }
   // Something right in front, where the camera cannot look: stop, tell the user, wait and look again.
   if ((phase_ == RepeatPhase::drive || phase_ == RepeatPhase::avoid) && near_gap_m() < cfg_.near_stop_m) {
-    const bool was_driving = phase_ == RepeatPhase::drive;
-    stopped_on_detour_ = phase_ == RepeatPhase::avoid;
-    phase_ = RepeatPhase::blocked;
-    phase_ms_ = now_ms;
-    ++stats_.blocked;
     ++stats_.near_stops;
-    t.cue = Cue::blocked_waiting;
-    if (was_driving) {
-      t.fire = true;
-      t.trigger = Trigger::obstacle;
-    }
-    log_.add({EventKind::blocked, now_ms, est, est, pos_of(est), -1});
+    stop_blocked(now_ms, est, t);
     return t;
   }
   switch (phase_) {
@@ -972,6 +952,21 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
     t.cmd.v_m_s = std::min(t.cmd.v_m_s, std::sqrt(2 * cfg_.base_decel_m_s2 * room));
   }
   return t;
+}
+
+void Repeat::stop_blocked(std::int64_t now_ms, const Pose2& est, MissionTick& t) {
+  // From driving, the state machine goes to avoid; from a detour it stays there.
+  const bool was_driving = phase_ == RepeatPhase::drive;
+  stopped_on_detour_ = phase_ == RepeatPhase::avoid;
+  phase_ = RepeatPhase::blocked;
+  phase_ms_ = now_ms;
+  ++stats_.blocked;
+  t.cue = Cue::blocked_waiting;
+  if (was_driving) {
+    t.fire = true;
+    t.trigger = Trigger::obstacle;
+  }
+  log_.add({EventKind::blocked, now_ms, est, est, pos_of(est), -1});
 }
 
 double Repeat::near_gap_m() const {

@@ -188,7 +188,8 @@ class Repeat {
   bool turning_ = false, look_first_ = false, bumped_ = false, avoiding_ = false, backing_off_ = false, stepping_back_ = false, stepped_back_ = false,
        stopped_on_detour_ = false;  // blocked on the way around something: it is still beside the dog
   FixedVector<Vec2, 16> near_;  // sonar echoes, vehicle frame
-  double near_gap_m() const;     // from the body's front to the nearest echo inside its width; 1e9: none
+  double near_gap_m() const;
+  void stop_blocked(std::int64_t now_ms, const Pose2& est, MissionTick& t);  // a bump or a near echo: blocked, told     // from the body's front to the nearest echo inside its width; 1e9: none
   bool curb_barred_ = false, detour_toward_curb_ = false;
   double sidewalk_width_m_ = 0;  // from the curb line to the far edge (begin())  // the curb seen inside Dist1 on a detour: none toward it until the next waypoint
   Vec2 avoided_c_;
