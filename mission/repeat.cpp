@@ -57,6 +57,9 @@ bool Repeat::begin(const Route& route, std::string& why) {
   map_obs_.clear();
   touched_.clear();
   touched_next_ = last_touch_ = 0;
+  touch_group_.clear();
+  near_stop_ms_ = -1;
+  curb_fix_valid_ = false;
   last_seen_ms_ = -1;
   last_seen_moving_ = stepping_back_ = stepped_back_ = stopped_on_detour_ = curb_barred_ = false;
   first_sight_ms_ = -1;
@@ -262,6 +265,8 @@ void Repeat::curb_update(std::int64_t now_ms, const Pose2& odo, const Perception
   fixed.y_m += nn.y * (-side * dd * gain);
   pe_.set(odo, fixed);
   ++stats_.curb_fixes;
+  curb_fix_odo_ = odo;
+  curb_fix_valid_ = true;
   if (gain >= 0.99) log_.add({EventKind::curb_fix, now_ms, est, fixed, {}, taught.type == NodeType::terminal ? 0 : -1});
 }
 
@@ -299,7 +304,12 @@ bool Repeat::obstacle_in_way(const Pose2& est, const PerceptionResult& r, double
 
 void Repeat::remember_touch(const Pose2& est) {
   // The body's front, where a stall against something the camera missed most likely touched it.
-  const MapObstacle m{to_parent(est, {cfg_.half_length_m + 0.05, 0.0}), cfg_.touch_radius_m};
+  touch_group_.clear();
+  remember_touch_at(to_parent(est, {cfg_.half_length_m + 0.05, 0.0}));
+}
+
+void Repeat::remember_touch_at(const Vec2& c) {
+  const MapObstacle m{c, cfg_.touch_radius_m};
   if (!touched_.full()) {
     last_touch_ = touched_.size();
     (void)touched_.push_back(m);
@@ -307,6 +317,7 @@ void Repeat::remember_touch(const Pose2& est) {
     last_touch_ = touched_next_++ % touched_.size();
     touched_[last_touch_] = m;
   }
+  (void)touch_group_.push_back(last_touch_);
 }
 
 bool Repeat::touched_in_way(const Pose2& est, double ahead_m, InWay& nearest) const {
@@ -516,6 +527,10 @@ bool Repeat::plan_detour_around(const Pose2& est, const InWay* obs, std::size_t 
   const double room_min = route_->dist1_m + cfg_.curb_band_margin_m;
   for (const double dir : {away, static_cast<double>(side)}) {
     if (dir == side && curb_barred_) continue;
+    // Toward the curb only where the curb window has just seen it: the guard that stops the dog inside
+    // Dist1 needs sightings, and where the curb has a gap (a driveway) nothing would stop it short of the
+    // road (stress variant 1018 stepped toward the road so in the driveway gap).
+    if (dir == side && !curb_seen_lately()) continue;
     const double off = (dir > 0 ? lat_hi : lat_lo) + dir * pass;
     const Vec2 pre = add_scaled(add_scaled(a, u, std::max(along_p + 0.3, along_lo - 0.6)), nn, off);
     const Vec2 post = add_scaled(add_scaled(a, u, along_hi + 0.6), nn, off);
@@ -608,8 +623,31 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
     return t;
   }
   // Something right in front, where the camera cannot look: stop, tell the user, wait and look again.
-  if ((phase_ == RepeatPhase::drive || phase_ == RepeatPhase::avoid) && near_gap_m() < cfg_.near_stop_m) {
+  Vec2 echo_v;
+  if ((phase_ == RepeatPhase::drive || phase_ == RepeatPhase::avoid) && near_gap_m(&echo_v) < cfg_.near_stop_m) {
     ++stats_.near_stops;
+    // Still there after the wait, where it was: it stands where the camera cannot look (stress variant
+    // 1018 stood 272 times in front of a box so). Remembered like a touch, just beyond the echo (the
+    // echo is its near face), and the dog backs off and steps around it as around a touch.
+    const Vec2 g = to_parent(est, echo_v);
+    const bool persists = near_stop_ms_ >= 0 && now_ms - near_stop_ms_ <= cfg_.blocked_wait_ms + cfg_.near_persist_ms &&
+                          norm(sub(g, near_stop_at_)) < cfg_.near_same_m;
+    near_stop_at_ = g;
+    near_stop_ms_ = now_ms;
+    if (persists) {
+      // Each transducer that ranges it near the nearest echo gives a point of its face: its extent
+      // across the path, which one touch at the nearest point would not cover (1018's box is 0.65 m wide).
+      touch_group_.clear();
+      for (const Vec2& p : near_) {
+        if (touch_group_.full()) break;
+        const double d = norm(p);
+        if (norm(sub(p, echo_v)) > cfg_.near_same_m + cfg_.touch_radius_m || d <= 0 || near_known(est, p)) continue;
+        remember_touch_at(to_parent(est, {p.x + p.x / d * cfg_.touch_radius_m, p.y + p.y / d * cfg_.touch_radius_m}));
+      }
+      backoff_from_ = odometry;
+      backing_off_ = true;
+      ++stats_.near_touches;
+    }
     stop_blocked(now_ms, est, t);
     return t;
   }
@@ -807,9 +845,12 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
         const Pose2 e = pe_.estimate(odometry);
         // What it touched is where it was remembered; what the camera saw in the way a moment ago close
         // to it is the same thing (the touch found the part the camera missed): around both.
-        const MapObstacle& touch = touched_[last_touch_];
-        InWay around[2] = {touch_in_way(e, touch.c, touch.r), last_seen_};
-        if (k_ < wps_.size() && plan_detour(e, around, with_seen_near(around[0], e, now_ms))) {
+        // A persistent echo left several touches (one per transducer that ranged it): around all.
+        InWay around[kMaxTouchGroup + 1];
+        std::size_t n = 0;
+        for (const std::size_t i : touch_group_) around[n++] = touch_in_way(e, touched_[i].c, touched_[i].r);
+        if (n > 0 && with_seen_near(around[0], e, now_ms) == 2) around[n++] = last_seen_;
+        if (k_ < wps_.size() && n > 0 && plan_detour(e, around, n)) {
           enter_avoid(now_ms, e, t);
           break;
         }
@@ -969,7 +1010,18 @@ void Repeat::stop_blocked(std::int64_t now_ms, const Pose2& est, MissionTick& t)
   log_.add({EventKind::blocked, now_ms, est, est, pos_of(est), -1});
 }
 
-double Repeat::near_gap_m() const {
+bool Repeat::curb_seen_lately() const {
+  return curb_fix_valid_ && std::hypot(odo_.x_m - curb_fix_odo_.x_m, odo_.y_m - curb_fix_odo_.y_m) <= cfg_.curb_seen_within_m;
+}
+
+bool Repeat::near_known(const Pose2& est, const Vec2& echo_v) const {
+  const Vec2 g = to_parent(est, echo_v);
+  for (const MapObstacle& m : map_obs_)
+    if (norm(sub(g, m.c)) < m.r + cfg_.map_known_m) return true;
+  return false;
+}
+
+double Repeat::near_gap_m(Vec2* nearest_v) const {
   // On the last leg, what stands beyond the route's end (a door, a wall) is where the dog stops anyway.
   double beyond_m = 1e9;
   if (route_ && k_ + 1 == wps_.size() && phase_ == RepeatPhase::drive) beyond_m = norm(sub(wps_[k_].pos, pos_of(pe_.estimate(odo_)))) + cfg_.half_length_m + 0.05;
@@ -977,15 +1029,12 @@ double Repeat::near_gap_m() const {
   // turning onto a detour past one brings it in front for a moment): the sonar is for what the map and
   // the camera do not know. Stress variant 1012 stood 286 times in front of its hydrant so.
   const Pose2 est = route_ ? pe_.estimate(odo_) : Pose2{};
-  auto known = [&](const Vec2& v) {
-    const Vec2 g = to_parent(est, v);
-    for (const MapObstacle& m : map_obs_)
-      if (norm(sub(g, m.c)) < m.r + cfg_.map_known_m) return true;
-    return false;
-  };
   double gap = 1e9;
   for (const Vec2& p : near_)
-    if (p.x > 0 && p.x < beyond_m && std::abs(p.y) < cfg_.half_width_m + cfg_.near_side_m && !known(p)) gap = std::min(gap, p.x - cfg_.half_length_m);
+    if (p.x > 0 && p.x < beyond_m && std::abs(p.y) < cfg_.half_width_m + cfg_.near_side_m && !near_known(est, p) && p.x - cfg_.half_length_m < gap) {
+      gap = p.x - cfg_.half_length_m;
+      if (nearest_v) *nearest_v = p;
+    }
   return gap;
 }
 

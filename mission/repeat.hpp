@@ -56,7 +56,10 @@ struct RepeatConfig {
   // of it and waits there); farther, the speed is what the base can stop from before that.
   double near_stop_m = 0.25;
   double near_side_m = 0.05;         // the width looked at: the body's and this much more each side
+  int near_persist_ms = 3000;        // a near stop this soon after the wait that followed the last one ...
+  double near_same_m = 0.3;          // ... this close to it is the same thing, standing: stepped around
   double base_decel_m_s2 = 0.3;      // the base's deceleration (ARCOS default; the firmware does not change it)
+  double curb_seen_within_m = 1.0;   // a detour toward the curb only if a curb sighting was taken this recently (travelled)
   double curb_node_reach_m = 4.0;    // a taught curb line describes the curb this far from its node
   int start_frames = 12;             // frames to confirm the start pose before telling the user
   bool use_landmarks = true;         // false: the same run without position fixes (for comparison)
@@ -67,7 +70,7 @@ const char* to_string(RepeatPhase p);
 
 struct RepeatStats {
   int landmark_fixes = 0, landmarks_missed = 0, landmark_rejected = 0;
-  int obstacles_avoided = 0, blocked = 0, bumps = 0, moving_waits = 0, near_stops = 0;
+  int obstacles_avoided = 0, blocked = 0, bumps = 0, moving_waits = 0, near_stops = 0, near_touches = 0;
   int curb_fixes = 0, curb_rejected = 0, curb_reacquired = 0, curb_calibrations = 0;
 };
 
@@ -150,9 +153,12 @@ class Repeat {
   // Where the body touched something the camera did not see, for the rest of the route: detours keep
   // clear of every one of them, and one ahead in the corridor is stepped around like a seen obstacle, so
   // that what the camera misses is touched a few times at most, not again and again. Full: the oldest goes.
-  FixedVector<MapObstacle, 12> touched_;
+  FixedVector<MapObstacle, 24> touched_;
   std::size_t touched_next_ = 0, last_touch_ = 0;
+  static constexpr std::size_t kMaxTouchGroup = 8;  // the front ring's transducers
+  FixedVector<std::size_t, kMaxTouchGroup> touch_group_;  // the touches of the last bump or persistent echo
   void remember_touch(const Pose2& est);
+  void remember_touch_at(const Vec2& c);
   bool touched_in_way(const Pose2& est, double ahead_m, InWay& nearest) const;
   // What the camera last saw in the way: a touch near it is the same thing, and the way around the
   // touch must go around all of it.
@@ -188,10 +194,18 @@ class Repeat {
   bool turning_ = false, look_first_ = false, bumped_ = false, avoiding_ = false, backing_off_ = false, stepping_back_ = false, stepped_back_ = false,
        stopped_on_detour_ = false;  // blocked on the way around something: it is still beside the dog
   FixedVector<Vec2, 16> near_;  // sonar echoes, vehicle frame
-  double near_gap_m() const;
-  void stop_blocked(std::int64_t now_ms, const Pose2& est, MissionTick& t);  // a bump or a near echo: blocked, told     // from the body's front to the nearest echo inside its width; 1e9: none
+  // From the body's front to the nearest echo inside its width (that echo in *nearest_v); 1e9: none.
+  double near_gap_m(Vec2* nearest_v = nullptr) const;
+  Pose2 curb_fix_odo_;               // the odometry at the last curb sighting taken
+  bool curb_fix_valid_ = false;
+  bool curb_seen_lately() const;
+  bool near_known(const Pose2& est, const Vec2& echo_v) const;  // an echo from the map's hydrant, pole, fixed obstacle
+  Vec2 near_stop_at_;                // where the last near stop's echo was (route frame) and when
+  std::int64_t near_stop_ms_ = -1;
+  void stop_blocked(std::int64_t now_ms, const Pose2& est, MissionTick& t);  // a bump or a near echo: blocked, told
+  // The curb seen inside Dist1 on a detour toward it: none toward it until the next waypoint.
   bool curb_barred_ = false, detour_toward_curb_ = false;
-  double sidewalk_width_m_ = 0;  // from the curb line to the far edge (begin())  // the curb seen inside Dist1 on a detour: none toward it until the next waypoint
+  double sidewalk_width_m_ = 0;  // from the curb line to the far edge (begin())
   Vec2 avoided_c_;
   double avoided_r_ = 0;
   // What the detour being driven goes around (up to what plan_detour was given): still there when the

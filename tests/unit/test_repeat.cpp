@@ -76,9 +76,10 @@ Route bent_route(double bend_rad) {
   return r;
 }
 
-// The straight route without a landmark, with one more node (a fixed obstacle) after the 10 m node.
-Route straight_route_with(const Node& extra) {
-  const Route route = straight_route(false);
+// The straight route without a landmark, with one more node (a fixed obstacle, a hydrant) after node
+// `after` (1: the 10 m node).
+Route straight_route_with(const Node& extra, std::size_t after = 1, float free_m = 1.0f) {
+  const Route route = straight_route(false, free_m);
   Route with;
   EXPECT_TRUE(with.set_name("x"));
   with.curb_side = route.curb_side;
@@ -87,7 +88,7 @@ Route straight_route_with(const Node& extra) {
   with.free_m = route.free_m;
   for (std::size_t i = 0; i < route.nodes.size(); ++i) {
     EXPECT_TRUE(with.nodes.push_back(route.nodes[i]));
-    if (i == 1) {
+    if (i == after) {
       EXPECT_TRUE(with.nodes.push_back(extra));
     }
   }
@@ -121,6 +122,7 @@ struct Truth {
   std::vector<Vec2> echoes_v;
   double curb_offset = 0;  // the curb somewhere else than taught (start confirmation)
   double false_curb_m = 0, false_from_x = 1e9, false_to_x = 1e9;  // sightings that much nearer there (not the curb)
+  double gap_from_x = 1e9, gap_to_x = 1e9;  // the curb window's far part there: a gap in the curb (a driveway)
   // Or the sidewalk bends left by bend_rad at x = 10 (bent_route()): the curb beyond the bend is the
   // line 1 m left of the second leg, and the curb window (0.9-2.5 m ahead) sees it from 2 m before the
   // corner on.
@@ -167,7 +169,8 @@ struct Truth {
     PerceptionResult r;
     r.frame = frame;
     r.exposure_settled = true;
-    if (req.curb) {
+    const double window_mid_x = pose.x_m + 1.7;  // the curb window looks 0.9-2.5 m ahead
+    if (req.curb && !(window_mid_x > gap_from_x && window_mid_x < gap_to_x)) {
       r.curb_found = true;
       r.curb_heading_rad = wrap_angle(-pose.heading_rad);
       r.curb_distance_m = kCurbY + curb_offset - pose.y_m;
@@ -432,6 +435,35 @@ TEST(Repeat, TheCurbSeenInsideTheBandOnADetourStopsTheDog) {
   EXPECT_GT(t.min_box_clear, cfg.half_width_m + 0.05);
 }
 
+// Where the curb has a gap (a driveway), a way around a box toward the curb is refused: the guard that
+// stops a detour inside Dist1 needs curb sightings, and in the gap nothing would stop it short of the
+// road (stress variant 1018 stepped toward the road so). The same box beside a curb that is seen is
+// passed on the curb side. The far side has no room (free space 0.2 m).
+TEST(Repeat, NoDetourTowardTheCurbWhereTheCurbHasAGap) {
+  const RepeatConfig cfg;
+  for (const bool gap : {false, true}) {
+    const Route route = straight_route(false, 0.2f, 0.45f);
+    Repeat rep(cfg);
+    start(rep, route);
+    Truth t;
+    t.box = true;
+    t.box_c = {8.0, 0.40 - cfg.half_width_m - cfg.avoid_margin_m - t.box_r};  // passed at y 0.40 (allowed: 0.47)
+    if (gap) {
+      t.gap_from_x = 5.0;
+      t.gap_to_x = 10.5;
+    }
+    double max_y = -1;
+    const RunResult r = drive(rep, t, 80, true, [&](Truth& w) { max_y = std::max(max_y, w.pose.y_m); });
+    EXPECT_EQ(r.arrived, !gap) << (gap ? "gap" : "curb seen");
+    EXPECT_EQ(rep.stats().obstacles_avoided >= 1, !gap) << (gap ? "gap" : "curb seen");
+    if (gap) {
+      EXPECT_GE(r.blocked_cues, 1);
+      EXPECT_LT(max_y, 0.1) << "stepped toward the curb in the gap";
+    }
+    EXPECT_GT(t.min_box_clear, cfg.half_width_m + 0.05) << (gap ? "gap" : "curb seen");
+  }
+}
+
 // A person steps in front of the dog where the camera cannot look (its obstacle window starts 0.8 m
 // ahead) and waits there: the front sonar stops the dog short of them, the user is told, and once the
 // person has stepped aside the dog goes on and arrives. A table: the camera blind to them the whole way
@@ -467,6 +499,32 @@ TEST(Repeat, SomeoneStandingRightInFrontIsSeenByTheSonarAndWaitedFor) {
   }
 }
 
+// Something stands right in front of the dog where the camera cannot look (stress variant 1018: a box
+// the camera lost from sight on a detour) and stays there. The sonar stops the dog; when the echo is
+// still there after the wait, the dog remembers it like a touch, backs off and steps around it, instead
+// of stopping in front of it again and again (1018 stood 272 times so). A table of places across the
+// path; never a touch.
+TEST(Repeat, SomethingStandingRightInFrontIsSteppedAroundAfterTheWait) {
+  const RepeatConfig cfg;
+  for (const double y : {0.0, -0.12, 0.12}) {
+    const Route route = straight_route(false);
+    Repeat rep(cfg);
+    start(rep, route);
+    Truth t;
+    t.box = true;
+    t.sonar = true;
+    t.camera_sees_box = false;
+    t.box_r = 0.2;
+    t.box_c = {8.0, y};
+    const RunResult r = drive(rep, t, 150);
+    EXPECT_TRUE(r.arrived) << "box at y " << y;
+    EXPECT_GE(rep.stats().near_stops, 2) << "box at y " << y;
+    EXPECT_LE(rep.stats().near_stops, 4) << "box at y " << y;
+    EXPECT_GE(rep.stats().obstacles_avoided, 1) << "box at y " << y;
+    EXPECT_GT(t.min_box_clear, cfg.half_width_m + 0.05) << "box at y " << y;
+  }
+}
+
 // The far edge of the sidewalk is the trainer's width from the curb line, not a node's own distance
 // plus the free space: the taught path wanders a few cm (here one node 0.1 m nearer the curb, just
 // before a box), and a detour away from the curb that fits the sidewalk by 2 cm was refused so (stress
@@ -474,22 +532,10 @@ TEST(Repeat, SomeoneStandingRightInFrontIsSeenByTheSonarAndWaitedFor) {
 // (free space 0.9 m beyond the path): the dog passes it and keeps its body on the sidewalk.
 TEST(Repeat, TheSidewalksFarEdgeIsTheTrainersWidthFromTheCurb) {
   const RepeatConfig cfg;
-  Route route = straight_route(false, 0.9f);
-  Route with;
-  ASSERT_TRUE(with.set_name("w"));
-  with.curb_side = route.curb_side;
-  with.dist1_m = route.dist1_m;
-  with.dist2_m = route.dist2_m;
-  with.free_m = route.free_m;
-  for (std::size_t i = 0; i < route.nodes.size(); ++i) {
-    if (i == 1) {
-      Node wiggle = route.nodes[1];
-      wiggle.pose = {5.0, 0.1, 0};
-      wiggle.curb_distance_m = static_cast<float>(kCurbY - 0.1);
-      ASSERT_TRUE(with.nodes.push_back(wiggle));
-    }
-    ASSERT_TRUE(with.nodes.push_back(route.nodes[i]));
-  }
+  Node wiggle = straight_route(false).nodes[1];
+  wiggle.pose = {5.0, 0.1, 0};
+  wiggle.curb_distance_m = static_cast<float>(kCurbY - 0.1);
+  const Route with = straight_route_with(wiggle, 0, 0.9f);
   Repeat rep(cfg);
   start(rep, with);
   Truth t;
@@ -538,19 +584,7 @@ TEST(Repeat, AnEchoFromTheMapsOwnHydrantIsNotANearStop) {
   hydrant.pose = {0.8, 0.0, 0};
   hydrant.radius_m = 0.125f;
   for (const bool on_map : {true, false}) {
-    Route route = straight_route(false);
-    Route with;
-    ASSERT_TRUE(with.set_name("h"));
-    with.curb_side = route.curb_side;
-    with.dist1_m = route.dist1_m;
-    with.dist2_m = route.dist2_m;
-    with.free_m = route.free_m;
-    for (std::size_t i = 0; i < route.nodes.size(); ++i) {
-      ASSERT_TRUE(with.nodes.push_back(route.nodes[i]));
-      if (i == 0 && on_map) {
-        ASSERT_TRUE(with.nodes.push_back(hydrant));
-      }
-    }
+    const Route with = on_map ? straight_route_with(hydrant, 0) : straight_route(false);
     Repeat rep;
     start(rep, with);
     Truth t;
