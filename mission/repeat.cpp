@@ -498,6 +498,7 @@ bool Repeat::plan_detour(const Pose2& est, const InWay* given, std::size_t n_giv
 
 bool Repeat::plan_detour_around(const Pose2& est, const InWay* obs, std::size_t n) {
   assert(n > 0);
+  too_steep_ = false;
   const Vec2 a = segment_start(), b = wps_[k_].pos, d = sub(b, a);
   const double len = norm(d);
   if (len < 1e-6) return false;
@@ -532,7 +533,8 @@ bool Repeat::plan_detour_around(const Pose2& est, const InWay* obs, std::size_t 
     // road (stress variant 1018 stepped toward the road so in the driveway gap).
     if (dir == side && !curb_seen_lately()) continue;
     const double off = (dir > 0 ? lat_hi : lat_lo) + dir * pass;
-    const Vec2 pre = add_scaled(add_scaled(a, u, std::max(along_p + 0.3, along_lo - 0.6)), nn, off);
+    const double pre_along = std::max(along_p + 0.3, along_lo - 0.6);
+    const Vec2 pre = add_scaled(add_scaled(a, u, pre_along), nn, off);
     const Vec2 post = add_scaled(add_scaled(a, u, along_hi + 0.6), nn, off);
     // Away from the curb, a segment between taught nodes also has the trainer's free space beyond it
     // (the far edge from the curb line rests on a mean distance and a curb line drawn metres from its
@@ -551,6 +553,13 @@ bool Repeat::plan_detour_around(const Pose2& est, const InWay* obs, std::size_t 
       }
     }
     if (!on_sidewalk) continue;
+    // Toward the curb, the first leg no steeper than 45 deg: a sharp turn that close to the band swings
+    // the body past it (stress variants 1009 and 1010 came to Dist1 - 5 cm from a leg 0.3 m ahead and
+    // 0.6 m across). Too close for that: step back and plan again from there.
+    if (dir == side && pre_along - along_p < std::abs(off - dot(sub(pos_of(est), a), nn))) {
+      too_steep_ = true;
+      continue;
+    }
     if (map_clearance(pos_of(est), pre) < 0.05 || map_clearance(pre, post) < 0.05 || !return_clear(post)) continue;
     detour_.clear();
     (void)detour_.push_back(pre);
@@ -750,6 +759,10 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
           ++stats_.blocked;
           t.cue = Cue::blocked_waiting;
           log_.add({EventKind::blocked, now_ms, e, e, og, -1});
+          if (too_steep_) {  // a way toward the curb from a step back
+            backoff_from_ = odometry;
+            stepping_back_ = true;
+          }
         }
         break;
       }

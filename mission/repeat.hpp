@@ -205,6 +205,7 @@ class Repeat {
   void stop_blocked(std::int64_t now_ms, const Pose2& est, MissionTick& t);  // a bump or a near echo: blocked, told
   // The curb seen inside Dist1 on a detour toward it: none toward it until the next waypoint.
   bool curb_barred_ = false, detour_toward_curb_ = false;
+  bool too_steep_ = false;  // the last plan refused a way toward the curb only for its steep first leg
   double sidewalk_width_m_ = 0;  // from the curb line to the far edge (begin())
   Vec2 avoided_c_;
   double avoided_r_ = 0;

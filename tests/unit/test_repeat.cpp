@@ -117,6 +117,7 @@ struct Truth {
   Vec2 rect_lo{6.0, -0.45}, rect_hi{6.4, 0.1};
   double seen_y_min = -1e9;
   double blind_m = 0.5;  // the obstacle window's near edge ahead (the real one starts at 0.8 m)
+  double see_far_m = 3.0;  // ... and how far ahead the round box's centre is seen (a late sighting: less)
   bool camera_sees_box = true;  // false: only the sonar does (it stands where the camera cannot look)
   bool sonar = false;           // the front sonar ring ranges the round box
   std::vector<Vec2> echoes_v;
@@ -187,7 +188,7 @@ struct Truth {
     if (req.obstacle && box && camera_sees_box) {
       const Vec2 c = to_vehicle(pose, box_c);
       const double d = std::hypot(c.x, c.y);
-      if (c.x > blind_m && c.x < 3.0 && std::abs(c.y) < 0.8 + box_r) {
+      if (c.x > blind_m && c.x < see_far_m && std::abs(c.y) < 0.8 + box_r) {
         r.obstacle_found = true;
         r.obstacle_v = {c.x - box_r * c.x / d, c.y - box_r * c.y / d};
         // The bottom points farthest left and right, as far as the window (+-0.8 m) reaches.
@@ -462,6 +463,34 @@ TEST(Repeat, NoDetourTowardTheCurbWhereTheCurbHasAGap) {
     }
     EXPECT_GT(t.min_box_clear, cfg.half_width_m + 0.05) << (gap ? "gap" : "curb seen");
   }
+}
+
+// A box seen late (missed until close ahead), with a way around only toward the curb: the first leg of that way would
+// be steep (0.3 m ahead, 0.4 m across), and a sharp turn that close to the band swings the body past it
+// (stress variants 1009 and 1010 came to Dist1 - 5 cm so). The dog steps back and goes around from
+// there, its first leg no steeper than 45 deg.
+TEST(Repeat, AWayTowardTheCurbFromTooCloseIsTakenFromAStepBack) {
+  const RepeatConfig cfg;
+  const Route route = straight_route(false, 0.2f, 0.45f);
+  Repeat rep(cfg);
+  start(rep, route);
+  Truth t;
+  t.box = true;
+  t.see_far_m = 1.05;  // missed until its near face is 0.8 m ahead of the centre; then seen as usual
+  t.box_c = {8.0, 0.40 - cfg.half_width_m - cfg.avoid_margin_m - t.box_r};
+  double steepest_rad = 0;
+  Pose2 last = t.pose;
+  const RunResult r = drive(rep, t, 120, true, [&](Truth& w) {
+    if (w.box_c.x - w.pose.x_m < 1.05) w.see_far_m = 3.0;
+    const double dx = w.pose.x_m - last.x_m, dy = w.pose.y_m - last.y_m;
+    if (dx > 0 && std::hypot(dx, dy) > 1e-4) steepest_rad = std::max(steepest_rad, std::abs(std::atan2(dy, dx)));
+    last = w.pose;
+  });
+  EXPECT_TRUE(r.arrived);
+  EXPECT_EQ(rep.stats().obstacles_avoided, 1);
+  EXPECT_LT(steepest_rad, 45 * kPi / 180);  // without the step back: 49 deg
+  EXPECT_GT(t.min_box_clear, cfg.half_width_m + 0.05);
+  EXPECT_GT(t.min_curb, 0.45 + cfg.curb_band_margin_m - 0.02);
 }
 
 // A person steps in front of the dog where the camera cannot look (its obstacle window starts 0.8 m
