@@ -781,7 +781,7 @@ int run_dog(const DogOptions& o) {
     j["route_file"] = dog.selected >= 0 ? mission::route_path(o.state_dir, route_names[static_cast<std::size_t>(dog.selected)]) : "";
     j["use_landmarks"] = !o.no_landmarks;
     j["repeat"] = {{"landmark_fixes", rs.landmark_fixes}, {"landmarks_missed", rs.landmarks_missed}, {"landmark_rejected", rs.landmark_rejected},
-                   {"obstacles_avoided", rs.obstacles_avoided}, {"blocked", rs.blocked}, {"moving_waits", rs.moving_waits}, {"near_stops", rs.near_stops}, {"near_touches", rs.near_touches}, {"bumps", rs.bumps}, {"curb_fixes", rs.curb_fixes},
+                   {"obstacles_avoided", rs.obstacles_avoided}, {"blocked", rs.blocked}, {"moving_waits", rs.moving_waits}, {"near_stops", rs.near_stops}, {"near_touches", rs.near_touches}, {"close_waits", rs.close_waits}, {"bumps", rs.bumps}, {"curb_fixes", rs.curb_fixes},
                    {"curb_rejected", rs.curb_rejected}, {"curb_reacquired", rs.curb_reacquired}, {"curb_calibrations", rs.curb_calibrations}, {"waypoints", repeat.waypoint_count()},
                    {"phase", mission::to_string(repeat.phase())}};
     rc = fault ? 4 : sm.state() == mission::State::arrived ? 0 : 3;

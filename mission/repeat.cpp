@@ -58,7 +58,7 @@ bool Repeat::begin(const Route& route, std::string& why) {
   touched_.clear();
   touched_next_ = last_touch_ = 0;
   touch_group_.clear();
-  near_stop_ms_ = -1;
+  near_stop_ms_ = close_wait_ms_ = -1;
   curb_fix_valid_ = false;
   last_seen_ms_ = -1;
   last_seen_moving_ = stepping_back_ = stepped_back_ = stopped_on_detour_ = curb_barred_ = false;
@@ -284,9 +284,14 @@ bool Repeat::obstacle_in_way(const Pose2& est, const PerceptionResult& r, double
   if (!r.obstacle_found) return false;
   // In the way when it is ahead and its lateral extent, not only its nearest point, reaches the corridor.
   const double reach = cfg_.half_width_m + cfg_.corridor_margin_m;
-  const double y_lo = std::min({r.obstacle_v.y, r.obstacle_left_v.y, r.obstacle_right_v.y});
-  const double y_hi = std::max({r.obstacle_v.y, r.obstacle_left_v.y, r.obstacle_right_v.y});
-  if (r.obstacle_v.x <= 0 || r.obstacle_v.x > ahead_m || y_lo > reach || y_hi < -reach) return false;
+  // The corridor lies along where the dog is about to go: turned well away from it (stopped halfway
+  // into a detour's turn), the vehicle frame's corridor sweeps the side the detour went to, and what
+  // stepped there (a person stepping aside) blocked the dog forever from going back to its path.
+  const Pose2 f = travel_frame(est);
+  const Vec2 pn = to_vehicle(f, to_parent(est, r.obstacle_v));
+  const double yl = to_vehicle(f, to_parent(est, r.obstacle_left_v)).y, yr = to_vehicle(f, to_parent(est, r.obstacle_right_v)).y;
+  const double y_lo = std::min({pn.y, yl, yr}), y_hi = std::max({pn.y, yl, yr});
+  if (pn.x <= 0 || pn.x > ahead_m || y_lo > reach || y_hi < -reach) return false;
   // A hydrant, pole or fixed obstacle of the map: the waypoints already pass it as taught (default
   // variant 1018 waited 13 minutes in front of the hydrant beside its path, seen a little wide).
   const Vec2 g0 = to_parent(est, r.obstacle_v);
@@ -300,6 +305,25 @@ bool Repeat::obstacle_in_way(const Pose2& est, const PerceptionResult& r, double
     if (norm(sub(g, avoided_c_)) < avoided_r_ + 0.45) return false;
   }
   return true;
+}
+
+Pose2 Repeat::travel_frame(const Pose2& est) const {
+  Vec2 from, to;
+  if (phase_ == RepeatPhase::avoid && detour_i_ < detour_.size()) {
+    from = detour_i_ == 0 ? detour_from_ : detour_[detour_i_ - 1];
+    to = detour_[detour_i_];
+  } else if (phase_ == RepeatPhase::drive && k_ < wps_.size()) {
+    from = segment_start();
+    to = wps_[k_].pos;
+  } else {
+    return est;
+  }
+  const Vec2 d = sub(to, from);
+  if (norm(d) < 1e-6) return est;
+  const double dir = std::atan2(d.y, d.x);
+  // Nearly along it (the common case): the vehicle frame, as the camera's window is.
+  if (std::abs(wrap_angle(est.heading_rad - dir)) < cfg_.travel_frame_rad) return est;
+  return {est.x_m, est.y_m, dir};
 }
 
 void Repeat::remember_touch(const Pose2& est) {
@@ -439,6 +463,22 @@ bool Repeat::return_clear(const Vec2& post) const {
 // starts 0.8 m ahead, and after turning toward a detour the thing may be beside the body): it is still
 // there, and driving on because the camera no longer sees it runs into it (default variant 1012, after a
 // blocked wait 0.65 m from a box). Ahead along the segment and within the camera's blind reach.
+bool Repeat::appeared_close(const Pose2& est, const Vec2& g, std::int64_t now_ms) const {
+  if (to_vehicle(est, g).x > cfg_.appeared_close_m) return false;
+  if (close_wait_ms_ >= 0 && now_ms - close_wait_ms_ <= cfg_.seen_memory_ms && norm(sub(g, close_wait_at_)) < cfg_.same_thing_m) return false;
+  const double same_m = 2 * cfg_.obstacle_radius_m;
+  if (last_seen_ms_ >= 0 && now_ms - last_seen_ms_ <= cfg_.seen_memory_ms) {
+    for (const Vec2& q : {last_seen_.near, last_seen_.left, last_seen_.right})
+      if (norm(sub(g, q)) < same_m) return false;
+  }
+  for (const SeenStanding& st : standing_)
+    for (const Vec2& q : {st.w.near, st.w.left, st.w.right})
+      if (norm(sub(g, q)) < same_m) return false;
+  for (const MapObstacle& m : touched_)
+    if (norm(sub(g, m.c)) < m.r + same_m) return false;
+  return true;
+}
+
 bool Repeat::seen_standing_near(const Pose2& est) const {
   if (last_seen_ms_ < 0 || last_seen_moving_ || stepped_back_) return false;
   const Vec2 a = segment_start(), d = sub(wps_[k_].pos, a);
@@ -724,6 +764,25 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
         first_sight_ = g;
         first_sight_ms_ = now_ms;
         awaiting_second_ = false;
+        // Standing, but it appeared close ahead where nothing was known: a person who walked up and
+        // stopped for the dog (while it stood at a landmark, or behind a bend) more often than a box.
+        // Wait once and look again; people step aside then, and a detour planned at once runs into the
+        // side they step to (stress variant 1005). Not remembered as standing until it is still there.
+        if (!moving && appeared_close(e, g, now_ms)) {
+          close_wait_at_ = g;
+          close_wait_ms_ = now_ms;
+          log_.add({EventKind::obstacle, now_ms, e, e, g, -1});
+          phase_ = RepeatPhase::blocked;
+          phase_ms_ = now_ms;
+          stopped_on_detour_ = false;
+          ++stats_.blocked;
+          ++stats_.close_waits;
+          t.fire = true;
+          t.trigger = Trigger::obstacle;
+          t.cue = Cue::blocked_waiting;
+          log_.add({EventKind::blocked, now_ms, e, e, g, -1});
+          break;
+        }
         ow = remember_seen(e, *fresh, now_ms, moving);
         in_way = true;
       } else if (awaiting_second_) {

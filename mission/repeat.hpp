@@ -49,6 +49,8 @@ struct RepeatConfig {
   double moving_m_s = 0.45;
   int sighting_pair_ms = 800;        // two sightings at most this far apart are compared
   double same_thing_m = 1.2;         // ... and at most this far apart are the same thing
+  double travel_frame_rad = 0.35;     // turned more than this from the segment: its corridor is along the segment
+  double appeared_close_m = 1.3;     // something standing first seen this close ahead (centre) and not known: wait once
   double step_back_m = 0.4;          // too near to look at again and no way around: back this far, then look
   double map_known_m = 0.35;         // a sighting this close to a hydrant, pole or fixed obstacle of the map is that
   // The base's sonar, nearer than the camera can look (its obstacle window starts 0.8 m ahead): an echo
@@ -70,7 +72,7 @@ const char* to_string(RepeatPhase p);
 
 struct RepeatStats {
   int landmark_fixes = 0, landmarks_missed = 0, landmark_rejected = 0;
-  int obstacles_avoided = 0, blocked = 0, bumps = 0, moving_waits = 0, near_stops = 0, near_touches = 0;
+  int obstacles_avoided = 0, blocked = 0, bumps = 0, moving_waits = 0, near_stops = 0, near_touches = 0, close_waits = 0;
   int curb_fixes = 0, curb_rejected = 0, curb_reacquired = 0, curb_calibrations = 0;
 };
 
@@ -199,6 +201,10 @@ class Repeat {
   Pose2 curb_fix_odo_;               // the odometry at the last curb sighting taken
   bool curb_fix_valid_ = false;
   bool curb_seen_lately() const;
+  Pose2 travel_frame(const Pose2& est) const;  // at est, heading along the segment or detour leg being driven
+  bool appeared_close(const Pose2& est, const Vec2& g, std::int64_t now_ms) const;  // see the drive phase
+  Vec2 close_wait_at_;               // where the last thing that appeared close was waited for, and when
+  std::int64_t close_wait_ms_ = -1;
   bool near_known(const Pose2& est, const Vec2& echo_v) const;  // an echo from the map's hydrant, pole, fixed obstacle
   Vec2 near_stop_at_;                // where the last near stop's echo was (route frame) and when
   std::int64_t near_stop_ms_ = -1;

@@ -554,6 +554,40 @@ TEST(Repeat, SomethingStandingRightInFrontIsSteppedAroundAfterTheWait) {
   }
 }
 
+// A person walks up to the dog while its camera does not look (it stood at a landmark) and stops in
+// front of it; after a moment they step aside, away from the curb, and walk past. A detour planned at
+// once goes to that same side (the curb is on the other) and into them (stress variant 1005). Something
+// standing that appears close where nothing was known is waited for once, then looked at again.
+TEST(Repeat, APersonWhoStopsCloseInFrontIsWaitedForNotSteppedAround) {
+  const RepeatConfig cfg;
+  const Route route = straight_route(false);
+  Repeat rep(cfg);
+  start(rep, route);
+  Truth t;
+  t.box = true;
+  t.box_r = 0.225;
+  t.camera_sees_box = false;
+  t.blind_m = 0.8;  // the real obstacle window's near edge
+  t.box_c = {1e3, 0};
+  double stood_s = -1;
+  const RunResult r = drive(rep, t, 120, true, [&](Truth& w) {
+    if (stood_s < 0 && w.pose.x_m > 6.0) {  // its near face 0.75 m in front of the dog's centre
+      w.box_c = {w.pose.x_m + 0.75 + w.box_r, w.pose.y_m};
+      w.camera_sees_box = true;
+      stood_s = 0;
+    }
+    if (stood_s < 0) return;
+    stood_s += 0.05;
+    if (stood_s > 1.5 && w.box_c.y > -0.6) w.box_v = {0, -1.0};  // aside, away from the curb
+    else if (stood_s > 1.5) w.box_v = {-1.2, 0};                   // and past the dog
+    else w.box_v = {0, 0};
+    if (w.box_c.x < -5) w.box_v = {0, 0};
+  });
+  EXPECT_TRUE(r.arrived);
+  EXPECT_GE(rep.stats().close_waits, 1);
+  EXPECT_GT(t.min_box_clear, cfg.half_width_m + 0.05);  // without the wait: -0.02 (a collision)
+}
+
 // The far edge of the sidewalk is the trainer's width from the curb line, not a node's own distance
 // plus the free space: the taught path wanders a few cm (here one node 0.1 m nearer the curb, just
 // before a box), and a detour away from the curb that fits the sidewalk by 2 cm was refused so (stress
