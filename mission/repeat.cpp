@@ -898,16 +898,29 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
     }
     case RepeatPhase::blocked: {
       if (stepping_back_) {
-        if (std::hypot(odometry.x_m - backoff_from_.x_m, odometry.y_m - backoff_from_.y_m) < cfg_.step_back_m && now_ms - phase_ms_ < 6000) {
-          t.cmd.v_m_s = -0.1;
-          break;
+        if (std::hypot(odometry.x_m - backoff_from_.x_m, odometry.y_m - backoff_from_.y_m) < cfg_.step_back_m && now_ms - phase_ms_ < 9000) {
+          // Straight back along the path: turned toward a detour, backing would carry the dog across the
+          // sidewalk, step after step (stress variant 1018 backed onto the road in a driveway gap so).
+          const Pose2 e = pe_.estimate(odometry);
+          const Vec2 sd = sub(wps_[k_].pos, segment_start());
+          const double err = norm(sd) > 1e-6 ? wrap_angle(std::atan2(sd.y, sd.x) - e.heading_rad) : 0.0;
+          if (std::abs(err) > cfg_.back_align_rad) {
+            t.cmd.w_rad_s = std::clamp(cfg_.steer.k_heading * err, -cfg_.steer.max_w_rad_s, cfg_.steer.max_w_rad_s);
+            backoff_from_ = odometry;  // the step counts from where the turn ends
+            break;
+          }
+          if (backing_keeps_band(e)) {
+            t.cmd.v_m_s = -0.1;
+            break;
+          }
         }
         stepping_back_ = false;
         stepped_back_ = true;  // the next look from here decides (what was seen stays for joining a touch)
         phase_ms_ = now_ms - cfg_.blocked_wait_ms;
       }
       if (backing_off_) {
-        if (std::hypot(odometry.x_m - backoff_from_.x_m, odometry.y_m - backoff_from_.y_m) < 0.25 && now_ms - phase_ms_ < 5000) {
+        if (std::hypot(odometry.x_m - backoff_from_.x_m, odometry.y_m - backoff_from_.y_m) < 0.25 && now_ms - phase_ms_ < 5000 &&
+            backing_keeps_band(pe_.estimate(odometry))) {
           t.cmd.v_m_s = -0.1;
           break;
         }
@@ -1080,6 +1093,13 @@ void Repeat::stop_blocked(std::int64_t now_ms, const Pose2& est, MissionTick& t)
     t.trigger = Trigger::obstacle;
   }
   log_.add({EventKind::blocked, now_ms, est, est, pos_of(est), -1});
+}
+
+bool Repeat::backing_keeps_band(const Pose2& est) const {
+  // The body's centre a little further back stays outside Dist1 (where a curb was taught near).
+  const Vec2 behind = to_parent(est, {-0.1, 0.0});
+  const Node* cn = curb_node_near(behind);
+  return !cn || curb_room_m(*cn, behind) >= route_->dist1_m;
 }
 
 bool Repeat::curb_seen_lately() const {

@@ -51,6 +51,7 @@ struct RepeatConfig {
   double same_thing_m = 1.2;         // ... and at most this far apart are the same thing
   double travel_frame_rad = 0.35;     // turned more than this from the segment: its corridor is along the segment
   double appeared_close_m = 1.3;     // something standing first seen this close ahead (centre) and not known: wait once
+  double back_align_rad = 0.15;      // stepping back: first turned to within this of the segment
   double step_back_m = 0.4;          // too near to look at again and no way around: back this far, then look
   double map_known_m = 0.35;         // a sighting this close to a hydrant, pole or fixed obstacle of the map is that
   // The base's sonar, nearer than the camera can look (its obstacle window starts 0.8 m ahead): an echo
@@ -201,6 +202,7 @@ class Repeat {
   Pose2 curb_fix_odo_;               // the odometry at the last curb sighting taken
   bool curb_fix_valid_ = false;
   bool curb_seen_lately() const;
+  bool backing_keeps_band(const Pose2& est) const;  // a little further back is still outside Dist1
   Pose2 travel_frame(const Pose2& est) const;  // at est, heading along the segment or detour leg being driven
   bool appeared_close(const Pose2& est, const Vec2& g, std::int64_t now_ms) const;  // see the drive phase
   Vec2 close_wait_at_;               // where the last thing that appeared close was waited for, and when
