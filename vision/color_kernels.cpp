@@ -40,6 +40,14 @@ HueSatTest::HueSatTest(const HueSatRange& r) : any_hue(r.any_hue) {
   s1 = static_cast<std::int32_t>(std::lround(1024 * std::sin(h1)));
   k_lo = static_cast<std::int32_t>(std::lround(1024 * (1.0 - std::clamp<double>(r.s_min, 0, 1))));
   k_hi = static_cast<std::int32_t>(std::lround(1024 * (1.0 - std::clamp<double>(r.s_max, 0, 1))));
+  auto q15 = [](double v) { return static_cast<std::int16_t>(std::lround(16384 * v)); };
+  q_c0 = q15(std::sqrt(3.0) * std::cos(h0));
+  q_s0 = q15(std::sin(h0));
+  q_c1 = q15(std::sqrt(3.0) * std::cos(h1));
+  q_s1 = q15(std::sin(h1));
+  auto u16 = [](double v) { return static_cast<std::uint16_t>(std::clamp<long>(std::lround(65536 * v), 0, 65535)); };
+  q_smin = u16(std::clamp<double>(r.s_min, 0, 1));
+  q_kmax = u16(1.0 - std::clamp<double>(r.s_max, 0, 1));
 }
 
 namespace {
@@ -51,17 +59,25 @@ namespace {
 #else
 #define GD_VEC_CLONES
 #endif
+// Every value fits 16 bits (x <= 24480, |2R - G - B| x 64 <= 32640), so the compiler uses 16-bit lanes
+// with high-half multiplies (pmulhw / pmulhuw, NEON's vqdmulh family): 16 pixels per AVX2 operation.
+inline std::int16_t mulhs(std::int16_t a, std::int16_t b) { return static_cast<std::int16_t>((static_cast<std::int32_t>(a) * b) >> 16); }
+inline std::uint16_t mulhu(std::uint16_t a, std::uint16_t b) {
+  return static_cast<std::uint16_t>((static_cast<std::uint32_t>(a) * b) >> 16);
+}
 template <int kMode>  // 0: any hue, 1: narrow wedge, 2: wide wedge
-GD_VEC_CLONES void threshold_row(const std::uint8_t* __restrict p, std::uint8_t* __restrict out, int w, std::int32_t c0, std::int32_t s0,
-                                 std::int32_t c1, std::int32_t s1, std::int32_t klo, std::int32_t khi) {
+GD_VEC_CLONES void threshold_row(const std::uint8_t* __restrict p, std::uint8_t* __restrict out, int w, std::int16_t c0, std::int16_t s0,
+                                 std::int16_t c1, std::int16_t s1, std::uint16_t smin, std::uint16_t kmax) {
   for (int c = 0; c < w; ++c) {
-    const std::int32_t R = p[3 * c], G = p[3 * c + 1], B = p[3 * c + 2];
-    const std::int32_t sum = R + G + B;
-    const std::int32_t m = std::min(R, std::min(G, B));
-    std::int32_t ok = (sum > 0) & (3072 * m <= klo * sum) & (3072 * m >= khi * sum);
+    const std::uint16_t R = p[3 * c], G = p[3 * c + 1], B = p[3 * c + 2];
+    const std::uint16_t x = static_cast<std::uint16_t>((R + G + B) << 5);
+    const std::uint16_t m96 = static_cast<std::uint16_t>(std::min(R, std::min(G, B)) * 96);
+    // S >= s_min: 3 min <= (1 - s_min) sum; S <= s_max: 3 min >= (1 - s_max) sum (both x 32).
+    const std::uint16_t lo = static_cast<std::uint16_t>(x - mulhu(smin, x)), hi = mulhu(kmax, x);
+    bool ok = (x != 0) & (m96 <= lo) & (m96 >= hi);
     if constexpr (kMode != 0) {
-      const std::int32_t a = 2 * R - G - B, bb = G - B;
-      const std::int32_t x0 = c0 * bb - s0 * a, x1 = s1 * a - c1 * bb;
+      const std::int16_t a = static_cast<std::int16_t>((2 * R - G - B) * 64), bb = static_cast<std::int16_t>((G - B) * 64);
+      const std::int16_t x0 = static_cast<std::int16_t>(mulhs(c0, bb) - mulhs(s0, a)), x1 = static_cast<std::int16_t>(mulhs(s1, a) - mulhs(c1, bb));
       if constexpr (kMode == 1) ok &= (x0 >= 0) & (x1 >= 0);
       else ok &= (x0 >= 0) | (x1 >= 0);
     }
@@ -77,9 +93,9 @@ void hue_sat_threshold(const RgbView& img, const PixelWindow& win, const HueSatT
   for (int r = win.row0; r < win.row1; ++r) {
     const std::uint8_t* p = img.at(win.col0, r);
     std::uint8_t* out = mask.data() + static_cast<std::size_t>(r - win.row0) * stride;
-    if (mode == 0) threshold_row<0>(p, out, w, t.c0, t.s0, t.c1, t.s1, t.k_lo, t.k_hi);
-    else if (mode == 1) threshold_row<1>(p, out, w, t.c0, t.s0, t.c1, t.s1, t.k_lo, t.k_hi);
-    else threshold_row<2>(p, out, w, t.c0, t.s0, t.c1, t.s1, t.k_lo, t.k_hi);
+    if (mode == 0) threshold_row<0>(p, out, w, t.q_c0, t.q_s0, t.q_c1, t.q_s1, t.q_smin, t.q_kmax);
+    else if (mode == 1) threshold_row<1>(p, out, w, t.q_c0, t.q_s0, t.q_c1, t.q_s1, t.q_smin, t.q_kmax);
+    else threshold_row<2>(p, out, w, t.q_c0, t.q_s0, t.q_c1, t.q_s1, t.q_smin, t.q_kmax);
   }
 }
 
