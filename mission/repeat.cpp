@@ -493,6 +493,17 @@ bool Repeat::seen_standing_near(const Pose2& est) const {
   return near;
 }
 
+bool Repeat::map_object_in_curb_window(const Pose2& est) const {
+  // The window looks 0.9-2.5 m ahead on the curb side, out to the curb and a little past it.
+  const int side = route_->curb_side;
+  for (const MapObstacle& m : map_obs_) {
+    const Vec2 v = to_vehicle(est, m.c);
+    const double across = side * v.y;
+    if (v.x + m.r > 0.4 && v.x - m.r < cfg_.curb_window_far_m + 0.5 && across + m.r > -0.3 && across - m.r < route_->dist2_m + 0.5) return true;
+  }
+  return false;
+}
+
 bool Repeat::bend_in_view(const Pose2& est) const {
   // Along the waypoints ahead as far as the curb window reaches (and half a metre more): a turn at any
   // of them (the last curb node before a corner is often a metre or two short of it).
@@ -742,7 +753,11 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
         // around lies in or near the window, and agreeing sightings of its edge are not the curb (stress
         // variant 1007 took one for a 0.54 m "fix" beside the sewer cover and drove onto the cover).
         const bool taught_segment = w.node >= 0 && (k_ == 0 || wps_[k_ - 1].node >= 0);
-        curb_update(now_ms, odometry, *fresh, route_->nodes[static_cast<std::size_t>(w.curb_node)], cfg_.curb_gain, along && taught_segment && !bend_in_view(est));
+        // Nor with a hydrant, pole or fixed obstacle of the map in the curb window: its edge in front of
+        // the curb gives agreeing sightings of a line that is not the curb (stress variant 1007 took one
+        // beside its hydrant for a 0.48 m "fix", walked half a metre off its path and onto the sewer cover).
+        curb_update(now_ms, odometry, *fresh, route_->nodes[static_cast<std::size_t>(w.curb_node)], cfg_.curb_gain,
+                    along && taught_segment && !bend_in_view(est) && !map_object_in_curb_window(est));
       }
       const Pose2 e = pe_.estimate(odometry);
       // In the way: what the camera sees, or a place touched earlier that it did not see (the nearer).

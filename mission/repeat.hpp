@@ -202,6 +202,7 @@ class Repeat {
   Pose2 curb_fix_odo_;               // the odometry at the last curb sighting taken
   bool curb_fix_valid_ = false;
   bool curb_seen_lately() const;
+  bool map_object_in_curb_window(const Pose2& est) const;  // a hydrant, pole or fixed obstacle where the curb window looks
   bool backing_keeps_band(const Pose2& est) const;  // a little further back is still outside Dist1
   Pose2 travel_frame(const Pose2& est) const;  // at est, heading along the segment or detour leg being driven
   bool appeared_close(const Pose2& est, const Vec2& g, std::int64_t now_ms) const;  // see the drive phase

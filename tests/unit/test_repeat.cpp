@@ -639,6 +639,31 @@ TEST(Repeat, AgreeingCurbSightingsOnAWayAroundAFixedObstacleAreNotAReacquiredCur
   EXPECT_EQ(rep.stats().curb_reacquired, 0);
 }
 
+// A hydrant of the map stands in front of the curb, in the curb window: its edge gives sightings that
+// agree with each other and not with the estimate (0.48 m nearer than the curb). They are not a lost
+// curb found again (stress variant 1007 took such a "fix" and walked half a metre off its path, onto
+// the sewer cover).
+TEST(Repeat, AgreeingCurbSightingsBesideTheMapsHydrantAreNotAReacquiredCurb) {
+  Node hydrant;
+  hydrant.type = NodeType::hydrant;
+  hydrant.pose = {14.5, 0.72, 0};
+  hydrant.radius_m = 0.125f;
+  const Route with = straight_route_with(hydrant);
+  Repeat rep;
+  start(rep, with);
+  Truth t;
+  t.false_curb_m = 0.48;  // while the hydrant is in the window (0.9-2.5 m ahead)
+  t.false_from_x = 14.5 - 2.5;
+  t.false_to_x = 14.5 - 0.8;
+  double worst_lat_err = 0;
+  const RunResult r = drive(rep, t, 120, true, [&](Truth& w) {
+    if (w.pose.x_m > 12 && w.pose.x_m < 18) worst_lat_err = std::max(worst_lat_err, std::abs(rep.estimate(w.odo).y_m - w.pose.y_m));
+  });
+  EXPECT_TRUE(r.arrived);
+  EXPECT_LT(worst_lat_err, 0.15);
+  EXPECT_EQ(rep.stats().curb_reacquired, 0);
+}
+
 // The sonar is for what the map and the camera do not know: an echo from the map's own hydrant in front
 // (a detour turning past it) does not stop the dog; the same echo where the map has nothing does.
 TEST(Repeat, AnEchoFromTheMapsOwnHydrantIsNotANearStop) {
