@@ -140,7 +140,8 @@ struct Dog {
     return {p.x_m, p.y_m, p.heading_rad};
   }
   void apply(const mission::MissionTick& t, std::int64_t now_ms) {
-    link.set_velocity(t.cmd.v_m_s, t.cmd.w_rad_s);
+    if (t.brake) link.emergency_stop();
+    else link.set_velocity(t.cmd.v_m_s, t.cmd.w_rad_s);
     if (t.cue != mission::Cue::none) cues.play(t.cue, now_ms);
   }
   // The front array's recent readings that echoed (5 m: nothing), as vehicle-frame points.

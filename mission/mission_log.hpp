@@ -37,6 +37,9 @@ struct MissionLog {
 // What a mission step asks of the firmware this tick.
 struct MissionTick {
   Command cmd;
+  // Stop at once (the base's ESTOP, not its 0.3 m/s^2 ramp): what stopped the dog is close, and from
+  // 0.5 m/s the ramp rolls 0.42 m on (stress variant 1009 rolled 0.4 m past its curb stop so).
+  bool brake = false;
   bool fire = false;
   Trigger trigger = Trigger::go;
   Cue cue = Cue::none;

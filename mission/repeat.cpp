@@ -666,6 +666,14 @@ void Repeat::next_waypoint(std::int64_t now_ms, MissionTick& t) {
 }
 
 MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const PerceptionResult* fresh) {
+  // Every stop from motion for something in the way (seen, echoed, touched, the curb inside Dist1) brakes.
+  const bool moving = phase_ == RepeatPhase::drive || phase_ == RepeatPhase::avoid;
+  MissionTick t = step(now_ms, odometry, fresh);
+  t.brake = moving && phase_ == RepeatPhase::blocked;
+  return t;
+}
+
+MissionTick Repeat::step(std::int64_t now_ms, const Pose2& odometry, const PerceptionResult* fresh) {
   MissionTick t;
   odo_ = odometry;
   now_ms_ = now_ms;
@@ -909,6 +917,10 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
         break;
       }
       t.cmd = follow_segment(e, from, detour_[detour_i_], 0);
+      // Toward the curb slowly: the base decelerates at 0.3 m/s^2, so a stop for the curb seen inside
+      // Dist1 from 0.5 m/s rolls 0.42 m on (stress variant 1009 rolled 0.4 m past its stop so, to 4.3 cm
+      // inside Dist1); from 0.25 m/s it rolls 0.1 m.
+      if (detour_toward_curb_) t.cmd.v_m_s = std::min(t.cmd.v_m_s, cfg_.toward_curb_m_s);
       break;
     }
     case RepeatPhase::blocked: {

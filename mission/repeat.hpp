@@ -61,6 +61,7 @@ struct RepeatConfig {
   double near_side_m = 0.05;         // the width looked at: the body's and this much more each side
   int near_persist_ms = 3000;        // a near stop this soon after the wait that followed the last one ...
   double near_same_m = 0.3;          // ... this close to it is the same thing, standing: stepped around
+  double toward_curb_m_s = 0.25;     // the speed on a detour toward the curb (see the avoid phase)
   double base_decel_m_s2 = 0.3;      // the base's deceleration (ARCOS default; the firmware does not change it)
   double curb_seen_within_m = 1.0;   // a detour toward the curb only if a curb sighting was taken this recently (travelled)
   double curb_node_reach_m = 4.0;    // a taught curb line describes the curb this far from its node
@@ -202,6 +203,7 @@ class Repeat {
   Pose2 curb_fix_odo_;               // the odometry at the last curb sighting taken
   bool curb_fix_valid_ = false;
   bool curb_seen_lately() const;
+  MissionTick step(std::int64_t now_ms, const Pose2& odometry, const PerceptionResult* fresh);  // update() without the brake
   bool map_object_in_curb_window(const Pose2& est) const;  // a hydrant, pole or fixed obstacle where the curb window looks
   bool backing_keeps_band(const Pose2& est) const;  // a little further back is still outside Dist1
   Pose2 travel_frame(const Pose2& est) const;  // at est, heading along the segment or detour leg being driven

@@ -134,8 +134,12 @@ struct Truth {
   double min_watch = 1e9;
   double min_box_clear = 1e9, min_curb = 1e9;
 
-  void step(const Command& c, double dt) {
-    const double ds = c.v_m_s * dt, dth = c.w_rad_s * dt;
+  double accel_m_s2 = 0;  // > 0: the base reaches the commanded speed at this rate (ARCOS: 0.3), else at once
+  double v_now = 0;
+  void step(const Command& c, double dt, bool brake = false) {
+    v_now = accel_m_s2 > 0 ? v_now + std::clamp(c.v_m_s - v_now, -accel_m_s2 * dt, accel_m_s2 * dt) : c.v_m_s;
+    if (brake) v_now = 0;  // the base's ESTOP
+    const double ds = v_now * dt, dth = c.w_rad_s * dt;
     box_c.x += box_v.x * dt;
     box_c.y += box_v.y * dt;
     pose.x_m += ds * std::cos(pose.heading_rad + 0.5 * dth);
@@ -254,7 +258,7 @@ RunResult drive(Repeat& rep, Truth& t, double max_s = 200, bool go = true, const
     out.blocked_cues += mt.cue == Cue::blocked_waiting;
     if (go && rep.phase() == RepeatPhase::ready) rep.go(now);
     if (rep.phase() == RepeatPhase::arrived) { out.arrived = true; break; }
-    t.step(mt.cmd, 0.05);
+    t.step(mt.cmd, 0.05, mt.brake);
     ++out.ticks;
   }
   return out;
@@ -323,7 +327,7 @@ TEST(Repeat, ABoxOnThePathIsPassedOnTheSideAwayFromTheCurb) {
     avoid_cues += mt.cue == Cue::obstacle_avoiding;
     if (rep.phase() == RepeatPhase::ready) rep.go(k * 50);
     arrived = rep.phase() == RepeatPhase::arrived;
-    t.step(mt.cmd, 0.05);
+    t.step(mt.cmd, 0.05, mt.brake);
     if (std::abs(t.pose.x_m - 6.0) < 0.5) min_y = std::min(min_y, t.pose.y_m);
   }
   ASSERT_TRUE(arrived);
@@ -429,6 +433,7 @@ TEST(Repeat, TheCurbSeenInsideTheBandOnADetourStopsTheDog) {
   Truth t;
   t.box = true;
   t.box_c = {13.0, 0.40 - cfg.half_width_m - cfg.avoid_margin_m - t.box_r};  // passed at y 0.40 (allowed: 0.47)
+  t.accel_m_s2 = 0.3;  // it rolls on after the stop (stress variant 1009 rolled 0.4 m from 0.5 m/s)
   const RunResult r = drive(rep, t, 60, true, [](Truth& w) { w.curb_offset = w.pose.x_m > 11.0 ? -0.3 : 0.0; });
   EXPECT_FALSE(r.arrived);
   EXPECT_GE(r.blocked_cues, 1);
@@ -718,6 +723,7 @@ TEST(Repeat, APersonCrossingInFrontIsWaitedForNotSteppedAround) {
     Repeat rep;
     start(rep, route);
     Truth t;
+    t.accel_m_s2 = 0.3;  // the base ramps its speed: a stop for the person brakes
     t.box = true;
     t.box_c = {6.0, 1.4};  // on the curb's side, waiting to cross
     bool crossing = false;
@@ -845,7 +851,7 @@ UnseenRun drive_into_unseen(Repeat& rep, Truth& t, double max_s, Touches touches
     if (rep.phase() == RepeatPhase::ready) rep.go(k * 50);
     out.arrived = rep.phase() == RepeatPhase::arrived;
     Truth next = t;
-    next.step(mt.cmd, 0.05);
+    next.step(mt.cmd, 0.05, mt.brake);
     const bool touching = touches(next.pose) && mt.cmd.v_m_s > 0;
     out.touch_episodes += touching && !was_touching;
     was_touching = touching;
@@ -889,6 +895,7 @@ TEST(Repeat, WhatWasSteppedAroundIsStillThereAfterAWaitForSomethingElse) {
     Repeat rep;
     start(rep, route);
     Truth t;
+    t.accel_m_s2 = 0.3;  // the base ramps its speed: a stop on the detour brakes
     t.blind_m = 0.8;
     t.box = true;  // (6, 0), 0.25 m: stepped around on the right, the side away from the curb
     t.rect = true;
