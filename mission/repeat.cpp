@@ -916,7 +916,9 @@ MissionTick Repeat::step(std::int64_t now_ms, const Pose2& odometry, const Perce
         }
         break;
       }
-      t.cmd = follow_segment(e, from, detour_[detour_i_], 0);
+      // Slowly into a detour's nodes (it turns at each): the base ramps down at 0.3 m/s^2 and a turn
+      // in place from cruise speed overshoots the leg by a body's width.
+      t.cmd = follow_segment(e, from, detour_[detour_i_], 0.6);
       // Toward the curb slowly: the base decelerates at 0.3 m/s^2, so a stop for the curb seen inside
       // Dist1 from 0.5 m/s rolls 0.42 m on (stress variant 1009 rolled 0.4 m past its stop so, to 4.3 cm
       // inside Dist1); from 0.25 m/s it rolls 0.1 m.

@@ -134,7 +134,7 @@ struct Truth {
   double min_watch = 1e9;
   double min_box_clear = 1e9, min_curb = 1e9;
 
-  double accel_m_s2 = 0;  // > 0: the base reaches the commanded speed at this rate (ARCOS: 0.3), else at once
+  double accel_m_s2 = 0.3;  // the base reaches the commanded speed at this rate (ARCOS's default); 0: at once
   double v_now = 0;
   void step(const Command& c, double dt, bool brake = false) {
     v_now = accel_m_s2 > 0 ? v_now + std::clamp(c.v_m_s - v_now, -accel_m_s2 * dt, accel_m_s2 * dt) : c.v_m_s;
@@ -433,7 +433,6 @@ TEST(Repeat, TheCurbSeenInsideTheBandOnADetourStopsTheDog) {
   Truth t;
   t.box = true;
   t.box_c = {13.0, 0.40 - cfg.half_width_m - cfg.avoid_margin_m - t.box_r};  // passed at y 0.40 (allowed: 0.47)
-  t.accel_m_s2 = 0.3;  // it rolls on after the stop (stress variant 1009 rolled 0.4 m from 0.5 m/s)
   const RunResult r = drive(rep, t, 60, true, [](Truth& w) { w.curb_offset = w.pose.x_m > 11.0 ? -0.3 : 0.0; });
   EXPECT_FALSE(r.arrived);
   EXPECT_GE(r.blocked_cues, 1);
@@ -681,6 +680,7 @@ TEST(Repeat, AnEchoFromTheMapsOwnHydrantIsNotANearStop) {
     Repeat rep;
     start(rep, with);
     Truth t;
+    t.accel_m_s2 = 0;  // at speed after a second: the hydrant's near side 0.23 m from the front
     (void)drive(rep, t, 1.0, true);  // start confirmed by the curb, then the go
     ASSERT_EQ(rep.phase(), RepeatPhase::drive);
     const Vec2 echo_v = to_vehicle(t.pose, {0.8 - 0.125, 0.0});  // the hydrant's near side, 0.23 m from the front
@@ -723,7 +723,6 @@ TEST(Repeat, APersonCrossingInFrontIsWaitedForNotSteppedAround) {
     Repeat rep;
     start(rep, route);
     Truth t;
-    t.accel_m_s2 = 0.3;  // the base ramps its speed: a stop for the person brakes
     t.box = true;
     t.box_c = {6.0, 1.4};  // on the curb's side, waiting to cross
     bool crossing = false;
@@ -895,7 +894,6 @@ TEST(Repeat, WhatWasSteppedAroundIsStillThereAfterAWaitForSomethingElse) {
     Repeat rep;
     start(rep, route);
     Truth t;
-    t.accel_m_s2 = 0.3;  // the base ramps its speed: a stop on the detour brakes
     t.blind_m = 0.8;
     t.box = true;  // (6, 0), 0.25 m: stepped around on the right, the side away from the curb
     t.rect = true;
