@@ -616,6 +616,33 @@ TEST(Repeat, TheSidewalksFarEdgeIsTheTrainersWidthFromTheCurb) {
   EXPECT_GT(min_y - cfg.half_width_m, -0.9 - 0.03);  // the body on the sidewalk (its far edge y -0.9)
 }
 
+// Drives the straight route with `extra` on the map past curb sightings `false_m` nearer than the curb
+// from from_x to to_x: arrived, the worst lateral estimate error from 12 to 18 m, re-acquisitions, and
+// the closest the centre came to `extra`.
+struct FalseCurbRun {
+  bool arrived = false;
+  double worst_lat_err = 0, min_watch = 1e9;
+  int reacquired = 0;
+};
+FalseCurbRun drive_past_false_curb(const Node& extra, double false_m, double from_x, double to_x) {
+  const Route with = straight_route_with(extra);
+  Repeat rep;
+  start(rep, with);
+  Truth t;
+  t.false_curb_m = false_m;
+  t.false_from_x = from_x;
+  t.false_to_x = to_x;
+  t.watch = {extra.pose.x_m, extra.pose.y_m};
+  FalseCurbRun out;
+  const RunResult r = drive(rep, t, 120, true, [&](Truth& w) {
+    if (w.pose.x_m > 12 && w.pose.x_m < 18) out.worst_lat_err = std::max(out.worst_lat_err, std::abs(rep.estimate(w.odo).y_m - w.pose.y_m));
+  });
+  out.arrived = r.arrived;
+  out.min_watch = t.min_watch;
+  out.reacquired = rep.stats().curb_reacquired;
+  return out;
+}
+
 // On the way around a fixed obstacle (a sewer cover beside the path) the curb window's sightings agree
 // with each other and not with the estimate: the edge of something flat near the cover, not the curb.
 // They are not taken as a lost curb found again there (stress variant 1007 took such a "fix", 0.54 m,
@@ -625,22 +652,11 @@ TEST(Repeat, AgreeingCurbSightingsOnAWayAroundAFixedObstacleAreNotAReacquiredCur
   cover.type = NodeType::fixed_obstacle;
   cover.pose = {15, -0.4, 0};
   cover.radius_m = 0.4f;
-  const Route with = straight_route_with(cover);
-  Repeat rep;
-  start(rep, with);
-  Truth t;
-  t.false_curb_m = 0.5;
-  t.false_from_x = 13.5;
-  t.false_to_x = 16.5;
-  t.watch = {cover.pose.x_m, cover.pose.y_m};
-  double worst_lat_err = 0;
-  const RunResult r = drive(rep, t, 120, true, [&](Truth& w) {
-    if (w.pose.x_m > 12 && w.pose.x_m < 18) worst_lat_err = std::max(worst_lat_err, std::abs(rep.estimate(w.odo).y_m - w.pose.y_m));
-  });
+  const FalseCurbRun r = drive_past_false_curb(cover, 0.5, 13.5, 16.5);
   EXPECT_TRUE(r.arrived);
-  EXPECT_LT(worst_lat_err, 0.15);
-  EXPECT_GT(t.min_watch - 0.19, 0.4 - 0.03);  // the body kept (nearly) the avoidance distance
-  EXPECT_EQ(rep.stats().curb_reacquired, 0);
+  EXPECT_LT(r.worst_lat_err, 0.15);
+  EXPECT_GT(r.min_watch - 0.19, 0.4 - 0.03);  // the body kept (nearly) the avoidance distance
+  EXPECT_EQ(r.reacquired, 0);
 }
 
 // A hydrant of the map stands in front of the curb, in the curb window: its edge gives sightings that
@@ -652,20 +668,11 @@ TEST(Repeat, AgreeingCurbSightingsBesideTheMapsHydrantAreNotAReacquiredCurb) {
   hydrant.type = NodeType::hydrant;
   hydrant.pose = {14.5, 0.72, 0};
   hydrant.radius_m = 0.125f;
-  const Route with = straight_route_with(hydrant);
-  Repeat rep;
-  start(rep, with);
-  Truth t;
-  t.false_curb_m = 0.48;  // while the hydrant is in the window (0.9-2.5 m ahead)
-  t.false_from_x = 14.5 - 2.5;
-  t.false_to_x = 14.5 - 0.8;
-  double worst_lat_err = 0;
-  const RunResult r = drive(rep, t, 120, true, [&](Truth& w) {
-    if (w.pose.x_m > 12 && w.pose.x_m < 18) worst_lat_err = std::max(worst_lat_err, std::abs(rep.estimate(w.odo).y_m - w.pose.y_m));
-  });
+  // The sightings while the hydrant is in the window (0.9-2.5 m ahead).
+  const FalseCurbRun r = drive_past_false_curb(hydrant, 0.48, 14.5 - 2.5, 14.5 - 0.8);
   EXPECT_TRUE(r.arrived);
-  EXPECT_LT(worst_lat_err, 0.15);
-  EXPECT_EQ(rep.stats().curb_reacquired, 0);
+  EXPECT_LT(r.worst_lat_err, 0.15);
+  EXPECT_EQ(r.reacquired, 0);
 }
 
 // The sonar is for what the map and the camera do not know: an echo from the map's own hydrant in front
