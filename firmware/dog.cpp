@@ -122,14 +122,15 @@ struct Dog {
   mission::PerceptionResult result;
   std::vector<TrackRow>& track;
   std::vector<hal::TrackPoint>& board_track;
+  std::vector<mission::PerceptionResult>& seen;  // what each frame's detectors found (reserved at start-up)
   std::uint32_t last_msg = 0;
   int snapshots = 0, tick = 0;
   int dump_frame = std::getenv("GUIDEDOG_DUMP_FRAME") ? std::atoi(std::getenv("GUIDEDOG_DUMP_FRAME")) : -1;
   ConsoleLink console;
 
   Dog(const DogOptions& opt, hal::Clock& c, hal::Camera& cam, hal::Handle& h, hal::ArcosBaseLink& l, std::vector<TrackRow>& t,
-      std::vector<hal::TrackPoint>& bt)
-      : o(opt), clock(c), camera(cam), handle(h), link(l), track(t), board_track(bt) {
+      std::vector<hal::TrackPoint>& bt, std::vector<mission::PerceptionResult>& sn)
+      : o(opt), clock(c), camera(cam), handle(h), link(l), track(t), board_track(bt), seen(sn) {
     learn.d = nav.d = paused.d = safe.d = arrived.d = this;
   }
   Dog(const Dog&) = delete;
@@ -455,6 +456,7 @@ struct Dog {
       float exposure_ms = 0;
       x.vision->process(f, *req, x.result, exposure_ms);
       x.fresh = true;
+      if (x.seen.size() < x.seen.capacity()) x.seen.push_back(x.result);
       if (exposure_ms > 0) (void)x.camera.set_exposure(exposure_ms);
       if (x.dump_frame >= 0 && f.sequence == static_cast<std::uint32_t>(x.dump_frame)) {
         // A maintainer's look at one frame the detectors saw (GUIDEDOG_DUMP_FRAME=N; off on the street).
@@ -632,7 +634,9 @@ int run_dog(const DogOptions& o) {
   track.reserve(static_cast<std::size_t>(o.max_time_s * o.tick_hz / 2) + 16);
   std::vector<hal::TrackPoint> board_track;
   board_track.reserve(track.capacity());
-  Dog dog(o, clock, camera, board->handle(), link, track, board_track);
+  std::vector<mission::PerceptionResult> seen;
+  seen.reserve(track.capacity());
+  Dog dog(o, clock, camera, board->handle(), link, track, board_track, seen);
   std::optional<PlanExecutor> exec;
   if (plan) {
     exec.emplace(*plan);
@@ -817,6 +821,18 @@ int run_dog(const DogOptions& o) {
       f << r.t_ms * 1e-3 << ',' << r.odo.x_m << ',' << r.odo.y_m << ',' << r.odo.heading_rad << ',' << r.est.x_m << ',' << r.est.y_m << ','
         << r.est.heading_rad << '\n';
   }
+  {
+    // What the detectors reported, frame by frame (vehicle frame, m): the maintainer's view of why the
+    // dog did what it did.
+    std::ofstream f(fs::path(o.out_dir) / "perception.csv");
+    f << "t_s,frame,exposure_ms,window_intensity,exposure_settled,curb_found,curb_heading_deg,curb_distance_m,obstacle_found,obstacle_x_m,"
+         "obstacle_y_m,obstacle_left_y_m,obstacle_right_y_m,landmark_found,landmark_x_m,landmark_y_m,landmark_reason\n";
+    for (const mission::PerceptionResult& r : seen)
+      f << r.t_ms * 1e-3 << ',' << r.frame << ',' << r.exposure_ms << ',' << r.window_intensity << ',' << r.exposure_settled << ',' << r.curb_found << ','
+        << r.curb_heading_rad / kDeg << ',' << r.curb_distance_m << ',' << r.obstacle_found << ',' << r.obstacle_v.x << ',' << r.obstacle_v.y << ','
+        << r.obstacle_left_v.y << ',' << r.obstacle_right_v.y << ',' << r.landmark_found << ',' << r.landmark_v.x << ',' << r.landmark_v.y << ','
+        << (r.landmark_reason ? r.landmark_reason : "") << '\n';
+  }
   board->write_report(o.out_dir, board_track);
   std::printf("guidedog: %s ended in state %s%s%s after %.1f s; loop %lld ticks, %ld late, %ld overruns, worst cycle %.2f ms\n", mode,
               mission::to_string(sm.state()), fault ? ", fault: " : "", fault ? mission::to_string(sm.fault()) : "", clock.now_us() * 1e-6,
@@ -830,7 +846,7 @@ int run_dog(const DogOptions& o) {
                 rs.landmarks_missed, rs.obstacles_avoided, rs.blocked, rs.curb_fixes, rs.curb_rejected);
   }
   if (o.mode == Mode::scripted) std::printf("guidedog: %d snapshots\n", dog.snapshots);
-  std::printf("guidedog: wrote %s/mission.json, track.csv, truth.csv, map.png\n", o.out_dir.c_str());
+  std::printf("guidedog: wrote %s/mission.json, track.csv, perception.csv, truth.csv, map.png\n", o.out_dir.c_str());
   return rc;
 }
 

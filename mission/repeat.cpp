@@ -293,10 +293,11 @@ bool Repeat::obstacle_in_way(const Pose2& est, const PerceptionResult& r, double
   const double y_lo = std::min({pn.y, yl, yr}), y_hi = std::max({pn.y, yl, yr});
   if (pn.x <= 0 || pn.x > ahead_m || y_lo > reach || y_hi < -reach) return false;
   // A hydrant, pole or fixed obstacle of the map: the waypoints already pass it as taught (default
-  // variant 1018 waited 13 minutes in front of the hydrant beside its path, seen a little wide).
-  const Vec2 g0 = to_parent(est, r.obstacle_v);
-  for (const MapObstacle& m : map_obs_)
-    if (norm(sub(g0, m.c)) < m.r + cfg_.map_known_m) return false;
+  // variant 1018 waited 13 minutes in front of the hydrant beside its path, seen a little wide). Not
+  // when its nearest point lies in the body's own band: the path passes the map's object beside the
+  // body, so that is something else standing by it (stress variant 1014 drove into a person who stood
+  // just past the sewer cover, taken for the cover).
+  if (std::abs(pn.y) >= cfg_.half_width_m && is_map_object(est, to_parent(est, r.obstacle_v))) return false;
   // The obstacle being stepped around is seen again and again, from its side and its corner, while the
   // dog passes it: that is not a new obstacle. Outside the detour (after a wait for something else, or
   // on the way back) it is in the way again and must be planned around again.
@@ -1135,12 +1136,19 @@ bool Repeat::curb_seen_lately() const {
   return curb_fix_valid_ && std::hypot(odo_.x_m - curb_fix_odo_.x_m, odo_.y_m - curb_fix_odo_.y_m) <= cfg_.curb_seen_within_m;
 }
 
-bool Repeat::near_known(const Pose2& est, const Vec2& echo_v) const {
-  const Vec2 g = to_parent(est, echo_v);
-  for (const MapObstacle& m : map_obs_)
-    if (norm(sub(g, m.c)) < m.r + cfg_.map_known_m) return true;
+bool Repeat::is_map_object(const Pose2& est, const Vec2& g) const {
+  // Near a hydrant, pole or fixed obstacle of the map, and where its face toward the dog is: what
+  // stands beside it or behind it (a person waiting by a sewer cover) is near its centre but not there.
+  for (const MapObstacle& m : map_obs_) {
+    const Vec2 to_dog = sub(pos_of(est), m.c);
+    const double d = norm(to_dog);
+    const Vec2 face = d > m.r ? add_scaled(m.c, to_dog, m.r / d) : m.c;
+    if (norm(sub(g, m.c)) < m.r + cfg_.map_known_m && norm(sub(g, face)) < cfg_.map_known_m) return true;
+  }
   return false;
 }
+
+bool Repeat::near_known(const Pose2& est, const Vec2& echo_v) const { return is_map_object(est, to_parent(est, echo_v)); }
 
 double Repeat::near_gap_m(Vec2* nearest_v) const {
   // On the last leg, what stands beyond the route's end (a door, a wall) is where the dog stops anyway.

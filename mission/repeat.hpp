@@ -210,6 +210,7 @@ class Repeat {
   bool appeared_close(const Pose2& est, const Vec2& g, std::int64_t now_ms) const;  // see the drive phase
   Vec2 close_wait_at_;               // where the last thing that appeared close was waited for, and when
   std::int64_t close_wait_ms_ = -1;
+  bool is_map_object(const Pose2& est, const Vec2& g) const;  // a sighting (route frame) of the map's hydrant, pole, fixed obstacle
   bool near_known(const Pose2& est, const Vec2& echo_v) const;  // an echo from the map's hydrant, pole, fixed obstacle
   Vec2 near_stop_at_;                // where the last near stop's echo was (route frame) and when
   std::int64_t near_stop_ms_ = -1;

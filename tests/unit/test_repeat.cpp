@@ -820,6 +820,33 @@ TEST(Repeat, TheWayBackFromADetourPastAWaypointKeepsClearOfTheMap) {
   EXPECT_GT(t.min_watch - 0.19, 0.3 + 0.05) << "the body went over the cover";
 }
 
+// A person stands just past a fixed obstacle of the map (a sewer cover beside the path), half in the
+// dog's way. Seen within the map-known distance of the cover, it was taken for the cover, which the
+// taught path passes, and the dog drove into them (stress variant 1014, twice). The cover's own nearest
+// point cannot lie in the body's band along the path (the trainer drove past it): what does is something
+// else. Here no way around stays on the sidewalk (the band toward the curb is too narrow): the dog waits.
+TEST(Repeat, SomeoneStandingBesideAFixedObstacleOfTheMapIsNotTakenForIt) {
+  Node cover;
+  cover.type = NodeType::fixed_obstacle;
+  cover.pose = {15.0, -0.62, 0};
+  cover.radius_m = 0.4f;  // 0.3 m and the trainer's 0.1 m: the path passes it without avoidance nodes
+  const Route with = straight_route_with(cover);
+  Repeat rep;
+  start(rep, with);
+  EXPECT_EQ(rep.waypoint_count(), 4u);
+  Truth t;
+  t.box = true;
+  t.box_r = 0.225;
+  t.blind_m = 0.8;  // the real obstacle window's near edge
+  t.box_c = {15.4, -0.3};  // 0.51 m from the cover's centre; its nearest point 0.08 m right of the path
+  t.watch = {cover.pose.x_m, cover.pose.y_m};
+  const RunResult r = drive(rep, t, 60);
+  EXPECT_FALSE(r.arrived);
+  EXPECT_GE(rep.stats().blocked, 1);
+  EXPECT_GT(t.min_box_clear, 0.19 + 0.05) << "the body came this close to the person";
+  EXPECT_GT(t.min_watch - 0.19, 0.3 + 0.05) << "the body went over the cover";
+}
+
 TEST(Repeat, ARouteThatCannotBeRepeatedIsRefusedWithAReason) {
   Route r = straight_route();
   r.nodes.pop_back();  // no terminal node at the end
