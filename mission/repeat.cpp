@@ -1126,10 +1126,15 @@ void Repeat::stop_blocked(std::int64_t now_ms, const Pose2& est, MissionTick& t)
 }
 
 bool Repeat::backing_keeps_band(const Pose2& est) const {
-  // The body's centre a little further back stays outside Dist1 (where a curb was taught near).
+  // The body's centre a little further back stays outside Dist1 (where a curb was taught near), and the
+  // body on the sidewalk: already beyond its far edge, backing may not carry it further out. (Step
+  // after step back at a slight angle, stress variant 1001 crept 0.35 m across, off the far edge.)
   const Vec2 behind = to_parent(est, {-0.1, 0.0});
   const Node* cn = curb_node_near(behind);
-  return !cn || curb_room_m(*cn, behind) >= route_->dist1_m;
+  if (!cn) return true;
+  const double room_behind = curb_room_m(*cn, behind);
+  const double far_m = sidewalk_width_m_ - cfg_.half_width_m;
+  return room_behind >= route_->dist1_m && (room_behind <= far_m || room_behind <= curb_room_m(*cn, pos_of(est)));
 }
 
 bool Repeat::curb_seen_lately() const {

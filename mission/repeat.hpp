@@ -205,7 +205,7 @@ class Repeat {
   bool curb_seen_lately() const;
   MissionTick step(std::int64_t now_ms, const Pose2& odometry, const PerceptionResult* fresh);  // update() without the brake
   bool map_object_in_curb_window(const Pose2& est) const;  // a hydrant, pole or fixed obstacle where the curb window looks
-  bool backing_keeps_band(const Pose2& est) const;  // a little further back is still outside Dist1
+  bool backing_keeps_band(const Pose2& est) const;  // a little further back is still outside Dist1 and on the sidewalk
   Pose2 travel_frame(const Pose2& est) const;  // at est, heading along the segment or detour leg being driven
   bool appeared_close(const Pose2& est, const Vec2& g, std::int64_t now_ms) const;  // see the drive phase
   Vec2 close_wait_at_;               // where the last thing that appeared close was waited for, and when
