@@ -78,16 +78,26 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
   }
   intensity(img, wb, buf.sat, stride);
   const int bw = wb.width(), bh = wb.height();
-  for (int r = 0; r + 3 < bh; ++r) {
+  // Separably: 4-wide row minima and maxima (row_min/row_max are free until A's pass below), then four
+  // rows of those; straight loops over bytes that the compiler vectorizes.
+  for (int r = 0; r < bh; ++r) {
+    const std::uint8_t* q = buf.sat.data() + static_cast<std::size_t>(r) * stride;
+    std::uint8_t* lo = buf.row_min.data() + static_cast<std::size_t>(r) * stride;
+    std::uint8_t* hi = buf.row_max.data() + static_cast<std::size_t>(r) * stride;
     for (int c = 0; c + 3 < bw; ++c) {
-      int lo = 255, hi = 0;
-      for (int dr = 0; dr < 4; ++dr) {
-        const std::uint8_t* q = buf.sat.data() + static_cast<std::size_t>(r + dr) * stride + c;
-        lo = std::min({lo, static_cast<int>(q[0]), static_cast<int>(q[1]), static_cast<int>(q[2]), static_cast<int>(q[3])});
-        hi = std::max({hi, static_cast<int>(q[0]), static_cast<int>(q[1]), static_cast<int>(q[2]), static_cast<int>(q[3])});
-      }
-      buf.tmp1[static_cast<std::size_t>(r) * stride + c] = static_cast<std::uint8_t>(lo);
-      buf.tmp2[static_cast<std::size_t>(r) * stride + c] = static_cast<std::uint8_t>(hi);
+      lo[c] = std::min(std::min(q[c], q[c + 1]), std::min(q[c + 2], q[c + 3]));
+      hi[c] = std::max(std::max(q[c], q[c + 1]), std::max(q[c + 2], q[c + 3]));
+    }
+  }
+  for (int r = 0; r + 3 < bh; ++r) {
+    const std::size_t o = static_cast<std::size_t>(r) * stride;
+    const std::uint8_t* l0 = buf.row_min.data() + o;
+    const std::uint8_t* h0 = buf.row_max.data() + o;
+    std::uint8_t* lo = buf.tmp1.data() + o;
+    std::uint8_t* hi = buf.tmp2.data() + o;
+    for (int c = 0; c + 3 < bw; ++c) {
+      lo[c] = std::min(std::min(l0[c], l0[c + stride]), std::min(l0[c + 2 * stride], l0[c + 3 * stride]));
+      hi[c] = std::max(std::max(h0[c], h0[c + stride]), std::max(h0[c + 2 * stride], h0[c + 3 * stride]));
     }
   }
   // Mirror A's 3x3 ranges, separably: 3-wide row minima and maxima first (straight loops the compiler
