@@ -623,6 +623,7 @@ bool Repeat::plan_detour_around(const Pose2& est, const InWay* obs, std::size_t 
     const double mid_along = 0.5 * (along_lo + along_hi), mid_lat = 0.5 * (lat_lo + lat_hi);
     avoided_c_ = add_scaled(add_scaled(a, u, mid_along), nn, mid_lat);
     avoided_r_ = 0.5 * std::hypot(along_hi - along_lo, lat_hi - lat_lo);
+    avoided_ext_ = {a, u, along_lo, along_hi, lat_lo, lat_hi};
     avoided_n_ = std::min(n, std::size(avoided_obs_));
     std::copy(obs, obs + avoided_n_, avoided_obs_);
     return true;
@@ -1155,6 +1156,18 @@ bool Repeat::is_map_object(const Pose2& est, const Vec2& g) const {
 
 bool Repeat::near_known(const Pose2& est, const Vec2& echo_v) const { return is_map_object(est, to_parent(est, echo_v)); }
 
+bool Repeat::echo_of_passed(const Pose2& est, const Vec2& echo_v) const {
+  // On a detour, beside the body, where the thing it goes around was seen (within the detector's usual
+  // error of its edges): the oblique sonars range its face while the body passes it, and the axis their
+  // echo is put on crosses the band in front. Inside the body's own width it is in the way all the same.
+  if (phase_ != RepeatPhase::avoid || !avoiding_ || std::abs(echo_v.y) < cfg_.half_width_m) return false;
+  const Extent& x = avoided_ext_;
+  const Vec2 q = sub(to_parent(est, echo_v), x.a);
+  const double al = dot(q, x.u), la = q.x * -x.u.y + q.y * x.u.x;
+  const double tol = cfg_.passed_echo_tol_m;
+  return al > x.along_lo - tol && al < x.along_hi + tol && la > x.lat_lo - tol && la < x.lat_hi + tol;
+}
+
 double Repeat::near_gap_m(Vec2* nearest_v) const {
   // On the last leg, what stands beyond the route's end (a door, a wall) is where the dog stops anyway.
   double beyond_m = 1e9;
@@ -1165,7 +1178,8 @@ double Repeat::near_gap_m(Vec2* nearest_v) const {
   const Pose2 est = route_ ? pe_.estimate(odo_) : Pose2{};
   double gap = 1e9;
   for (const Vec2& p : near_)
-    if (p.x > 0 && p.x < beyond_m && std::abs(p.y) < cfg_.half_width_m + cfg_.near_side_m && !near_known(est, p) && p.x - cfg_.half_length_m < gap) {
+    if (p.x > 0 && p.x < beyond_m && std::abs(p.y) < cfg_.half_width_m + cfg_.near_side_m && !near_known(est, p) && !echo_of_passed(est, p) &&
+        p.x - cfg_.half_length_m < gap) {
       gap = p.x - cfg_.half_length_m;
       if (nearest_v) *nearest_v = p;
     }

@@ -61,6 +61,8 @@ struct RepeatConfig {
   double near_side_m = 0.05;         // the width looked at: the body's and this much more each side
   int near_persist_ms = 3000;        // a near stop this soon after the wait that followed the last one ...
   double near_same_m = 0.3;          // ... this close to it is the same thing, standing: stepped around
+  double passed_echo_tol_m = 0.2;    // an echo this close to the seen extent of what a detour passes is that
+                                     // (its edges seen some cm narrow, an echo put up to r sin 12.5 deg off)
   double toward_curb_m_s = 0.25;     // the speed on a detour toward the curb (see the avoid phase)
   double base_decel_m_s2 = 0.3;      // the base's deceleration (ARCOS default; the firmware does not change it)
   double curb_seen_within_m = 1.0;   // a detour toward the curb only if a curb sighting was taken this recently (travelled)
@@ -221,6 +223,10 @@ class Repeat {
   double sidewalk_width_m_ = 0;  // from the curb line to the far edge (begin())
   Vec2 avoided_c_;
   double avoided_r_ = 0;
+  // Its extent along and across the segment the detour was planned on (origin, direction), m.
+  struct Extent { Vec2 a, u; double along_lo = 0, along_hi = 0, lat_lo = 0, lat_hi = 0; };
+  Extent avoided_ext_;
+  bool echo_of_passed(const Pose2& est, const Vec2& echo_v) const;  // an echo of what the detour goes around
   // What the detour being driven goes around (up to what plan_detour was given): still there when the
   // dog stops on the way for something else, and planned around again from there.
   static constexpr std::size_t kMaxAround = 12;  // things one detour goes around at most

@@ -338,6 +338,27 @@ TEST(Repeat, ABoxOnThePathIsPassedOnTheSideAwayFromTheCurb) {
   EXPECT_LT(std::hypot(t.pose.x_m - 22, t.pose.y_m), 0.25);  // no landmark on this route: 0.5 % of 22 m and the detour
 }
 
+// A box seen 8 cm narrower than it is on the side the dog passes: the detour passes 7 cm from it, and
+// the oblique front sonars range its face beside the body (an echo is put on a transducer's axis, which
+// for the 30 deg ones lands inside the band in front). That is the box being passed, where it was
+// seen: no stop for it (stress variant 1001 stopped beside its box, backed off and never passed it).
+// Something the detour did not know about still stops the dog (SomeoneStandingRightInFront...).
+TEST(Repeat, TheSonarsEchoOfTheBoxBeingPassedIsNotANearStop) {
+  const RepeatConfig cfg;
+  const Route route = straight_route(false);
+  Repeat rep(cfg);
+  start(rep, route);
+  Truth t;
+  t.box = true;
+  t.sonar = true;
+  t.box_wide = -0.08;
+  const RunResult r = drive(rep, t, 120);
+  EXPECT_TRUE(r.arrived);
+  EXPECT_EQ(rep.stats().obstacles_avoided, 1);
+  EXPECT_EQ(rep.stats().near_stops, 0);
+  EXPECT_GT(t.min_box_clear, cfg.half_width_m + 0.03);  // passed it, not touched
+}
+
 TEST(Repeat, NoRoomOnTheSidewalkMeansStopWaitAndLookAgain) {
   const Route route = straight_route(false, 0.2f, 0.95f);  // a narrow sidewalk and the curb right there
   RepeatConfig cfg;
