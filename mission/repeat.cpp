@@ -97,6 +97,8 @@ bool Repeat::begin(const Route& route, std::string& why) {
     // A localization node takes the curb line of the segment it lies on.
     if (w.type == NodeType::localization && !wps_.empty()) w.curb_node = wps_.back().curb_node;
     if (w.curb_node >= 0) last_curb_d = n[static_cast<std::size_t>(w.curb_node)].curb_distance_m;
+    w.path_a = wps_.empty() ? w.pos : wps_.back().pos;
+    w.path_b = w.pos;
     if (!wps_.empty()) {
       // Obstacles on the segment from the last waypoint, in order along it: a node before and after each,
       // beside it on the side that stays on the sidewalk.
@@ -127,6 +129,8 @@ bool Repeat::begin(const Route& route, std::string& why) {
             x.heading_rad = std::atan2(u.y, u.x);
             x.type = NodeType::blind;
             x.curb_node = w.curb_node;
+            x.path_a = a;
+            x.path_b = b;
             if (!wps_.push_back(x)) { why = "too many waypoints"; return false; }
           }
         }
@@ -137,6 +141,7 @@ bool Repeat::begin(const Route& route, std::string& why) {
     if (wps_.size() > 1 && norm(sub(w.pos, wps_.back().pos)) < 0.1 &&
         (wps_.back().type == NodeType::curb_following || wps_.back().type == NodeType::blind)) {
       if (w.curb_node < 0) w.curb_node = wps_.back().curb_node;
+      w.path_a = wps_.back().path_a;  // the segment that led here, not the point itself
       wps_.back() = w;
       continue;
     }
@@ -551,22 +556,46 @@ bool Repeat::plan_detour(const Pose2& est, const InWay* given, std::size_t n_giv
 bool Repeat::plan_detour_around(const Pose2& est, const InWay* obs, std::size_t n) {
   assert(n > 0);
   too_steep_ = false;
-  const Vec2 a = segment_start(), b = wps_[k_].pos, d = sub(b, a);
-  const double len = norm(d);
-  if (len < 1e-6) return false;
-  const Vec2 u{d.x / len, d.y / len}, nn{-u.y, u.x};
-  // The extent of it all along and across the segment.
-  double along_lo = 1e9, along_hi = -1e9, lat_lo = 1e9, lat_hi = -1e9;
-  for (std::size_t i = 0; i < n; ++i) {
-    double near_along = 1e9;
-    for (const Vec2& p : {obs[i].near, obs[i].left, obs[i].right}) {
-      const double al = dot(sub(p, a), u), la = dot(sub(p, a), nn);
-      near_along = std::min(near_along, al);
-      lat_lo = std::min(lat_lo, la);
-      lat_hi = std::max(lat_hi, la);
+  // Planned along the taught segment it stands on (the pass line parallel to the taught path, offsets
+  // from it): the current one, or the next when it lies beyond the current one's end. Along a way
+  // around a fixed obstacle (offset, and angled back at its end) or along the current segment extended
+  // past a turn at its waypoint, the pass line leaves the sidewalk (stress variant 1019 waited so at its
+  // box after the sewer cover).
+  std::size_t ks = k_;
+  Vec2 a = wps_[ks].path_a, b = wps_[ks].path_b, u, nn;
+  if (norm(sub(b, a)) < 1e-6) {
+    a = segment_start();
+    b = wps_[k_].pos;
+  }
+  double len = 0, along_lo = 0, along_hi = 0, lat_lo = 0, lat_hi = 0;
+  auto extent = [&]() {
+    const Vec2 d = sub(b, a);
+    len = norm(d);
+    if (len < 1e-6) return false;
+    u = {d.x / len, d.y / len};
+    nn = {-u.y, u.x};
+    // The extent of it all along and across the segment.
+    along_lo = lat_lo = 1e9;
+    along_hi = lat_hi = -1e9;
+    for (std::size_t i = 0; i < n; ++i) {
+      double near_along = 1e9;
+      for (const Vec2& p : {obs[i].near, obs[i].left, obs[i].right}) {
+        const double al = dot(sub(p, a), u), la = dot(sub(p, a), nn);
+        near_along = std::min(near_along, al);
+        lat_lo = std::min(lat_lo, la);
+        lat_hi = std::max(lat_hi, la);
+      }
+      along_lo = std::min(along_lo, near_along);
+      along_hi = std::max(along_hi, near_along + obs[i].depth_m);
     }
-    along_lo = std::min(along_lo, near_along);
-    along_hi = std::max(along_hi, near_along + obs[i].depth_m);
+    return true;
+  };
+  if (!extent()) return false;
+  if (along_lo > len && k_ + 1 < wps_.size() && norm(sub(wps_[k_ + 1].path_b, wps_[k_ + 1].path_a)) > 1e-6) {
+    ks = k_ + 1;
+    a = wps_[ks].path_a;
+    b = wps_[ks].path_b;
+    if (!extent()) return false;
   }
   const int side = route_->curb_side;
   const double pass = cfg_.half_width_m + cfg_.avoid_margin_m;  // from its edge to the body's centre line
@@ -588,17 +617,23 @@ bool Repeat::plan_detour_around(const Pose2& est, const InWay* obs, std::size_t 
     const double pre_along = std::max(along_p + 0.3, along_lo - 0.6);
     const Vec2 pre = add_scaled(add_scaled(a, u, pre_along), nn, off);
     const Vec2 post = add_scaled(add_scaled(a, u, along_hi + 0.6), nn, off);
-    // Away from the curb, a segment between taught nodes also has the trainer's free space beyond it
-    // (the far edge from the curb line rests on a mean distance and a curb line drawn metres from its
-    // node: a few cm too little refused stress variant 1004's passable box); an inserted way around a
-    // fixed obstacle has only the far edge.
-    const bool taught_segment = wps_[k_].node >= 0 && (k_ == 0 || wps_[k_ - 1].node >= 0);
-    const bool path_room = dir == away && taught_segment && dir * off <= route_->free_m - cfg_.half_width_m;
+    // Away from the curb, the taught path also has the trainer's free space beyond it (the far edge from
+    // the curb line rests on a mean distance and a curb line drawn metres from its node: a few cm too
+    // little refused stress variant 1004's passable box). Measured from the taught segment, also on a
+    // way around a fixed obstacle, which is itself offset toward the curb (stress variant 1019 waited so
+    // at its box after the sewer cover).
+    const Vec2 pa = wps_[ks].path_a, pd = sub(wps_[ks].path_b, pa);
+    const double pl = norm(pd);
+    auto path_room = [&](const Vec2& p) {
+      if (dir != away || pl < 1e-6) return false;
+      const Vec2 q = sub(p, pa);
+      return dir * (pd.x * q.y - pd.y * q.x) / pl <= route_->free_m - cfg_.half_width_m;
+    };
     bool on_sidewalk = true;
     for (const Vec2& p : {pre, post}) {
       if (const Node* cn = curb_node_near(p)) {
         const double room = curb_room_m(*cn, p);
-        on_sidewalk = on_sidewalk && room >= room_min && (path_room || room <= sidewalk_width_m_ - cfg_.half_width_m);
+        on_sidewalk = on_sidewalk && room >= room_min && (path_room(p) || room <= sidewalk_width_m_ - cfg_.half_width_m);
       } else {
         // No curb taught near (a blind crossing): the band does not bind; the sidewalk's width from the path.
         on_sidewalk = on_sidewalk && dir * off <= (dir == away ? route_->free_m - cfg_.half_width_m : route_->dist2_m - room_min);

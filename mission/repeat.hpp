@@ -123,6 +123,7 @@ class Repeat {
     int node = -1;           // route node, -1 for an inserted avoidance node
     int curb_node = -1;      // the node whose learned curb line serves the segment ending here
     int landmark_node = -1;  // for a localization node: the landmark's node
+    Vec2 path_a, path_b;     // the taught segment this one lies on (an inserted node's: the one it goes around on)
   };
   void next_waypoint(std::int64_t now_ms, MissionTick& t);
   Command follow_segment(const Pose2& est, const Vec2& a, const Vec2& b, double slow_near_end_m) const;

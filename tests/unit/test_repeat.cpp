@@ -637,6 +637,50 @@ TEST(Repeat, TheSidewalksFarEdgeIsTheTrainersWidthFromTheCurb) {
   EXPECT_GT(min_y - cfg.half_width_m, -0.9 - 0.03);  // the body on the sidewalk (its far edge y -0.9)
 }
 
+// The same far edge on a way around a fixed obstacle: the map's sewer cover on the path puts two nodes
+// 0.24 m toward the curb, and a box 2.5 m further leaves room only away from the curb, 0.70 m from the
+// taught path (its right edge 0.36 m right of it; the sidewalk's far edge 0.9 m). Measured from the way
+// around, which is already toward the curb, or from a curb line 10 cm nearer (the trainer's wiggle),
+// that room was refused (stress variant 1019 waited so at its box after the cover).
+TEST(Repeat, AWayAroundAfterAFixedObstacleHasTheTrainersFreeSpaceFromTheTaughtPath) {
+  const RepeatConfig cfg;
+  Route r;
+  ASSERT_TRUE(r.set_name("cover"));
+  r.curb_side = +1;
+  r.dist1_m = 0.5f;
+  r.dist2_m = 1.3f;
+  r.free_m = 0.9f;
+  auto node = [&](NodeType type, double x, double y, float radius = 0) {
+    Node n;
+    n.type = type;
+    n.pose = {x, y, 0};
+    n.radius_m = radius;
+    if (type != NodeType::fixed_obstacle) n.curb_distance_m = static_cast<float>(kCurbY - y);
+    n.params.env_intensity = 100;
+    ASSERT_TRUE(r.nodes.push_back(n));
+  };
+  node(NodeType::terminal, 0, 0);
+  node(NodeType::curb_following, 1.5, 0.1);  // the trainer's wiggle toward the curb
+  node(NodeType::curb_following, 2.5, 0);
+  node(NodeType::fixed_obstacle, 4.0, -0.35, 0.4f);
+  node(NodeType::curb_following, 10, 0);
+  node(NodeType::terminal, 12, 0);
+  Repeat rep(cfg);
+  start(rep, r);
+  ASSERT_EQ(rep.waypoint_count(), 5u + 2u);
+  Truth t;
+  t.box = true;
+  t.box_c = {6.5, -0.36 + t.box_r};
+  t.watch = {4.0, -0.35};
+  double min_y = 0;
+  const RunResult res = drive(rep, t, 120, true, [&](Truth& w) { min_y = std::min(min_y, w.pose.y_m); });
+  EXPECT_TRUE(res.arrived);
+  EXPECT_EQ(rep.stats().obstacles_avoided, 1);
+  EXPECT_GT(t.min_box_clear, cfg.half_width_m + 0.05);
+  EXPECT_GT(t.min_watch - cfg.half_width_m, 0.3 + 0.05) << "the body went over the cover";
+  EXPECT_GT(min_y - cfg.half_width_m, -0.9 - 0.03);  // the body on the sidewalk
+}
+
 // Drives the straight route with `extra` on the map past curb sightings `false_m` nearer than the curb
 // from from_x to to_x: arrived, the worst lateral estimate error from 12 to 18 m, re-acquisitions, and
 // the closest the centre came to `extra`.
