@@ -264,6 +264,20 @@ RunResult drive(Repeat& rep, Truth& t, double max_s = 200, bool go = true, const
   return out;
 }
 
+// A repeat begun on the straight route without a landmark, with a box in the truth (the test places it).
+struct BoxRun {
+  RepeatConfig cfg;
+  Route route = straight_route(false);
+  Repeat rep{cfg};
+  Truth t;
+  BoxRun() {
+    start(rep, route);
+    t.box = true;
+  }
+  BoxRun(const BoxRun&) = delete;  // rep points into route
+  BoxRun& operator=(const BoxRun&) = delete;
+};
+
 TEST(Repeat, ArrivesAtTheTaughtEndDespiteOdometryErrorsAndFixesItsPosition) {
   const Route route = straight_route();
   Repeat rep;
@@ -344,12 +358,10 @@ TEST(Repeat, ABoxOnThePathIsPassedOnTheSideAwayFromTheCurb) {
 // seen: no stop for it (stress variant 1001 stopped beside its box, backed off and never passed it).
 // Something the detour did not know about still stops the dog (SomeoneStandingRightInFront...).
 TEST(Repeat, TheSonarsEchoOfTheBoxBeingPassedIsNotANearStop) {
-  const RepeatConfig cfg;
-  const Route route = straight_route(false);
-  Repeat rep(cfg);
-  start(rep, route);
-  Truth t;
-  t.box = true;
+  BoxRun run;
+  const RepeatConfig& cfg = run.cfg;
+  Repeat& rep = run.rep;
+  Truth& t = run.t;
   t.sonar = true;
   t.box_wide = -0.08;
   const RunResult r = drive(rep, t, 120);
@@ -584,12 +596,10 @@ TEST(Repeat, SomethingStandingRightInFrontIsSteppedAroundAfterTheWait) {
 // once goes to that same side (the curb is on the other) and into them (stress variant 1005). Something
 // standing that appears close where nothing was known is waited for once, then looked at again.
 TEST(Repeat, APersonWhoStopsCloseInFrontIsWaitedForNotSteppedAround) {
-  const RepeatConfig cfg;
-  const Route route = straight_route(false);
-  Repeat rep(cfg);
-  start(rep, route);
-  Truth t;
-  t.box = true;
+  BoxRun run;
+  const RepeatConfig& cfg = run.cfg;
+  Repeat& rep = run.rep;
+  Truth& t = run.t;
   t.box_r = 0.225;
   t.camera_sees_box = false;
   t.blind_m = 0.8;  // the real obstacle window's near edge
