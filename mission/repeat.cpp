@@ -563,7 +563,9 @@ bool Repeat::plan_detour_around(const Pose2& est, const InWay* obs, std::size_t 
   // box after the sewer cover).
   std::size_t ks = k_;
   Vec2 a = wps_[ks].path_a, b = wps_[ks].path_b, u, nn;
+  bool taught_frame = true;  // offsets are from the taught path (not at the route's first waypoint)
   if (norm(sub(b, a)) < 1e-6) {
+    taught_frame = false;
     a = segment_start();
     b = wps_[k_].pos;
   }
@@ -621,19 +623,13 @@ bool Repeat::plan_detour_around(const Pose2& est, const InWay* obs, std::size_t 
     // the curb line rests on a mean distance and a curb line drawn metres from its node: a few cm too
     // little refused stress variant 1004's passable box). Measured from the taught segment, also on a
     // way around a fixed obstacle, which is itself offset toward the curb (stress variant 1019 waited so
-    // at its box after the sewer cover).
-    const Vec2 pa = wps_[ks].path_a, pd = sub(wps_[ks].path_b, pa);
-    const double pl = norm(pd);
-    auto path_room = [&](const Vec2& p) {
-      if (dir != away || pl < 1e-6) return false;
-      const Vec2 q = sub(p, pa);
-      return dir * (pd.x * q.y - pd.y * q.x) / pl <= route_->free_m - cfg_.half_width_m;
-    };
+    // at its box after the sewer cover): the frame is that segment's, so the offset is from it.
+    const bool path_room = dir == away && taught_frame && dir * off <= route_->free_m - cfg_.half_width_m;
     bool on_sidewalk = true;
     for (const Vec2& p : {pre, post}) {
       if (const Node* cn = curb_node_near(p)) {
         const double room = curb_room_m(*cn, p);
-        on_sidewalk = on_sidewalk && room >= room_min && (path_room(p) || room <= sidewalk_width_m_ - cfg_.half_width_m);
+        on_sidewalk = on_sidewalk && room >= room_min && (path_room || room <= sidewalk_width_m_ - cfg_.half_width_m);
       } else {
         // No curb taught near (a blind crossing): the band does not bind; the sidewalk's width from the path.
         on_sidewalk = on_sidewalk && dir * off <= (dir == away ? route_->free_m - cfg_.half_width_m : route_->dist2_m - room_min);
