@@ -24,14 +24,18 @@ struct ComponentStats {
   void covariance(double& cc, double& rr, double& cr) const;
 };
 
-// Two-pass 8-connected labelling with union-find. Labels are 1..count in raster order of first pixel
+// Run-based 8-connected labelling with union-find: pass 1 finds each row's runs 64 pixels at a time
+// (bit masks) and joins them to the touching runs of the row above; pass 2 writes the labels run by run
+// and sums each run's statistics in closed form. Labels are 1..count in raster order of first pixel
 // (the order cv::connectedComponentsWithStats uses), 0 is background.
 class ComponentLabeler {
  public:
-  static constexpr int kMaxProvisional = 32768;  // provisional labels per image (a checkerboard needs w*h/2)
+  static constexpr int kMaxWidth = 640, kMaxHeight = 480;      // the largest environment window
+  static constexpr int kMaxRuns = (kMaxWidth + 1) / 2 * kMaxHeight;  // every other pixel set: never exceeded
+  static constexpr int kMaxProvisional = 32768;  // provisional labels per image (a checkerboard needs w*h/4)
   static constexpr int kMaxComponents = 4096;    // final components with statistics
-  enum class Status : std::uint8_t { ok, too_many_labels };
-  // labels must hold height * stride entries.
+  enum class Status : std::uint8_t { ok, too_many_labels, too_large };
+  // labels must hold height * stride entries; width <= kMaxWidth and height <= kMaxHeight.
   Status label(std::span<const std::uint8_t> mask, int width, int height, int stride, std::span<std::uint16_t> labels);
   int count() const { return count_; }
   const ComponentStats& stats(int label) const { return stats_[label]; }
@@ -39,7 +43,12 @@ class ComponentLabeler {
   int largest() const;
 
  private:
+  struct Run {
+    std::uint16_t c0, c1, label;  // inclusive columns; provisional label, then final
+  };
   std::uint16_t find(std::uint16_t x);
+  std::array<Run, kMaxRuns> runs_{};
+  std::array<std::uint32_t, kMaxHeight + 1> row_run_{};  // runs of row r: [row_run_[r], row_run_[r + 1])
   std::array<std::uint16_t, kMaxProvisional> parent_{};
   std::array<std::uint16_t, kMaxProvisional> final_{};
   std::array<ComponentStats, kMaxComponents + 1> stats_{};

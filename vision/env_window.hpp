@@ -24,6 +24,8 @@ struct EnvWindow {
 // Largest window any detector works on; a window is clipped to this around its centre.
 constexpr int kWinMaxWidth = 640, kWinMaxHeight = 480;
 constexpr int kWinMaxPixels = kWinMaxWidth * kWinMaxHeight;
+static_assert(kWinMaxWidth <= ComponentLabeler::kMaxWidth && kWinMaxHeight <= ComponentLabeler::kMaxHeight,
+              "the labeller must take the largest window");
 
 // The windows of a vertical cylinder region (centre in the vehicle frame, radius, heights): a landmark's
 // expected place, widened by the uncertainty of the dog's pose. Empty windows when a mirror cannot see it.

@@ -109,34 +109,54 @@ void BM_ColourThreshold_OpenCV(benchmark::State& st) {
   st.SetItemsProcessed(st.iterations() * roi.area());
 }
 
-// A mask with the structure of a real one: the fused threshold of a wide colour range on the frame.
-std::vector<std::uint8_t>& label_input(int& w, int& h) {
-  static std::vector<std::uint8_t> m;
+// Masks with the structure of real ones: the fused threshold of a wide colour range on the frame's curb
+// window, raw (thousands of specks: the labeller's worst case, its cost grows with runs and OpenCV's
+// with pixels) and opened 3x3 as both detectors open their masks before labelling (what they label).
+std::vector<std::uint8_t>& label_input(bool opened, int& w, int& h) {
+  static std::vector<std::uint8_t> raw, open;
   Rig& g = rig();
   w = g.curb_win.width();
   h = g.curb_win.height();
-  if (m.empty()) {
-    m.assign(static_cast<std::size_t>(w) * h, 0);
+  if (raw.empty()) {
+    raw.assign(static_cast<std::size_t>(w) * h, 0);
     const vision::HueSatTest t(vision::HueSatRange{0, 360, 0.08f, 1.0f, true});
-    vision::hue_sat_threshold(g.view(), g.curb_win, t, m, w);
+    vision::hue_sat_threshold(g.view(), g.curb_win, t, raw, w);
+    open = raw;
+    std::vector<std::uint8_t> t1(open.size()), t2(open.size());
+    vision::open3x3(open, t1, t2, w, h, w);
   }
-  return m;
+  return opened ? open : raw;
 }
-void BM_Label_Ours(benchmark::State& st) {
+void label_ours(benchmark::State& st, bool opened) {
   int w = 0, h = 0;
-  std::vector<std::uint8_t>& m = label_input(w, h);
+  std::vector<std::uint8_t>& m = label_input(opened, w, h);
   Rig& g = rig();
   for (auto _ : st) {
     g.buf->labeler.label(m, w, h, w, g.buf->labels);
     benchmark::DoNotOptimize(g.buf->labeler.count());
   }
+  long runs = 0, set = 0;
+  for (int r = 0; r < h; ++r)
+    for (int c = 0; c < w; ++c) {
+      const bool on = m[static_cast<std::size_t>(r) * w + c] != 0;
+      set += on;
+      runs += on && (c == 0 || !m[static_cast<std::size_t>(r) * w + c - 1]);
+    }
+  st.counters["pixels"] = static_cast<double>(w) * h;
+  st.counters["set"] = static_cast<double>(set);
+  st.counters["runs"] = static_cast<double>(runs);
+  st.counters["components"] = g.buf->labeler.count();
 }
-void BM_Label_OpenCV(benchmark::State& st) {
+void label_opencv(benchmark::State& st, bool opened) {
   int w = 0, h = 0;
-  std::vector<std::uint8_t>& m = label_input(w, h);
+  std::vector<std::uint8_t>& m = label_input(opened, w, h);
   cv::Mat in(h, w, CV_8U, m.data()), lab, stats, cent;
   for (auto _ : st) benchmark::DoNotOptimize(cv::connectedComponentsWithStats(in, lab, stats, cent, 8, CV_32S));
 }
+void BM_Label_Ours(benchmark::State& st) { label_ours(st, true); }
+void BM_Label_OpenCV(benchmark::State& st) { label_opencv(st, true); }
+void BM_LabelSpeckled_Ours(benchmark::State& st) { label_ours(st, false); }
+void BM_LabelSpeckled_OpenCV(benchmark::State& st) { label_opencv(st, false); }
 
 // The pole window's Canny edges, once; then the vote against cv::HoughLines on the same edge image.
 void pole_edges(int& n) {
@@ -210,6 +230,8 @@ BENCHMARK(BM_ColourThreshold_Fused)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ColourThreshold_OpenCV)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Label_Ours)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Label_OpenCV)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_LabelSpeckled_Ours)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_LabelSpeckled_OpenCV)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_VerticalVote_Ours)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_VerticalVote_HoughLines)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PerceptionCycle)->Unit(benchmark::kMicrosecond);
@@ -239,7 +261,10 @@ int main(int argc, char** argv) {
     return ta > 0 && tb > 0 ? tb / ta : 0.0;
   };
   std::printf("\nfused colour threshold vs cvtColor + inRange:        %.1f x faster (aim 10x)\n", ratio("BM_ColourThreshold_Fused", "BM_ColourThreshold_OpenCV"));
-  std::printf("labelling with statistics vs connectedComponentsWithStats: %.1f x faster (aim 5x)\n", ratio("BM_Label_Ours", "BM_Label_OpenCV"));
+  std::printf("labelling with statistics vs connectedComponentsWithStats, the opened mask the detectors label: %.1f x faster (aim 5x)\n",
+              ratio("BM_Label_Ours", "BM_Label_OpenCV"));
+  std::printf("  the same on the raw speckled threshold (worst case, thousands of specks): %.1f x faster\n",
+              ratio("BM_LabelSpeckled_Ours", "BM_LabelSpeckled_OpenCV"));
   std::printf("vertical-line vote vs cv::HoughLines on the same edges: %.1f x cheaper (aim 20x)\n", ratio("BM_VerticalVote_Ours", "BM_VerticalVote_HoughLines"));
   const double cycle_us = rep.time("BM_PerceptionCycle"), bw_us = rep.time("BM_MemoryBandwidth");
   if (cycle_us > 0 && bw_us > 0) {

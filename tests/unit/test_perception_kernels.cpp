@@ -10,6 +10,7 @@
 #include <cstring>
 #include <memory>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "vision/binary_ops.hpp"
@@ -110,37 +111,82 @@ TEST(PerceptionKernels, MorphologyEqualsOpenCv) {
   }
 }
 
-TEST(PerceptionKernels, LabellingEqualsConnectedComponentsWithStats) {
+// Our labelling of `in` (0/1 bytes, or any non-zero for set) against OpenCV's on the same mask: the same
+// partition, the same order of labels, the same statistics. `stride` >= in.cols pads each row.
+void expect_labels_like_opencv(const cv::Mat& in, int stride, const std::string& what) {
+  SCOPED_TRACE(what);
   auto labeler = std::make_unique<vision::ComponentLabeler>();
-  for (unsigned seed : {4u, 5u, 6u}) {
-    const cv::Mat in = random_blobs(300, 200, seed, 0.03);
-    std::vector<std::uint8_t> a(in.data, in.data + in.total());
-    std::vector<std::uint16_t> labels(in.total());
-    ASSERT_EQ(labeler->label(a, in.cols, in.rows, in.cols, labels), vision::ComponentLabeler::Status::ok);
-    cv::Mat lab, stats, cent;
-    const int n = cv::connectedComponentsWithStats(in, lab, stats, cent, 8, CV_32S);
-    ASSERT_EQ(labeler->count(), n - 1);
-    // Same partition: each of our labels maps to one OpenCV label and back.
-    std::vector<int> to_cv(n, -1);
-    for (int i = 0; i < static_cast<int>(in.total()); ++i) {
-      const int ours = labels[i], theirs = lab.at<int>(i / in.cols, i % in.cols);
-      ASSERT_EQ(ours == 0, theirs == 0);
+  std::vector<std::uint8_t> a(static_cast<std::size_t>(in.rows) * stride, 7);  // padding must be ignored
+  for (int r = 0; r < in.rows; ++r) std::memcpy(a.data() + static_cast<std::size_t>(r) * stride, in.ptr(r), in.cols);
+  std::vector<std::uint16_t> labels(static_cast<std::size_t>(in.rows) * stride, 0xBEEF);
+  ASSERT_EQ(labeler->label(a, in.cols, in.rows, stride, labels), vision::ComponentLabeler::Status::ok);
+  cv::Mat lab, stats, cent;
+  const int n = cv::connectedComponentsWithStats(in != 0, lab, stats, cent, 8, CV_32S);
+  ASSERT_EQ(labeler->count(), n - 1);
+  // Same partition: each of our labels maps to one OpenCV label and back (OpenCV's block-based scan may
+  // number them in another order); ours come in raster order of their first pixel.
+  std::vector<int> to_cv(n, -1);
+  int seen = 0;
+  for (int r = 0; r < in.rows; ++r)
+    for (int c = 0; c < in.cols; ++c) {
+      const int ours = labels[static_cast<std::size_t>(r) * stride + c], theirs = lab.at<int>(r, c);
+      ASSERT_EQ(ours == 0, theirs == 0) << r << "," << c;
       if (!ours) continue;
-      if (to_cv[ours] < 0) to_cv[ours] = theirs;
-      ASSERT_EQ(to_cv[ours], theirs);
+      if (to_cv[ours] < 0) {
+        ASSERT_EQ(ours, seen + 1) << "first pixel of a label out of raster order at " << r << "," << c;
+        ++seen;
+        to_cv[ours] = theirs;
+      }
+      ASSERT_EQ(to_cv[ours], theirs) << r << "," << c;
     }
-    for (int l = 1; l < n; ++l) {
-      const vision::ComponentStats& s = labeler->stats(l);
-      const int c = to_cv[l];
-      EXPECT_EQ(s.area, stats.at<int>(c, cv::CC_STAT_AREA));
-      EXPECT_EQ(s.col0, stats.at<int>(c, cv::CC_STAT_LEFT));
-      EXPECT_EQ(s.row0, stats.at<int>(c, cv::CC_STAT_TOP));
-      EXPECT_EQ(s.col1 - s.col0 + 1, stats.at<int>(c, cv::CC_STAT_WIDTH));
-      EXPECT_EQ(s.row1 - s.row0 + 1, stats.at<int>(c, cv::CC_STAT_HEIGHT));
-      EXPECT_NEAR(s.mean_col(), cent.at<double>(c, 0), 1e-9);
-      EXPECT_NEAR(s.mean_row(), cent.at<double>(c, 1), 1e-9);
-    }
+  for (int ours = 1; ours < n; ++ours) {
+    const vision::ComponentStats& s = labeler->stats(ours);
+    const int l = to_cv[ours];
+    EXPECT_EQ(s.area, stats.at<int>(l, cv::CC_STAT_AREA));
+    EXPECT_EQ(s.col0, stats.at<int>(l, cv::CC_STAT_LEFT));
+    EXPECT_EQ(s.row0, stats.at<int>(l, cv::CC_STAT_TOP));
+    EXPECT_EQ(s.col1 - s.col0 + 1, stats.at<int>(l, cv::CC_STAT_WIDTH));
+    EXPECT_EQ(s.row1 - s.row0 + 1, stats.at<int>(l, cv::CC_STAT_HEIGHT));
+    EXPECT_NEAR(s.mean_col(), cent.at<double>(l, 0), 1e-9);
+    EXPECT_NEAR(s.mean_row(), cent.at<double>(l, 1), 1e-9);
+    // Second moments against a direct sum over the component's pixels.
+    std::int64_t cc = 0, rr = 0, cr = 0;
+    for (int r = 0; r < in.rows; ++r)
+      for (int c = 0; c < in.cols; ++c)
+        if (lab.at<int>(r, c) == l) { cc += std::int64_t{c} * c; rr += std::int64_t{r} * r; cr += std::int64_t{c} * r; }
+    EXPECT_EQ(s.sum_cc, cc);
+    EXPECT_EQ(s.sum_rr, rr);
+    EXPECT_EQ(s.sum_cr, cr);
   }
+}
+
+TEST(PerceptionKernels, LabellingEqualsConnectedComponentsWithStats) {
+  for (unsigned seed : {4u, 5u, 6u}) expect_labels_like_opencv(random_blobs(300, 200, seed, 0.03), 300, "blobs seed " + std::to_string(seed));
+  // Dense speckle (half the pixels): many short runs, many merges.
+  expect_labels_like_opencv(random_blobs(211, 97, 7, 0.5), 224, "dense speckle");
+}
+
+// The run finder works 64 columns at a time: runs that start, end or cross there, rows of odd widths,
+// full and empty masks, a one-column window and non-binary set values.
+TEST(PerceptionKernels, LabellingAtWordBoundariesAndEdges) {
+  for (int w : {1, 2, 7, 8, 15, 16, 17, 63, 64, 65, 127, 128, 129, 640}) {
+    cv::Mat full(5, w, CV_8U, cv::Scalar(1)), empty(5, w, CV_8U, cv::Scalar(0));
+    expect_labels_like_opencv(full, w, "full w=" + std::to_string(w));
+    expect_labels_like_opencv(empty, w + 3, "empty w=" + std::to_string(w));
+  }
+  cv::Mat m(6, 200, CV_8U, cv::Scalar(0));
+  m(cv::Rect(60, 0, 8, 1)) = 1;     // crosses column 64
+  m(cv::Rect(64, 1, 64, 1)) = 1;    // exactly one word
+  m(cv::Rect(127, 2, 2, 1)) = 255;  // crosses 128, set as 255
+  m(cv::Rect(0, 3, 200, 1)) = 1;    // the whole row
+  m.at<std::uint8_t>(5, 63) = 1;    // diagonal neighbours across a word boundary
+  m.at<std::uint8_t>(4, 199) = 0;
+  m.at<std::uint8_t>(5, 199) = 3;
+  for (int c = 130; c < 200; c += 2) m.at<std::uint8_t>(0, c) = 1;
+  expect_labels_like_opencv(m, 208, "boundaries");
+  cv::Mat diag(64, 200, CV_8U, cv::Scalar(0));  // only 8-connected: a staircase across the words
+  for (int r = 0; r < 64; ++r) diag.at<std::uint8_t>(r, 2 * r) = 1, diag.at<std::uint8_t>(r, 2 * r + 1) = 1;
+  expect_labels_like_opencv(diag, 200, "staircase");
 }
 
 TEST(PerceptionKernels, LabellingReportsCapacityInsteadOfOverflowing) {
