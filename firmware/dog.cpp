@@ -146,9 +146,9 @@ struct Dog {
     if (t.cue != mission::Cue::none) cues.play(t.cue, now_ms);
   }
   // The front array's recent readings that echoed (5 m: nothing), as vehicle-frame points.
-  std::array<mission::Vec2, arcos::kFrontSonars> echoes{};
+  std::array<mission::NearEcho, arcos::kFrontSonars> echoes{};
   bool sonar_warned = false;
-  std::span<const mission::Vec2> front_echoes(std::int64_t now_ms) {
+  std::span<const mission::NearEcho> front_echoes(std::int64_t now_ms) {
     std::size_t n = 0;
     const auto& sonar = link.state().sonar;
     if (!sonar_warned && link.state().sips > 20 && std::all_of(sonar.begin(), sonar.end(), [](const hal::SonarRange& r) { return r.at_us < 0; })) {
@@ -165,7 +165,9 @@ struct Dog {
       double x = 0, y = 0;
       arcos::sonar_point(arcos::kP3dxSonars[static_cast<std::size_t>(i)], r.range_m, x, y);
       const double v_m_s = 0.5 * (link.state().left_vel_m_s + link.state().right_vel_m_s);
-      echoes[n++] = {x - std::max(0.0, v_m_s) * std::max(0.0, age_s), y};
+      const arcos::SonarMount& m = arcos::kP3dxSonars[static_cast<std::size_t>(i)];
+      const double back_m = std::max(0.0, v_m_s) * std::max(0.0, age_s);
+      echoes[n++] = {{x - back_m, y}, {m.x_m - back_m, m.y_m}, arcos::kSonarHalfBeamDeg * 3.14159265358979323846 / 180};
     }
     return {echoes.data(), n};
   }

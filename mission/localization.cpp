@@ -41,6 +41,11 @@ Vec2 to_parent(const Pose2& v, const Vec2& q) {
   return {v.x_m + c * q.x - s * q.y, v.y_m + s * q.x + c * q.y};
 }
 
+Vec2 NearEcho::arc(double frac) const {
+  const double a = frac * half_beam_rad, c = std::cos(a), s = std::sin(a), dx = at_v.x - from_v.x, dy = at_v.y - from_v.y;
+  return {from_v.x + c * dx - s * dy, from_v.y + s * dx + c * dy};
+}
+
 Line2 line_from_measurement(const Pose2& p, double curb_heading, double curb_distance, int side) {
   Line2 l;
   l.dir_rad = wrap_angle(p.heading_rad + curb_heading);

@@ -10,6 +10,16 @@ struct Vec2 {
   double x = 0, y = 0;
 };
 
+// One front sonar reading, vehicle frame: the point on the transducer's axis at the measured range (where
+// the firmware puts the echo) and the transducer itself. The reflector is the nearest surface inside the
+// cone, so anywhere on that range's arc within half_beam_rad of the axis.
+struct NearEcho {
+  Vec2 at_v, from_v;
+  double half_beam_rad = 0;
+  // The arc's point at `frac` of the half beam (-1: the cone's clockwise edge, 0: the axis, 1: the other).
+  Vec2 arc(double frac) const;
+};
+
 // The curb's direction in the GCS is fixed: taught heading + taught curb angle = true heading + measured
 // curb angle. Returns the true heading (eq 4.1: P_th' = P_th - (theta' - theta)), wrapped to (-pi, pi].
 double heading_from_curb(double taught_heading_rad, double taught_curb_angle_rad, double measured_curb_angle_rad);

@@ -335,11 +335,12 @@ Pose2 Repeat::travel_frame(const Pose2& est) const {
 void Repeat::remember_touch(const Pose2& est) {
   // The body's front, where a stall against something the camera missed most likely touched it.
   touch_group_.clear();
+  touch_group_measured_ = false;
   remember_touch_at(to_parent(est, {cfg_.half_length_m + 0.05, 0.0}));
 }
 
-void Repeat::remember_touch_at(const Vec2& c) {
-  const MapObstacle m{c, cfg_.touch_radius_m};
+void Repeat::remember_touch_at(const Vec2& c, double r_m) {
+  const MapObstacle m{c, r_m > 0 ? r_m : cfg_.touch_radius_m};
   if (!touched_.full()) {
     last_touch_ = touched_.size();
     (void)touched_.push_back(m);
@@ -600,7 +601,6 @@ bool Repeat::plan_detour_around(const Pose2& est, const InWay* obs, std::size_t 
     if (!extent()) return false;
   }
   const int side = route_->curb_side;
-  const double pass = cfg_.half_width_m + cfg_.avoid_margin_m;  // from its edge to the body's centre line
   const double along_p = dot(sub(pos_of(est), a), u);
   // Fig 6.15: beside it on the side away from the curb unless that leaves the sidewalk, else toward the
   // curb if the safe band allows; and neither way may touch what the map knows (a hydrant, a pole).
@@ -609,40 +609,54 @@ bool Repeat::plan_detour_around(const Pose2& est, const InWay* obs, std::size_t 
   // its detour 0.49 m from the curb so, beside a sewer cover, and rubbed along the curb 19 times).
   const double away = -side;
   const double room_min = route_->dist1_m + cfg_.curb_band_margin_m;
+  // With points of its face the sonar ranged from the body (no camera edge error, none of the pose's):
+  // the margin may shrink to squeeze_margin_m where the usual one would leave the sidewalk.
+  bool measured = false;
+  for (std::size_t i = 0; i < n; ++i) measured = measured || obs[i].measured;
+  constexpr int kSqueezeSteps = 4;
   for (const double dir : {away, static_cast<double>(side)}) {
     if (dir == side && curb_barred_) continue;
     // Toward the curb only where the curb window has just seen it: the guard that stops the dog inside
     // Dist1 needs sightings, and where the curb has a gap (a driveway) nothing would stop it short of the
     // road (stress variant 1018 stepped toward the road so in the driveway gap).
     if (dir == side && !curb_seen_lately()) continue;
-    const double off = (dir > 0 ? lat_hi : lat_lo) + dir * pass;
-    const double pre_along = std::max(along_p + 0.3, along_lo - 0.6);
-    const Vec2 pre = add_scaled(add_scaled(a, u, pre_along), nn, off);
-    const Vec2 post = add_scaled(add_scaled(a, u, along_hi + 0.6), nn, off);
-    // Away from the curb, the taught path also has the trainer's free space beyond it (the far edge from
-    // the curb line rests on a mean distance and a curb line drawn metres from its node: a few cm too
-    // little refused stress variant 1004's passable box). Measured from the taught segment, also on a
-    // way around a fixed obstacle, which is itself offset toward the curb (stress variant 1019 waited so
-    // at its box after the sewer cover): the frame is that segment's, so the offset is from it.
-    const bool path_room = dir == away && taught_frame && dir * off <= route_->free_m - cfg_.half_width_m;
-    bool on_sidewalk = true;
-    for (const Vec2& p : {pre, post}) {
-      if (const Node* cn = curb_node_near(p)) {
-        const double room = curb_room_m(*cn, p);
-        on_sidewalk = on_sidewalk && room >= room_min && (path_room || room <= sidewalk_width_m_ - cfg_.half_width_m);
-      } else {
-        // No curb taught near (a blind crossing): the band does not bind; the sidewalk's width from the path.
-        on_sidewalk = on_sidewalk && dir * off <= (dir == away ? route_->free_m - cfg_.half_width_m : route_->dist2_m - room_min);
+    bool found = false;
+    double off = 0;
+    Vec2 pre, post;
+    for (int q = 0; q <= (measured ? kSqueezeSteps : 0) && !found; ++q) {
+      const double margin = cfg_.avoid_margin_m - (cfg_.avoid_margin_m - cfg_.squeeze_margin_m) * q / kSqueezeSteps;
+      off = (dir > 0 ? lat_hi : lat_lo) + dir * (cfg_.half_width_m + margin);
+      const double pre_along = std::max(along_p + 0.3, along_lo - 0.6);
+      pre = add_scaled(add_scaled(a, u, pre_along), nn, off);
+      post = add_scaled(add_scaled(a, u, along_hi + 0.6), nn, off);
+      // Away from the curb, the taught path also has the trainer's free space beyond it (the far edge from
+      // the curb line rests on a mean distance and a curb line drawn metres from its node: a few cm too
+      // little refused stress variant 1004's passable box). Measured from the taught segment, also on a
+      // way around a fixed obstacle, which is itself offset toward the curb (stress variant 1019 waited so
+      // at its box after the sewer cover): the frame is that segment's, so the offset is from it.
+      const bool path_room = dir == away && taught_frame && dir * off <= route_->free_m - cfg_.half_width_m;
+      bool on_sidewalk = true;
+      for (const Vec2& p : {pre, post}) {
+        if (const Node* cn = curb_node_near(p)) {
+          const double room = curb_room_m(*cn, p);
+          on_sidewalk = on_sidewalk && room >= room_min && (path_room || room <= sidewalk_width_m_ - cfg_.half_width_m);
+        } else {
+          // No curb taught near (a blind crossing): the band does not bind; the sidewalk's width from the path.
+          on_sidewalk = on_sidewalk && dir * off <= (dir == away ? route_->free_m - cfg_.half_width_m : route_->dist2_m - room_min);
+        }
+      }
+      if (!on_sidewalk) continue;
+      found = true;
+      // Toward the curb, the first leg no steeper than 45 deg: a sharp turn that close to the band swings
+      // the body past it (stress variants 1009 and 1010 came to Dist1 - 5 cm from a leg 0.3 m ahead and
+      // 0.6 m across). Too close for that: step back and plan again from there.
+      if (dir == side && pre_along - along_p < std::abs(off - dot(sub(pos_of(est), a), nn))) {
+        too_steep_ = true;
+        found = false;
+        break;
       }
     }
-    if (!on_sidewalk) continue;
-    // Toward the curb, the first leg no steeper than 45 deg: a sharp turn that close to the band swings
-    // the body past it (stress variants 1009 and 1010 came to Dist1 - 5 cm from a leg 0.3 m ahead and
-    // 0.6 m across). Too close for that: step back and plan again from there.
-    if (dir == side && pre_along - along_p < std::abs(off - dot(sub(pos_of(est), a), nn))) {
-      too_steep_ = true;
-      continue;
-    }
+    if (!found) continue;
     if (map_clearance(pos_of(est), pre) < 0.05 || map_clearance(pre, post) < 0.05 || !return_clear(post)) continue;
     detour_.clear();
     (void)detour_.push_back(pre);
@@ -724,8 +738,9 @@ MissionTick Repeat::step(std::int64_t now_ms, const Pose2& odometry, const Perce
     return t;
   }
   // Something right in front, where the camera cannot look: stop, tell the user, wait and look again.
-  Vec2 echo_v;
-  if ((phase_ == RepeatPhase::drive || phase_ == RepeatPhase::avoid) && near_gap_m(&echo_v) < cfg_.near_stop_m) {
+  NearEcho echo;
+  if ((phase_ == RepeatPhase::drive || phase_ == RepeatPhase::avoid) && near_gap_m(&echo) < cfg_.near_stop_m) {
+    const Vec2 echo_v = echo.at_v;
     ++stats_.near_stops;
     // Still there after the wait, where it was: it stands where the camera cannot look (stress variant
     // 1018 stood 272 times in front of a box so). Remembered like a touch, just beyond the echo (the
@@ -738,12 +753,32 @@ MissionTick Repeat::step(std::int64_t now_ms, const Pose2& odometry, const Perce
     if (persists) {
       // Each transducer that ranges it near the nearest echo gives a point of its face: its extent
       // across the path, which one touch at the nearest point would not cover (1018's box is 0.65 m wide).
+      // On a detour the echoes are of what it passes, whose seen extent says where in each cone the
+      // reflector is: the arc's point nearest that extent, a point of its face (default variants 1006 and
+      // 1014 stopped so beside their boxes, a rotated box's corner a few cm inside the band: a touch
+      // circle around the axis point asked for 0.2 m more room than the sidewalk had).
       touch_group_.clear();
-      for (const Vec2& p : near_) {
+      const bool on_detour = phase_ == RepeatPhase::avoid && avoiding_;
+      touch_group_measured_ = on_detour;
+      for (const NearEcho& e : near_) {
         if (touch_group_.full()) break;
+        const Vec2 p = e.at_v;
         const double d = norm(p);
         if (norm(sub(p, echo_v)) > cfg_.near_same_m + cfg_.touch_radius_m || d <= 0 || near_known(est, p)) continue;
-        remember_touch_at(to_parent(est, {p.x + p.x / d * cfg_.touch_radius_m, p.y + p.y / d * cfg_.touch_radius_m}));
+        if (on_detour) {
+          Vec2 best = p;
+          double best_gap = 1e9;
+          for (int k = -kArcSamples; k <= kArcSamples; ++k) {
+            const Vec2 q = e.arc(static_cast<double>(k) / kArcSamples);
+            const double gap = extent_gap(est, q);
+            if (gap < best_gap) { best_gap = gap; best = q; }
+          }
+          const Vec2 ray = sub(best, e.from_v);
+          const double rn = std::max(1e-6, norm(ray)), r = cfg_.face_touch_radius_m;
+          remember_touch_at(to_parent(est, {best.x + ray.x / rn * r, best.y + ray.y / rn * r}), r);
+        } else {
+          remember_touch_at(to_parent(est, {p.x + p.x / d * cfg_.touch_radius_m, p.y + p.y / d * cfg_.touch_radius_m}));
+        }
       }
       backoff_from_ = odometry;
       backing_off_ = true;
@@ -995,7 +1030,10 @@ MissionTick Repeat::step(std::int64_t now_ms, const Pose2& odometry, const Perce
         // A persistent echo left several touches (one per transducer that ranged it): around all.
         InWay around[kMaxTouchGroup + 1];
         std::size_t n = 0;
-        for (const std::size_t i : touch_group_) around[n++] = touch_in_way(e, touched_[i].c, touched_[i].r);
+        for (const std::size_t i : touch_group_) {
+          around[n] = touch_in_way(e, touched_[i].c, touched_[i].r);
+          around[n++].measured = touch_group_measured_;
+        }
         if (n > 0 && with_seen_near(around[0], e, now_ms) == 2) around[n++] = last_seen_;
         if (k_ < wps_.size() && n > 0 && plan_detour(e, around, n)) {
           enter_avoid(now_ms, e, t);
@@ -1187,19 +1225,26 @@ bool Repeat::is_map_object(const Pose2& est, const Vec2& g) const {
 
 bool Repeat::near_known(const Pose2& est, const Vec2& echo_v) const { return is_map_object(est, to_parent(est, echo_v)); }
 
-bool Repeat::echo_of_passed(const Pose2& est, const Vec2& echo_v) const {
+double Repeat::extent_gap(const Pose2& est, const Vec2& p_v) const {
+  const Extent& x = avoided_ext_;
+  const Vec2 q = sub(to_parent(est, p_v), x.a);
+  const double al = dot(q, x.u), la = q.x * -x.u.y + q.y * x.u.x;
+  return std::hypot(std::max({0.0, x.along_lo - al, al - x.along_hi}), std::max({0.0, x.lat_lo - la, la - x.lat_hi}));
+}
+
+bool Repeat::echo_of_passed(const Pose2& est, const NearEcho& e) const {
   // On a detour, beside the body, where the thing it goes around was seen (within the detector's usual
   // error of its edges): the oblique sonars range its face while the body passes it, and the axis their
   // echo is put on crosses the band in front. Inside the body's own width it is in the way all the same.
-  if (phase_ != RepeatPhase::avoid || !avoiding_ || std::abs(echo_v.y) < cfg_.half_width_m) return false;
-  const Extent& x = avoided_ext_;
-  const Vec2 q = sub(to_parent(est, echo_v), x.a);
-  const double al = dot(q, x.u), la = q.x * -x.u.y + q.y * x.u.x;
-  const double tol = cfg_.passed_echo_tol_m;
-  return al > x.along_lo - tol && al < x.along_hi + tol && la > x.lat_lo - tol && la < x.lat_hi + tol;
+  // The axis point decides, not the cone: a 30 deg cone whose arc reaches beside the body also holds
+  // points inside the band's edge, and a turned box's corner stood there (default variant 1006 drove
+  // into it, 2 cm inside, when any point of the arc beside the body let the echo pass).
+  const Vec2& p = e.at_v;
+  if (phase_ != RepeatPhase::avoid || !avoiding_ || std::abs(p.y) < cfg_.half_width_m) return false;
+  return extent_gap(est, p) < cfg_.passed_echo_tol_m;
 }
 
-double Repeat::near_gap_m(Vec2* nearest_v) const {
+double Repeat::near_gap_m(NearEcho* nearest) const {
   // On the last leg, what stands beyond the route's end (a door, a wall) is where the dog stops anyway.
   double beyond_m = 1e9;
   if (route_ && k_ + 1 == wps_.size() && phase_ == RepeatPhase::drive) beyond_m = norm(sub(wps_[k_].pos, pos_of(pe_.estimate(odo_)))) + cfg_.half_length_m + 0.05;
@@ -1208,12 +1253,14 @@ double Repeat::near_gap_m(Vec2* nearest_v) const {
   // the camera do not know. Stress variant 1012 stood 286 times in front of its hydrant so.
   const Pose2 est = route_ ? pe_.estimate(odo_) : Pose2{};
   double gap = 1e9;
-  for (const Vec2& p : near_)
-    if (p.x > 0 && p.x < beyond_m && std::abs(p.y) < cfg_.half_width_m + cfg_.near_side_m && !near_known(est, p) && !echo_of_passed(est, p) &&
+  for (const NearEcho& e : near_) {
+    const Vec2& p = e.at_v;
+    if (p.x > 0 && p.x < beyond_m && std::abs(p.y) < cfg_.half_width_m + cfg_.near_side_m && !near_known(est, p) && !echo_of_passed(est, e) &&
         p.x - cfg_.half_length_m < gap) {
       gap = p.x - cfg_.half_length_m;
-      if (nearest_v) *nearest_v = p;
+      if (nearest) *nearest = e;
     }
+  }
   return gap;
 }
 

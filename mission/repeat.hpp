@@ -59,6 +59,8 @@ struct RepeatConfig {
   // of it and waits there); farther, the speed is what the base can stop from before that.
   double near_stop_m = 0.25;
   double near_side_m = 0.05;         // the width looked at: the body's and this much more each side
+  double face_touch_radius_m = 0.03;  // a point of a passed thing's face a persistent echo ranged
+  double squeeze_margin_m = 0.08;     // body to a face the sonar ranged, when the usual margin leaves the sidewalk
   int near_persist_ms = 3000;        // a near stop this soon after the wait that followed the last one ...
   double near_same_m = 0.3;          // ... this close to it is the same thing, standing: stepped around
   double passed_echo_tol_m = 0.2;    // an echo this close to the seen extent of what a detour passes is that
@@ -102,11 +104,11 @@ class Repeat {
   // The base reports its wheels stalled against something (a touch the camera did not see): stop, tell
   // the user, wait and look again, as when blocked.
   void set_bumped(bool stalled) { bumped_ = stalled; }
-  // The front sonar's fresh echoes as points in the vehicle frame (x ahead, y left), for the next tick.
-  void set_near_echoes(std::span<const Vec2> points_v) {
+  // The front sonar's fresh echoes (vehicle frame, x ahead, y left), for the next tick.
+  void set_near_echoes(std::span<const NearEcho> echoes) {
     near_.clear();
-    for (const Vec2& p : points_v)
-      if (!near_.push_back(p)) break;
+    for (const NearEcho& e : echoes)
+      if (!near_.push_back(e)) break;
   }
   RepeatPhase phase() const { return phase_; }
   bool start_confirmed() const { return phase_ != RepeatPhase::confirm_start; }
@@ -133,6 +135,7 @@ class Repeat {
   struct InWay {
     Vec2 near, left, right;
     double depth_m = 0;
+    bool measured = false;  // points of its face the sonar ranged from the body (not the camera's estimate)
   };
   InWay seen_in_way(const Pose2& est, const PerceptionResult& r) const;
   InWay touch_in_way(const Pose2& est, const Vec2& c, double r_m) const;
@@ -165,7 +168,7 @@ class Repeat {
   static constexpr std::size_t kMaxTouchGroup = 8;  // the front ring's transducers
   FixedVector<std::size_t, kMaxTouchGroup> touch_group_;  // the touches of the last bump or persistent echo
   void remember_touch(const Pose2& est);
-  void remember_touch_at(const Vec2& c);
+  void remember_touch_at(const Vec2& c, double r_m = 0);  // 0: touch_radius_m
   bool touched_in_way(const Pose2& est, double ahead_m, InWay& nearest) const;
   // What the camera last saw in the way: a touch near it is the same thing, and the way around the
   // touch must go around all of it.
@@ -200,9 +203,10 @@ class Repeat {
   int frames_ = 0, found_ = 0, retry_ = 0;
   bool turning_ = false, look_first_ = false, bumped_ = false, avoiding_ = false, backing_off_ = false, stepping_back_ = false, stepped_back_ = false,
        stopped_on_detour_ = false;  // blocked on the way around something: it is still beside the dog
-  FixedVector<Vec2, 16> near_;  // sonar echoes, vehicle frame
-  // From the body's front to the nearest echo inside its width (that echo in *nearest_v); 1e9: none.
-  double near_gap_m(Vec2* nearest_v = nullptr) const;
+  FixedVector<NearEcho, 16> near_;  // sonar echoes, vehicle frame
+  static constexpr int kArcSamples = 4;  // points of a cone's arc each side of its axis
+  // From the body's front to the nearest echo inside its width (that echo in *nearest); 1e9: none.
+  double near_gap_m(NearEcho* nearest = nullptr) const;
   Pose2 curb_fix_odo_;               // the odometry at the last curb sighting taken
   bool curb_fix_valid_ = false;
   bool curb_seen_lately() const;
@@ -227,7 +231,9 @@ class Repeat {
   // Its extent along and across the segment the detour was planned on (origin, direction), m.
   struct Extent { Vec2 a, u; double along_lo = 0, along_hi = 0, lat_lo = 0, lat_hi = 0; };
   Extent avoided_ext_;
-  bool echo_of_passed(const Pose2& est, const Vec2& echo_v) const;  // an echo of what the detour goes around
+  bool echo_of_passed(const Pose2& est, const NearEcho& e) const;  // an echo of what the detour goes around
+  double extent_gap(const Pose2& est, const Vec2& p_v) const;       // from p to the passed thing's extent, m
+  bool touch_group_measured_ = false;  // the last touch group is face points a persistent echo measured
   // What the detour being driven goes around (up to what plan_detour was given): still there when the
   // dog stops on the way for something else, and planned around again from there.
   static constexpr std::size_t kMaxAround = 12;  // things one detour goes around at most

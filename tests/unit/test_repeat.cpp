@@ -120,7 +120,7 @@ struct Truth {
   double see_far_m = 3.0;  // ... and how far ahead the round box's centre is seen (a late sighting: less)
   bool camera_sees_box = true;  // false: only the sonar does (it stands where the camera cannot look)
   bool sonar = false;           // the front sonar ring ranges the round box
-  std::vector<Vec2> echoes_v;
+  std::vector<NearEcho> echoes_v;
   double curb_offset = 0;  // the curb somewhere else than taught (start confirmation)
   double false_curb_m = 0, false_from_x = 1e9, false_to_x = 1e9;  // sightings that much nearer there (not the curb)
   double gap_from_x = 1e9, gap_to_x = 1e9;  // the curb window's far part there: a gap in the curb (a driveway)
@@ -230,7 +230,7 @@ void sonar_echoes(Truth& t) {
     if (d <= t.box_r || off - std::asin(std::min(1.0, t.box_r / d)) > arcos::kSonarHalfBeamDeg * kPi / 180) continue;
     Vec2 p;
     arcos::sonar_point(m, d - t.box_r, p.x, p.y);
-    t.echoes_v.push_back(p);
+    t.echoes_v.push_back({p, {m.x_m, m.y_m}, arcos::kSonarHalfBeamDeg * kPi / 180});
   }
 }
 
@@ -369,6 +369,38 @@ TEST(Repeat, TheSonarsEchoOfTheBoxBeingPassedIsNotANearStop) {
   EXPECT_EQ(rep.stats().obstacles_avoided, 1);
   EXPECT_EQ(rep.stats().near_stops, 0);
   EXPECT_GT(t.min_box_clear, cfg.half_width_m + 0.03);  // passed it, not touched
+}
+
+// A box whose side reaches 2 cm into the pass line's body band although the camera saw it 17 cm
+// narrower (default variant 1006: a box turned 15 deg, its far corner toward the pass line). The sonar
+// stops the dog beside it, and the echoes that persist are points of its face: each the point of its
+// cone's arc nearest what was seen there, not a touch circle around the axis point. The usual margin
+// (0.15 m) from that face leaves the sidewalk (free space 0.72 m beyond the path); from a face the sonar
+// ranged it may shrink to squeeze_margin_m, and the dog passes without touching it. Kept at 0.15 m, the
+// dog waits there.
+TEST(Repeat, APassLineTooCloseToTheBoxIsWidenedByItsFaceTheSonarRangedWithinTheSidewalk) {
+  for (const bool squeeze : {true, false}) {
+    SCOPED_TRACE(squeeze ? "squeezed" : "usual margin only");
+    RepeatConfig cfg;
+    cfg.blocked_wait_ms = 2000;
+    if (!squeeze) cfg.squeeze_margin_m = cfg.avoid_margin_m;
+    const Route route = straight_route(false, 0.72f);
+    Repeat rep(cfg);
+    start(rep, route);
+    Truth t;
+    t.box = true;
+    t.sonar = true;
+    t.box_wide = -0.17;
+    const RunResult r = drive(rep, t, 150);
+    EXPECT_EQ(r.arrived, squeeze);
+    EXPECT_GE(rep.stats().near_stops, 1);  // it did stop beside the box
+    EXPECT_GT(t.min_box_clear, cfg.half_width_m) << "touched the box";
+    if (squeeze) {
+      EXPECT_LT(std::hypot(t.pose.x_m - 22, t.pose.y_m), 0.25);
+    } else {
+      EXPECT_GE(r.blocked_cues, 2);
+    }
+  }
 }
 
 TEST(Repeat, NoRoomOnTheSidewalkMeansStopWaitAndLookAgain) {
@@ -766,7 +798,8 @@ TEST(Repeat, AnEchoFromTheMapsOwnHydrantIsNotANearStop) {
     (void)drive(rep, t, 1.0, true);  // start confirmed by the curb, then the go
     ASSERT_EQ(rep.phase(), RepeatPhase::drive);
     const Vec2 echo_v = to_vehicle(t.pose, {0.8 - 0.125, 0.0});  // the hydrant's near side, 0.23 m from the front
-    rep.set_near_echoes(std::span<const Vec2>(&echo_v, 1));
+    const NearEcho echo{echo_v, {0.166, 0.0}, 0.0};
+    rep.set_near_echoes(std::span<const NearEcho>(&echo, 1));
     (void)rep.update(2000, t.odo, nullptr);
     EXPECT_EQ(rep.phase() == RepeatPhase::blocked, !on_map) << (on_map ? "the map's hydrant" : "something unknown");
     EXPECT_EQ(rep.stats().near_stops, on_map ? 0 : 1);
