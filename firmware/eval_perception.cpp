@@ -245,12 +245,16 @@ struct Evaluator {
   // does not see behind the dog: its axis is slanted forward). Visibility is checked on the calibrated
   // projection, the way the map's windows are made.
   void landmark_pose(sim::Pose2& pose, Vec2d& lm_v, double radius_m) {
-    pose = pose_of(-5 + 10 * u(rng), -0.6 + 1.2 * u(rng), (u(rng) - 0.5) * 0.6 + (u(rng) < 0.5 ? kPi : 0.0));
-    for (int tries = 0; tries < 1000; ++tries) {
+    // Where hydrants and light poles stand: on the sidewalk (the curb at +width/2, the verge beyond
+    // -width/2), not on the road behind the curb, where the curb hides a hydrant's base from the camera
+    // (those frames gave every range error above 12 cm before this).
+    const double y_max = 0.5 * like.sidewalk.width_m - radius_m;
+    for (int tries = 0; tries < 100000; ++tries) {
+      if (tries % 200 == 0) pose = pose_of(-5 + 10 * u(rng), -0.6 + 1.2 * u(rng), (u(rng) - 0.5) * 0.6 + (u(rng) < 0.5 ? kPi : 0.0));
       const double d = 1.0 + 2.0 * u(rng);
       const double b = (20 + 100 * u(rng)) * kPi / 180 * (u(rng) < 0.5 ? -1 : 1);
       lm_v = {d * std::cos(b), d * std::sin(b)};
-      if (seen_by_both(lm_v, radius_m)) return;
+      if (std::abs(to_global(pose, lm_v).y()) <= y_max && seen_by_both(lm_v, radius_m)) return;
     }
     throw std::runtime_error("no landmark position seen by both mirrors");
   }
@@ -447,8 +451,8 @@ struct Evaluator {
         st.false_pos += r.status.found;
       }
       if (opt.verbose)
-        std::fprintf(stderr, "hydrant %d with=%d d=%.2f found=%d reason=%s err=%.3f (range %+.3f, across %+.3f) omega=%.1f eta=%.2f s=%.2f height=%.2f\n",
-                     k, with, lm_v.norm(), r.status.found, vision::to_string(r.status.reason), with ? (r.center_v - lm_v).norm() : 0.0,
+        std::fprintf(stderr, "hydrant %d with=%d d=%.2f y_gcs=%.2f found=%d reason=%s err=%.3f (range %+.3f, across %+.3f) omega=%.1f eta=%.2f s=%.2f height=%.2f\n",
+                     k, with, lm_v.norm(), lm_g.y(), r.status.found, vision::to_string(r.status.reason), with ? (r.center_v - lm_v).norm() : 0.0,
                      with ? r.center_v.norm() - lm_v.norm() : 0.0,
                      with ? lm_v.norm() * std::remainder(std::atan2(r.center_v.y(), r.center_v.x()) - std::atan2(lm_v.y(), lm_v.x()), 2 * M_PI) : 0.0,
                      r.omega_deg, r.eta, r.s_min_used, r.height_m);

@@ -16,20 +16,45 @@ constexpr double kLinearLo = 12.0, kLinearHi = 235.0, kLightChange = 0.25;
 WindowIntensity window_intensity(const RgbView& img, const PixelWindow& w) {
   double sum = 0;
   long n = 0, sat = 0;
+  WindowIntensity out;
   for (int r = w.row0; r < w.row1; ++r) {
     const std::uint8_t* p = img.at(w.col0, r);
     for (int c = w.col0; c < w.col1; ++c, p += 3) {
-      sum += 0.299 * p[0] + 0.587 * p[1] + 0.114 * p[2];
+      const double y = 0.299 * p[0] + 0.587 * p[1] + 0.114 * p[2];
+      sum += y;
+      ++out.hist[static_cast<std::size_t>(std::min(WindowIntensity::kBins - 1, static_cast<int>(y) / 2))];
       sat += (p[0] >= 250 || p[1] >= 250 || p[2] >= 250);
       ++n;
     }
   }
-  WindowIntensity out;
   if (n > 0) {
     out.mean_y = sum / static_cast<double>(n);
     out.saturated_frac = static_cast<double>(sat) / static_cast<double>(n);
+    out.pixels = static_cast<std::uint32_t>(n);
   }
   return out;
+}
+
+double ExposureController::clipped_scale(double aim) const {
+  const double y0 = lo_w_.mean_y;
+  if (y0 <= 0) return 1.0;
+  if (lo_w_.pixels == 0) return aim / y0;
+  // mean(k) = k y0 - what clips: sum over bins of max(0, k y_bin - 255), monotone in k: bisection.
+  auto mean_at = [&](double k) {
+    double lost = 0;
+    for (int b = 0; b < WindowIntensity::kBins; ++b) {
+      const double over = k * (2.0 * b + 1.0) - 255.0;
+      if (over > 0) lost += over * lo_w_.hist[static_cast<std::size_t>(b)];
+    }
+    return k * y0 - lost / lo_w_.pixels;
+  };
+  double lo = 1.0, hi = 100.0;
+  if (mean_at(hi) < aim) return hi;
+  for (int i = 0; i < 40; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (mean_at(mid) < aim ? lo : hi) = mid;
+  }
+  return hi;
 }
 
 ExposureController::ExposureController(float min_ms, float max_ms, double target, double tol, int max_steps, double max_saturated)
@@ -68,7 +93,7 @@ ExposureController::Step ExposureController::update(float frame_ms, const Window
   };
   if (y < target_ && !saturated) {
     if (have_hi_ && !hi_saturated_ && stale(hi_e_, hi_y_)) have_hi_ = false;
-    if (!have_lo_ || frame_ms > lo_e_ || stale(lo_e_, lo_y_)) { lo_e_ = frame_ms; lo_y_ = y; have_lo_ = true; }
+    if (!have_lo_ || frame_ms > lo_e_ || stale(lo_e_, lo_y_)) { lo_e_ = frame_ms; lo_y_ = y; lo_w_ = w; have_lo_ = true; }
   } else {
     if (have_lo_ && stale(lo_e_, lo_y_)) have_lo_ = false;
     if (!have_hi_ || frame_ms < hi_e_ || (!hi_saturated_ && stale(hi_e_, hi_y_))) { hi_e_ = frame_ms; hi_y_ = y; hi_saturated_ = saturated; hi_sat_frac_ = w.saturated_frac; have_hi_ = true; }
@@ -82,7 +107,9 @@ ExposureController::Step ExposureController::update(float frame_ms, const Window
     // where the response is linear, and one step fewer where it is not.
     // A long extrapolation (more than 3x) aims three quarters of a tolerance high.
     const double aim = target_ + (target_ > 3 * lo_y_ ? 0.75 : 0.5) * tol_;
-    next = lo_y_ >= 1.0 ? lo_e_ * std::min(100.0, aim / lo_y_) : lo_e_ * 16.0;
+    // What would clip on the way (a bright part of the window) is taken from the frame's histogram: a
+    // window with 12 % sky came to 92 for a proportional 106 and took a fourth step (10 frames).
+    next = lo_y_ >= 1.0 ? lo_e_ * std::min(100.0, clipped_scale(aim)) : lo_e_ * 16.0;
     if (have_hi_) next = std::min(next, lo_e_ + 0.9 * (hi_e_ - lo_e_));  // stay inside it (the top is clipped)
   } else {
     // Clipped: the mean says little, the clipped share says how far off it is (all clipped: 16x too long).

@@ -2,14 +2,22 @@
 // learned intensity, then interpolate, acting only on frames taken with the exposure last asked for (the
 // camera shows a new exposure some frames later).
 #pragma once
+#include <array>
+#include <cstdint>
+
 #include "ground_matching.hpp"
 #include "image_view.hpp"
 
 namespace gd::vision {
 
 struct WindowIntensity {
+  static constexpr int kBins = 128;  // luma histogram, 2 levels a bin
   double mean_y = 0;          // eq 3.7 luma, averaged over the window (eq 3.8)
   double saturated_frac = 0;  // pixels with a channel at 250 or more
+  // How the luma spreads: what a longer exposure clips (bright sky or a sunlit rim in a dark window
+  // reaches 255 long before the mean reaches the target). pixels == 0: not known (no histogram).
+  std::array<std::uint32_t, kBins> hist{};
+  std::uint32_t pixels = 0;
 };
 WindowIntensity window_intensity(const RgbView& img, const PixelWindow& win);
 
@@ -42,6 +50,10 @@ class ExposureController {
   double lo_e_ = 0, lo_y_ = 0, hi_e_ = 0, hi_y_ = 0;  // exposures known to give too little / too much
   bool hi_saturated_ = false;
   double hi_sat_frac_ = 0;
+  WindowIntensity lo_w_;  // the frame that set the lower bracket end, with its histogram
+  // The exposure factor that brings lo_w_'s mean to `aim` when each pixel grows with exposure and clips
+  // at 255 (the plain ratio aim / mean when nothing would clip).
+  double clipped_scale(double aim) const;
 };
 
 }  // namespace gd::vision

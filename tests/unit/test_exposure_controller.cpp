@@ -49,5 +49,47 @@ TEST(ExposureController, ALightChangeInTheMiddleOfTheSearchDoesNotStrandIt) {
   }
 }
 
+// A window whose bright part (a fifth of it: sky, a sunlit rim) clips long before the mean reaches the
+// target, with the camera's 2-frame delay. From a dark start the proportional guess lands short (the
+// clipped part stops growing) and takes more steps; the frame's histogram foresees the clipping.
+// Frames until settled; with_histogram false hands the controller only the mean (as before).
+int frames_with_a_clipping_part(bool with_histogram, double& y_end) {
+  constexpr double kDark = 1.944, kBright = 8 * kDark, kBrightShare = 0.2;  // luma per ms of exposure
+  constexpr int kDelay = 2;
+  ExposureController ctl(0.05f, 100.0f, 100.0, 8.0);
+  const float start = 3.0f;
+  ctl.start(start);
+  float pipe[kDelay + 1] = {start, start, start};
+  for (int frame = 0; frame < 30; ++frame) {
+    const double e = pipe[0];
+    const double yd = std::min(255.0, kDark * e), yb = std::min(255.0, kBright * e);
+    WindowIntensity w;
+    w.mean_y = (1 - kBrightShare) * yd + kBrightShare * yb;
+    w.saturated_frac = yb >= 250 ? kBrightShare : 0.0;
+    if (with_histogram) {
+      w.pixels = 1000;
+      w.hist[static_cast<std::size_t>(std::min(127.0, yd / 2))] += 800;
+      w.hist[static_cast<std::size_t>(std::min(127.0, yb / 2))] += 200;
+    }
+    y_end = w.mean_y;
+    const ExposureController::Step s = ctl.update(static_cast<float>(e), w);
+    if (s.state == ExposureController::State::settled) return frame + 1;
+    if (s.state == ExposureController::State::gave_up) return -1;
+    for (int k = 0; k < kDelay; ++k) pipe[k] = pipe[k + 1];
+    if (s.state == ExposureController::State::adjusting) pipe[kDelay] = s.request_ms;
+  }
+  return -1;
+}
+
+TEST(ExposureController, WhatClipsOnTheWayIsForeseenFromTheHistogram) {
+  double y = 0;
+  const int with = frames_with_a_clipping_part(true, y);
+  EXPECT_GT(with, 0);
+  EXPECT_NEAR(y, 100.0, 8.0);
+  EXPECT_LE(with, 4);  // the dark frame, then one step with the delay
+  const int without = frames_with_a_clipping_part(false, y);
+  EXPECT_GT(without, with) << "the proportional guess alone was as quick: the case shows nothing";
+}
+
 }  // namespace
 }  // namespace gd::vision
