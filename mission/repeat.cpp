@@ -755,7 +755,7 @@ MissionTick Repeat::step(std::int64_t now_ms, const Pose2& odometry, const Perce
       // across the path, which one touch at the nearest point would not cover (1018's box is 0.65 m wide).
       // On a detour the echoes are of what it passes, whose seen extent says where in each cone the
       // reflector is: the arc's point nearest that extent, a point of its face (default variants 1006 and
-      // 1014 stopped so beside their boxes, a rotated box's corner a few cm inside the band: a touch
+      // 1014 stopped so beside turned boxes, a corner 2 cm inside, or just beside, the band: a touch
       // circle around the axis point asked for 0.2 m more room than the sidewalk had).
       touch_group_.clear();
       const bool on_detour = phase_ == RepeatPhase::avoid && avoiding_;
