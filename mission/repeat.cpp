@@ -1239,9 +1239,15 @@ bool Repeat::echo_of_passed(const Pose2& est, const NearEcho& e) const {
   // The axis point decides, not the cone: a 30 deg cone whose arc reaches beside the body also holds
   // points inside the band's edge, and a turned box's corner stood there (default variant 1006 drove
   // into it, 2 cm inside, when any point of the arc beside the body let the echo pass).
+  // Within the extent widened by the tolerance on each side (a box, not a rounded one: the speed cap of
+  // echoes near its corners follows from this too; stress variant 1004 took another way, and stopped for
+  // good, when the corners were rounded).
   const Vec2& p = e.at_v;
   if (phase_ != RepeatPhase::avoid || !avoiding_ || std::abs(p.y) < cfg_.half_width_m) return false;
-  return extent_gap(est, p) < cfg_.passed_echo_tol_m;
+  const Extent& x = avoided_ext_;
+  const Vec2 q = sub(to_parent(est, p), x.a);
+  const double al = dot(q, x.u), la = q.x * -x.u.y + q.y * x.u.x, tol = cfg_.passed_echo_tol_m;
+  return al > x.along_lo - tol && al < x.along_hi + tol && la > x.lat_lo - tol && la < x.lat_hi + tol;
 }
 
 double Repeat::near_gap_m(NearEcho* nearest) const {
