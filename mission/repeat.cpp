@@ -1239,9 +1239,8 @@ bool Repeat::echo_of_passed(const Pose2& est, const NearEcho& e) const {
   // The axis point decides, not the cone: a 30 deg cone whose arc reaches beside the body also holds
   // points inside the band's edge, and a turned box's corner stood there (default variant 1006 drove
   // into it, 2 cm inside, when any point of the arc beside the body let the echo pass).
-  // Within the extent widened by the tolerance on each side (a box, not a rounded one: the speed cap of
-  // echoes near its corners follows from this too; stress variant 1004 took another way, and stopped for
-  // good, when the corners were rounded).
+  // Within the extent widened by the tolerance on each side (a box: the speed cap of echoes near its
+  // corners follows from this test too).
   const Vec2& p = e.at_v;
   if (phase_ != RepeatPhase::avoid || !avoiding_ || std::abs(p.y) < cfg_.half_width_m) return false;
   const Extent& x = avoided_ext_;
