@@ -253,6 +253,7 @@ double cycle_bytes() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  cv::setNumThreads(1);  // OpenCV single-threaded, as the comparison is meant (pinning alone leaves its pool)
   benchmark::Initialize(&argc, argv);
   gd::bench::RatioReporter rep;
   benchmark::RunSpecifiedBenchmarks(&rep);
