@@ -1039,6 +1039,13 @@ MissionTick Repeat::step(std::int64_t now_ms, const Pose2& odometry, const Perce
           enter_avoid(now_ms, e, t);
           break;
         }
+        // Only a way toward the curb, too steep from this close: step back and plan from there, as for a
+        // sighting (stress variant 1004 stood 700 s in front of its box so, a near stop every 3 s).
+        if (too_steep_) {
+          backoff_from_ = odometry;
+          stepping_back_ = true;
+          break;
+        }
       }
       // Stopped; after the wait, look again from here (the detector decides whether the way is clear),
       // unless what stopped it stands where the camera cannot look again, or the dog stopped on a detour
