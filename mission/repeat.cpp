@@ -623,10 +623,10 @@ bool Repeat::plan_detour_around(const Pose2& est, const InWay* obs, std::size_t 
     bool found = false;
     double off = 0;
     Vec2 pre, post;
+    const double pre_along = std::max(along_p + 0.3, along_lo - 0.6);
     for (int q = 0; q <= (measured ? kSqueezeSteps : 0) && !found; ++q) {
       const double margin = cfg_.avoid_margin_m - (cfg_.avoid_margin_m - cfg_.squeeze_margin_m) * q / kSqueezeSteps;
       off = (dir > 0 ? lat_hi : lat_lo) + dir * (cfg_.half_width_m + margin);
-      const double pre_along = std::max(along_p + 0.3, along_lo - 0.6);
       pre = add_scaled(add_scaled(a, u, pre_along), nn, off);
       post = add_scaled(add_scaled(a, u, along_hi + 0.6), nn, off);
       // Away from the curb, the taught path also has the trainer's free space beyond it (the far edge from
@@ -1234,8 +1234,8 @@ bool Repeat::near_known(const Pose2& est, const Vec2& echo_v) const { return is_
 
 double Repeat::extent_gap(const Pose2& est, const Vec2& p_v) const {
   const Extent& x = avoided_ext_;
-  const Vec2 q = sub(to_parent(est, p_v), x.a);
-  const double al = dot(q, x.u), la = q.x * -x.u.y + q.y * x.u.x;
+  const Vec2 l = x.local(to_parent(est, p_v));
+  const double al = l.x, la = l.y;
   return std::hypot(std::max({0.0, x.along_lo - al, al - x.along_hi}), std::max({0.0, x.lat_lo - la, la - x.lat_hi}));
 }
 
@@ -1251,8 +1251,8 @@ bool Repeat::echo_of_passed(const Pose2& est, const NearEcho& e) const {
   const Vec2& p = e.at_v;
   if (phase_ != RepeatPhase::avoid || !avoiding_ || std::abs(p.y) < cfg_.half_width_m) return false;
   const Extent& x = avoided_ext_;
-  const Vec2 q = sub(to_parent(est, p), x.a);
-  const double al = dot(q, x.u), la = q.x * -x.u.y + q.y * x.u.x, tol = cfg_.passed_echo_tol_m;
+  const Vec2 l = x.local(to_parent(est, p));
+  const double al = l.x, la = l.y, tol = cfg_.passed_echo_tol_m;
   return al > x.along_lo - tol && al < x.along_hi + tol && la > x.lat_lo - tol && la < x.lat_hi + tol;
 }
 

@@ -229,7 +229,14 @@ class Repeat {
   Vec2 avoided_c_;
   double avoided_r_ = 0;
   // Its extent along and across the segment the detour was planned on (origin, direction), m.
-  struct Extent { Vec2 a, u; double along_lo = 0, along_hi = 0, lat_lo = 0, lat_hi = 0; };
+  struct Extent {
+    Vec2 a, u;
+    double along_lo = 0, along_hi = 0, lat_lo = 0, lat_hi = 0;
+    Vec2 local(const Vec2& g) const {  // a route-frame point as (along, across) the segment
+      const Vec2 q{g.x - a.x, g.y - a.y};
+      return {q.x * u.x + q.y * u.y, q.x * -u.y + q.y * u.x};
+    }
+  };
   Extent avoided_ext_;
   bool echo_of_passed(const Pose2& est, const NearEcho& e) const;  // an echo of what the detour goes around
   double extent_gap(const Pose2& est, const Vec2& p_v) const;       // from p to the passed thing's extent, m
