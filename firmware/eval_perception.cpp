@@ -607,17 +607,21 @@ struct Evaluator {
       Vec2d truth_v(0, 0);
       // The footprint in the vehicle frame: the error is the reported point's distance from it.
       bool is_box = false;
+      double height_m = 0;
+      int colour_index = -1;
       Vec2d fp_lo(0, 0), fp_hi(0, 0), fp_c(0, 0);
       double fp_r = 0;
       if (has) {
         // A box or a bin whose nearest point is 0.5-2.5 m ahead, within the window's width.
         const double near = 0.5 + 2.0 * u(rng), lat = (u(rng) - 0.5) * 0.8;
-        const sim::Rgb col = palette[static_cast<int>(u(rng) * 6) % 6];
+        colour_index = static_cast<int>(u(rng) * 6) % 6;
+        const sim::Rgb col = palette[colour_index];
         if (u(rng) < 0.6) {
           sim::Box b;
           b.length_m = 0.2 + 0.4 * u(rng);
           b.width_m = 0.2 + 0.5 * u(rng);
           b.height_m = 0.1 + 0.7 * u(rng);
+          height_m = b.height_m;
           b.color = col;
           b.yaw_rad = pose.heading_rad;  // square to the dog: the nearest face is at `near`
           b.pos_gcs = {0, 0};
@@ -632,6 +636,7 @@ struct Evaluator {
           sim::Bin b;
           b.diameter_m = 0.3 + 0.3 * u(rng);
           b.height_m = 0.1 + 0.8 * u(rng);
+          height_m = b.height_m;
           b.color = col;
           const Vec2d c_v(near + 0.5 * b.diameter_m, lat);
           const Vec2d c = to_global(pose, c_v);
@@ -698,10 +703,10 @@ struct Evaluator {
         if (shadows) { ++shadow_frames; shadow_fa += r.status.found; }
       }
       if (opt.verbose)
-        std::fprintf(stderr, "obstacle %d has=%d found=%d reason=%s err=%.3f seeds=%d area=%d near=(%.2f %.2f) truth=(%.2f %.2f) y %.2f..%.2f truth %.2f..%.2f\n", k,
-                     has, r.status.found, vision::to_string(r.status.reason), has ? (r.nearest_v - truth_v).norm() : 0.0, r.seed_area, r.area,
+        std::fprintf(stderr, "obstacle %d has=%d found=%d reason=%s err=%.3f seeds=%d standing=%d area=%d near=(%.2f %.2f) truth=(%.2f %.2f) y %.2f..%.2f truth %.2f..%.2f h=%.2f %s colour=%d\n", k,
+                     has, r.status.found, vision::to_string(r.status.reason), has ? (r.nearest_v - truth_v).norm() : 0.0, r.seed_area, r.standing_area, r.area,
                      r.nearest_v.x(), r.nearest_v.y(), truth_v.x(), truth_v.y(), r.right_v.y(), r.left_v.y(),
-                     is_box ? fp_lo.y() : fp_c.y() - fp_r, is_box ? fp_hi.y() : fp_c.y() + fp_r);
+                     is_box ? fp_lo.y() : fp_c.y() - fp_r, is_box ? fp_hi.y() : fp_c.y() + fp_r, height_m, is_box ? "box" : "bin", colour_index);
     }
     return {{"frames", with + without},
             {"frames_with", with},

@@ -38,6 +38,20 @@ void GroundMatchLut::build(const GroundMatchTable& t, const VehicleRayTable& ray
       b0c = std::min(b0c, ic - 1); b0r = std::min(b0r, ir - 1); b1c = std::max(b1c, ic + 3); b1r = std::max(b1r, ir + 3);
       e.fx = static_cast<std::uint8_t>(std::clamp(static_cast<int>(std::lround((bc - ic) * 255)), 0, 255));
       e.fy = static_cast<std::uint8_t>(std::clamp(static_cast<int>(std::lround((br - ir) * 255)), 0, 255));
+      // The top of Mirror A's ground view: a neighbour within 3 px that Mirror A does not see on the
+      // ground up to far_ext (Mirror B's rim covers it, or it looks beyond). Only far out: Mirror A's
+      // outer rim borders the near ground.
+      if (g.x() > 0.5 * (rect.near_m + rect.far_m)) {
+        const int ca = win_.col0 + c, ra = win_.row0 + r;
+        for (int dr = -3; dr <= 3 && !e.top_edge; ++dr)
+          for (int dc = -3; dc <= 3 && !e.top_edge; ++dc) {
+            const int qc = ca + dc, qr = ra + dr;
+            if (qc < 0 || qr < 0 || qc >= w || qr >= h) continue;
+            const int iq = rays.index(qc, qr);
+            Eigen::Vector2d gq;
+            e.top_edge = rays.mirror[iq] != static_cast<std::uint8_t>(Mirror::a) || !rays.ground_point(iq, gq) || gq.x() > rect.far_ext_m;
+          }
+      }
       ++n_;
     }
   win_b_ = n_ ? clip_window(PixelWindow{b0c, b0r, b1c, b1r}, w, h) : PixelWindow{};
@@ -58,6 +72,173 @@ constexpr int bearing_bin(std::int16_t psi_q) {
   return std::clamp((psi_q + 18000) / 50, 0, kBearingBins - 1);
 }
 static_assert(bearing_bin(18000) == kBearingBins - 1 && bearing_bin(-17999) == 0);
+
+// The ground's chroma (R-G, B-G)/(R+G+B): the mode over the corridor, every other pixel, in bins of
+// 1/16, refined by the mean over the mode's 3x3 bins. Chroma, not intensity: a shadow or a sunlit patch
+// of the ground keeps it. ok is false when no colour holds a fifth of the corridor.
+struct Chroma { double u = 0, v = 0; bool ok = false; };
+constexpr int kChromaBins = 32;
+Chroma ground_chroma(const RgbView& img, const PixelWindow& w, const GroundMatchLut& lut, int min_sum) {
+  std::array<std::uint32_t, kChromaBins * kChromaBins> count{};
+  std::array<std::int64_t, kChromaBins * kChromaBins> sum_u{}, sum_v{}, sum_s{};
+  std::uint32_t total = 0;
+  for (int r = 0; r < w.height(); r += 2) {
+    const std::uint8_t* q = img.at(w.col0, w.row0 + r);
+    for (int c = 0; c < w.width(); c += 2) {
+      if (lut.at(c, r).b_offset < 0) continue;
+      const int R = q[3 * c], G = q[3 * c + 1], B = q[3 * c + 2], sum = R + G + B;
+      if (sum < min_sum) continue;
+      const int bu = std::min(kChromaBins - 1, (kChromaBins / 2) * (R - G + sum) / sum);
+      const int bv = std::min(kChromaBins - 1, (kChromaBins / 2) * (B - G + sum) / sum);
+      const std::size_t k = static_cast<std::size_t>(bu) * kChromaBins + bv;
+      ++count[k];
+      sum_u[k] += R - G;
+      sum_v[k] += B - G;
+      sum_s[k] += sum;
+      ++total;
+    }
+  }
+  const std::size_t mode = static_cast<std::size_t>(std::max_element(count.begin(), count.end()) - count.begin());
+  const int mu = static_cast<int>(mode) / kChromaBins, mv = static_cast<int>(mode) % kChromaBins;
+  std::int64_t n = 0, su = 0, sv = 0, ss = 0;
+  for (int du = -1; du <= 1; ++du)
+    for (int dv = -1; dv <= 1; ++dv) {
+      const int u = mu + du, v = mv + dv;
+      if (u < 0 || v < 0 || u >= kChromaBins || v >= kChromaBins) continue;
+      const std::size_t k = static_cast<std::size_t>(u) * kChromaBins + v;
+      n += count[k];
+      su += sum_u[k];
+      sv += sum_v[k];
+      ss += sum_s[k];
+    }
+  Chroma g;
+  if (ss == 0 || 5 * n < total) return g;
+  g.u = static_cast<double>(su) / static_cast<double>(ss);
+  g.v = static_cast<double>(sv) / static_cast<double>(ss);
+  g.ok = true;
+  return g;
+}
+
+// The standing-outline cue: regions of a colour other than the ground's (opened, labelled into
+// buf.mag) that rise from a bottom inside the corridor (not at its sides) to the top of Mirror A's view,
+// whose sides keep their bearing from the bottom up to there (a vertical edge has one bearing at every
+// height; the side of a flat thing at a lateral offset y is seen at atan(y/x), turning with distance).
+// A side whose top lies on the corridor's edge is the corridor's, not the region's, and is not judged;
+// one side must be free. Marks them 1 in buf.labels and returns their pixels; sums their colour into
+// sr, sg, sb (pixels not already seeds).
+constexpr int kMaxStanding = 16;
+int standing_regions(const RgbView& img, const VehicleRayTable& rays, const GroundMatchLut& lut, const ObstacleParams& p, PerceptionBuffers& buf,
+                     long& sr, long& sg, long& sb) {
+  const PixelWindow& w = lut.window();
+  const int ww = w.width(), wh = w.height(), stride = PerceptionBuffers::kStride;
+  const Chroma g = ground_chroma(img, w, lut, p.chroma_min_sum);
+  if (!g.ok) return 0;
+  for (int r = 0; r < wh; ++r) {
+    const std::uint8_t* q = img.at(w.col0, w.row0 + r);
+    std::uint8_t* m = buf.mask.data() + static_cast<std::size_t>(r) * stride;
+    for (int c = 0; c < ww; ++c) {
+      const int R = q[3 * c], G = q[3 * c + 1], B = q[3 * c + 2], sum = R + G + B;
+      m[c] = lut.at(c, r).b_offset >= 0 && sum >= p.chroma_min_sum &&
+             std::abs((R - G) - g.u * sum) + std::abs((B - G) - g.v * sum) > p.chroma_tol * sum;
+    }
+  }
+  open3x3(buf.mask, buf.tmp1, buf.tmp2, ww, wh, stride);
+  ComponentLabeler& lab = buf.labeler;
+  if (lab.label(buf.mask, ww, wh, stride, buf.mag) != ComponentLabeler::Status::ok) return 0;
+  struct Cand {
+    int label = 0, top = 0, low_i = -1, low_eps = 1 << 30;
+    int top_lo = 1 << 30, top_hi = -(1 << 30);  // bearings (hundredths of a degree) at the top of the view
+    bool top_lo_edge = false, top_hi_edge = false;  // the top's extreme pixel on the corridor's side
+  };
+  std::array<Cand, kMaxStanding> cand{};
+  std::array<std::int8_t, ComponentLabeler::kMaxComponents + 1> slot;
+  slot.fill(-1);
+  int n = 0;
+  for (int l = 1; l <= lab.count() && n < kMaxStanding; ++l)
+    if (lab.stats(l).area >= p.standing_min_area) {
+      slot[static_cast<std::size_t>(l)] = static_cast<std::int8_t>(n);
+      cand[static_cast<std::size_t>(n++)].label = l;
+    }
+  if (n == 0) return 0;
+  const GroundRect& gr = lut.rect();
+  const auto on_side = [&](int i) {
+    Eigen::Vector2d q;
+    if (!rays.ground_point(i, q)) return true;
+    const double half = q.x() <= gr.far_m ? gr.half_width_m : gr.half_width_m * q.x() / gr.far_m;
+    return std::abs(q.y()) > half - 0.03;
+  };
+  for (int r = 0; r < wh; ++r)
+    for (int c = 0; c < ww; ++c) {
+      const int l = buf.mag[static_cast<std::size_t>(r) * stride + c];
+      if (!l || slot[static_cast<std::size_t>(l)] < 0) continue;
+      Cand& k = cand[static_cast<std::size_t>(slot[static_cast<std::size_t>(l)])];
+      const int i = rays.index(w.col0 + c, w.row0 + r);
+      const int psi = rays.psi_q[i];
+      if (lut.at(c, r).top_edge) {
+        ++k.top;
+        if (psi < k.top_lo) { k.top_lo = psi; k.top_lo_edge = on_side(i); }
+        if (psi > k.top_hi) { k.top_hi = psi; k.top_hi_edge = on_side(i); }
+      }
+      if (rays.eps_q[i] < k.low_eps) { k.low_eps = rays.eps_q[i]; k.low_i = i; }
+    }
+  // Each side's bearing along the bottom (where the face meets the ground: the part of the region whose
+  // rays meet the ground within 0.3 m beyond its lowest point), to compare with the same side at the top.
+  std::array<Eigen::Vector2d, kMaxStanding> low{};
+  std::array<bool, kMaxStanding> low_ok{};
+  std::array<int, kMaxStanding> bot_lo, bot_hi;
+  bot_lo.fill(1 << 30);
+  bot_hi.fill(-(1 << 30));
+  for (int j = 0; j < n; ++j) {
+    const Cand& k = cand[static_cast<std::size_t>(j)];
+    low_ok[static_cast<std::size_t>(j)] = k.low_i >= 0 && rays.ground_point(k.low_i, low[static_cast<std::size_t>(j)]);
+  }
+  for (int r = 0; r < wh; ++r)
+    for (int c = 0; c < ww; ++c) {
+      const int l = buf.mag[static_cast<std::size_t>(r) * stride + c];
+      if (!l || slot[static_cast<std::size_t>(l)] < 0) continue;
+      const std::size_t j = static_cast<std::size_t>(slot[static_cast<std::size_t>(l)]);
+      if (!low_ok[j] || cand[j].top < 3) continue;
+      const int i = rays.index(w.col0 + c, w.row0 + r);
+      Eigen::Vector2d q;
+      if (!rays.ground_point(i, q) || q.norm() > low[j].norm() + 0.3) continue;
+      bot_lo[j] = std::min(bot_lo[j], static_cast<int>(rays.psi_q[i]));
+      bot_hi[j] = std::max(bot_hi[j], static_cast<int>(rays.psi_q[i]));
+    }
+  std::array<bool, kMaxStanding> take{};
+  bool any = false;
+  const int tol = static_cast<int>(100 * p.standing_side_tol_deg);
+  for (int j = 0; j < n; ++j) {
+    const std::size_t sj = static_cast<std::size_t>(j);
+    const Cand& k = cand[sj];
+    const Eigen::Vector2d& lo_v = low[sj];
+    if (k.top < 3 || !low_ok[sj] || lo_v.x() < gr.near_m || lo_v.x() > gr.far_m || std::abs(lo_v.y()) > gr.half_width_m - 0.05) continue;
+    if (k.top_hi - k.top_lo < 100 * p.standing_min_width_deg) continue;
+    // A side cut by the corridor's edge says nothing; every other side must keep its bearing from the
+    // bottom to the top, and one must be free.
+    const bool lo_free = !k.top_lo_edge, hi_free = !k.top_hi_edge;
+    const bool lo_vertical = std::abs(k.top_lo - bot_lo[sj]) <= tol, hi_vertical = std::abs(k.top_hi - bot_hi[sj]) <= tol;
+    if (!(lo_free || hi_free) || (lo_free && !lo_vertical) || (hi_free && !hi_vertical)) continue;
+    take[sj] = any = true;
+  }
+  if (!any) return 0;
+  int area = 0;
+  for (int r = 0; r < wh; ++r) {
+    const std::uint8_t* q = img.at(w.col0, w.row0 + r);
+    for (int c = 0; c < ww; ++c) {
+      const std::size_t j = static_cast<std::size_t>(r) * stride + c;
+      const int l = buf.mag[j];
+      if (!l || slot[static_cast<std::size_t>(l)] < 0 || !take[static_cast<std::size_t>(slot[static_cast<std::size_t>(l)])]) continue;
+      if (!buf.labels[j]) {
+        sr += q[3 * c];
+        sg += q[3 * c + 1];
+        sb += q[3 * c + 2];
+      }
+      buf.labels[j] = 1;
+      ++area;
+    }
+  }
+  return area;
+}
 }  // namespace
 
 ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, const GroundMatchLut& lut, const ObstacleParams& p,
@@ -157,15 +338,23 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
     }
   }
   res.seed_area = seeds;
-  if (seeds == 0) { res.status = DetectionStatus::fail(Reason::too_few_points); return res; }
+  const long seed_r = sr, seed_g = sg, seed_b = sb;
+  if (p.standing_cue) res.standing_area = standing_regions(img, rays, lut, p, buf, sr, sg, sb);
+  if (seeds == 0 && res.standing_area == 0) { res.status = DetectionStatus::fail(Reason::too_few_points); return res; }
   {
+    // The obstacle's colour from the stereo seeds where there are any (they are on the obstacle by
+    // geometry), else from the standing regions.
+    const long n = seeds ? seeds : res.standing_area;
+    const long r0 = seeds ? seed_r : sr, g0 = seeds ? seed_g : sg, b0 = seeds ? seed_b : sb;
     double h = 0, sat = 0, in = 0;
-    rgb_to_hsi(static_cast<int>(sr / seeds), static_cast<int>(sg / seeds), static_cast<int>(sb / seeds), h, sat, in);
+    rgb_to_hsi(static_cast<int>(r0 / n), static_cast<int>(g0 / n), static_cast<int>(b0 / n), h, sat, in);
     res.hue_deg = h;
     res.sat = sat;
   }
   // Hue growth from the seeds through 4-connected pixels of the obstacle's colour.
-  int area = seeds;
+  int area = 0;
+  for (int r = 0; r < wh; ++r)
+    for (int c = 0; c < ww; ++c) area += buf.labels[static_cast<std::size_t>(r) * stride + c] != 0;
   if (res.sat >= p.min_growth_s) {
     HueSatRange hr;
     hr.any_hue = false;
@@ -233,7 +422,8 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
   if (bins == 0) { res.status = DetectionStatus::fail(Reason::not_in_window); return res; }  // only beyond the corridor
   res.range_m = res.nearest_v.norm();
   if (res.range_m < p.min_range_m) { res.status = DetectionStatus::fail(Reason::geometry); return res; }
-  res.status = DetectionStatus::success(static_cast<float>(std::clamp(seeds / (4.0 * p.min_area), 0.2, 1.0)));
+  res.status = DetectionStatus::success(static_cast<float>(
+      std::clamp(std::max(seeds / (4.0 * p.min_area), res.standing_area / (4.0 * p.standing_min_area)), 0.2, 1.0)));
   return res;
 }
 

@@ -32,7 +32,9 @@ class GroundMatchLut {
   const PixelWindow& window() const { return win_; }
   // index: Mirror B's image pixel; b_offset: the top-left of its 4x4 neighbourhood in window_b()'s
   // buffer (stride kWinMaxWidth), -1 when there is no match.
-  struct Entry { std::int32_t index = -1; std::int32_t b_offset = -1; std::uint8_t fx = 0, fy = 0; };
+  // top_edge: within 3 px of the end of Mirror A's ground view (Mirror B's rim, or the corridor's far
+  // limit), where a thing taller than that view leaves the image.
+  struct Entry { std::int32_t index = -1; std::int32_t b_offset = -1; std::uint8_t fx = 0, fy = 0; bool top_edge = false; };
   const Entry& at(int c, int r) const { return e_[static_cast<std::size_t>(r) * kWinMaxWidth + c]; }
   const GroundRect& rect() const { return rect_; }
   const PixelWindow& window_b() const { return win_b_; }
@@ -48,10 +50,20 @@ class GroundMatchLut {
 struct ObstacleParams {
   int diff_min = 8;          // intensity difference (0..255) that is not noise
   float diff_rel = 0.06f;     // ... or this fraction of the brighter of the two
-  int min_area = 60;         // pixels of the seed component after morphology
+  int min_area = 30;         // pixels of the seed component after morphology
   double hue_tol_deg = 25;    // hue growth around the learned obstacle hue
   double min_growth_s = 0.10; // below this mean saturation the obstacle's hue is not used (gray)
   double min_range_m = 0.3;
+  // The standing-outline cue (for what the stereo difference cannot see: a uniform face is the same in
+  // both mirrors, so only its top edge differs, and a tall thing's top lies above Mirror A's view):
+  // a region of a colour other than the ground's that rises from a bottom inside the corridor to the top
+  // of Mirror A's view, with sides that keep their bearing over that height (vertical edges).
+  bool standing_cue = true;
+  double chroma_tol = 0.12;        // L1 distance in (R-G, B-G)/(R+G+B) from the ground's chroma
+  int chroma_min_sum = 30;         // R+G+B below this has no trustworthy chroma
+  int standing_min_area = 200;     // pixels of the region after opening
+  double standing_side_tol_deg = 0.8;  // a side's bearing at the top of the view against its widest
+  double standing_min_width_deg = 1.5;
 };
 
 struct ObstacleResult {
@@ -63,6 +75,7 @@ struct ObstacleResult {
   double range_m = 0;               // from the vehicle centre
   double hue_deg = 0, sat = 0;      // learned from the detected points
   int seed_area = 0, area = 0;      // pixels from the intensity difference, and after the hue growth
+  int standing_area = 0;            // pixels of regions taken by the standing-outline cue
 };
 
 ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, const GroundMatchLut& lut, const ObstacleParams& p,

@@ -1,0 +1,137 @@
+// The obstacle detector's standing-outline cue on rendered frames, against the scene's truth: a tall
+// box beyond about 1.5 m shows the same uniform face to both mirrors (the stereo difference of Alg 6.5
+// sees nothing) and is found because its region rises to the top of Mirror A's view with vertical
+// sides; a flat stripe of the same colour along the way, which also reaches that far, is not.
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <vector>
+
+#include "omni_optics.hpp"
+#include "renderer.hpp"
+#include "scene.hpp"
+#include "sim_dog.hpp"
+#include "vision/env_window.hpp"
+#include "vision/obstacle_detector.hpp"
+#include "vision/pano_calibration.hpp"
+#include "vision/pano_tables.hpp"
+#include "vision/ray_table.hpp"
+#include "world.hpp"
+
+#include "../alloc_counter.hpp"
+
+namespace gd {
+namespace {
+
+class ObstacleStanding : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    optics_ = std::make_unique<sim::OmniOptics>(sim::camera_spec_for_width(1600));
+    renderer_ = std::make_unique<sim::Renderer>(*optics_, 17);
+    rgb_.assign(1600u * 1200u * 3u, 0);
+    const sim::Scene site = sim::load_scene(sim::resolve_scene_path("calibration"));
+    sim::World world(site);
+    renderer_->render(world, site.start_pose, 8.0f, 0, rgb_);
+    std::vector<vision::KnownPoint> survey;
+    for (std::size_t i = 0; i < site.markers.size(); ++i)
+      survey.push_back({static_cast<int>(i), -1, -1, site.markers[i].x_m, site.markers[i].y_m, site.markers[i].z_m});
+    const vision::CalibrationResult r = vision::calibrate_from_leds({rgb_.data(), 1600, 1200, 4800}, survey, {});
+    ASSERT_TRUE(r.ok) << r.reason;
+    auto inv = std::make_unique<vision::InversePanoTable>();
+    rays_ = std::make_unique<vision::VehicleRayTable>();
+    buf_ = std::make_unique<vision::PerceptionBuffers>();
+    auto gm = std::make_unique<vision::GroundMatchTable>();
+    lut_ = std::make_unique<vision::GroundMatchLut>();
+    inv->build(r.cal);
+    rays_->build(*inv, r.cal);
+    const vision::GroundRect rect;
+    gm->reset(vision::obstacle_window(r.cal, rect.near_m, rect.far_ext_m, rect.half_width_m * rect.far_ext_m / rect.far_m));
+    vision::build_geometric(r.cal, *gm);
+    lut_->build(*gm, *rays_, rect);
+  }
+  static void TearDownTestSuite() {
+    lut_.reset();
+    buf_.reset();
+    rays_.reset();
+    renderer_.reset();
+    optics_.reset();
+  }
+  // A straight sidewalk (red curb 1 m to the left), the dog at the origin looking along +x.
+  static sim::Scene street() {
+    sim::Scene s;
+    s.sidewalk.centerline_gcs = {{-20, 0}, {20, 0}};
+    s.light.sun_elevation_deg = 40;
+    s.light.sun_azimuth_deg = 150;
+    return s;
+  }
+  // Renders the street, then detects; the detector's own heap allocations land in `allocations`.
+  static vision::ObstacleResult detect(const sim::Scene& s, bool cue, long* allocations = nullptr) {
+    sim::World world(s);
+    renderer_->render(world, {0, 0, 0}, 8.0f, 2, rgb_);
+    vision::ObstacleParams p;
+    p.standing_cue = cue;
+    g_allocations = 0;
+    g_counting = true;
+    const vision::ObstacleResult r = vision::detect_obstacle({rgb_.data(), 1600, 1200, 4800}, *rays_, *lut_, p, *buf_);
+    g_counting = false;
+    if (allocations) *allocations = g_allocations.load();
+    return r;
+  }
+  static inline std::unique_ptr<sim::OmniOptics> optics_;
+  static inline std::unique_ptr<sim::Renderer> renderer_;
+  static inline std::vector<std::uint8_t> rgb_;
+  static inline std::unique_ptr<vision::VehicleRayTable> rays_;
+  static inline std::unique_ptr<vision::PerceptionBuffers> buf_;
+  static inline std::unique_ptr<vision::GroundMatchLut> lut_;
+};
+
+TEST_F(ObstacleStanding, ATallBoxBeyondWhatTheStereoSeesIsFoundByItsOutline) {
+  sim::Scene s = street();
+  sim::Box b;
+  b.length_m = 0.4;
+  b.width_m = 0.4;
+  b.height_m = 0.75;  // above Mirror A's view at 2.1 m (about 0.9 - 0.2 * 2.1 = 0.48 m straight ahead)
+  b.pos_gcs = {2.1 + 0.2, 0.05};
+  s.boxes.push_back(b);
+  // The stereo difference alone does not see it: this is the case the cue is for.
+  const vision::ObstacleResult stereo = detect(s, false);
+  EXPECT_FALSE(stereo.status.found) << "seeds " << stereo.seed_area;
+  long allocations = -1;
+  const vision::ObstacleResult r = detect(s, true, &allocations);
+  ASSERT_TRUE(r.status.found) << vision::to_string(r.status.reason);
+  EXPECT_GT(r.standing_area, 0);
+  EXPECT_EQ(allocations, 0);
+  // Its near face is 2.1 m ahead, from 0.15 m right to 0.25 m left.
+  EXPECT_NEAR(r.nearest_v.x(), 2.1, 0.1);
+  EXPECT_NEAR(r.left_v.y(), 0.25, 0.08);
+  EXPECT_NEAR(r.right_v.y(), -0.15, 0.08);
+}
+
+TEST_F(ObstacleStanding, AFlatStripeOfTheSameColourAlongTheWayIsNotAnObstacle) {
+  // Painted flat, from 1.6 m to 7 m ahead, 0.2 m wide, 0.3 m to the left: its region also runs from
+  // inside the corridor to the top of Mirror A's view, but its sides turn toward the dog's heading
+  // with distance, as a vertical edge's do not.
+  for (const double lat : {0.3, -0.35}) {
+    sim::Scene s = street();
+    s.markings.push_back({{1.6, lat}, {7.0, lat}, 0.2, {0.1f, 0.25f, 0.6f}});
+    const vision::ObstacleResult r = detect(s, true);
+    EXPECT_FALSE(r.status.found) << "lat " << lat << ": standing " << r.standing_area << " at " << r.nearest_v.transpose();
+  }
+}
+
+TEST_F(ObstacleStanding, WithoutTheSideTestTheStripeWouldBeTakenForAnObstacle) {
+  // The stripe's region does reach the top of the view (the case the side test is for): with a
+  // tolerance so wide that any side passes, the same frame reports an obstacle.
+  sim::Scene s = street();
+  s.markings.push_back({{1.6, 0.3}, {7.0, 0.3}, 0.2, {0.1f, 0.25f, 0.6f}});
+  sim::World world(s);
+  renderer_->render(world, {0, 0, 0}, 8.0f, 2, rgb_);
+  vision::ObstacleParams p;
+  p.standing_side_tol_deg = 90;
+  const vision::ObstacleResult r = vision::detect_obstacle({rgb_.data(), 1600, 1200, 4800}, *rays_, *lut_, p, *buf_);
+  EXPECT_TRUE(r.status.found);
+  EXPECT_GT(r.standing_area, 0);
+}
+
+}  // namespace
+}  // namespace gd
