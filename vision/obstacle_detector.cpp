@@ -78,6 +78,16 @@ static_assert(bearing_bin(18000) == kBearingBins - 1 && bearing_bin(-17999) == 0
 // of the ground keeps it. ok is false when no colour holds a fifth of the corridor.
 struct Chroma { double u = 0, v = 0; bool ok = false; };
 constexpr int kChromaBins = 32;
+// (kChromaBins / 2) * 2^16 / sum rounded up, for sum = R+G+B in 0..765, so that a bin is a multiply and
+// a shift (within 0.03 of a bin of the division: the numerator is at most 2 * 765).
+constexpr int kMaxSum = 765;
+constexpr std::array<std::uint32_t, kMaxSum + 1> kBinScale = [] {
+  std::array<std::uint32_t, kMaxSum + 1> t{};
+  for (int s = 1; s <= kMaxSum; ++s) t[static_cast<std::size_t>(s)] = static_cast<std::uint32_t>(((kChromaBins / 2) * 65536 + s - 1) / s);
+  return t;
+}();
+static_assert((384 * kBinScale[384] >> 16) == kChromaBins / 2 && (765 * kBinScale[765] >> 16) == kChromaBins / 2,
+              "a gray pixel (R = G) falls in the middle bin");
 Chroma ground_chroma(const RgbView& img, const PixelWindow& w, const GroundMatchLut& lut, int min_sum) {
   std::array<std::uint32_t, kChromaBins * kChromaBins> count{};
   std::array<std::int64_t, kChromaBins * kChromaBins> sum_u{}, sum_v{}, sum_s{};
@@ -88,8 +98,9 @@ Chroma ground_chroma(const RgbView& img, const PixelWindow& w, const GroundMatch
       if (lut.at(c, r).b_offset < 0) continue;
       const int R = q[3 * c], G = q[3 * c + 1], B = q[3 * c + 2], sum = R + G + B;
       if (sum < min_sum) continue;
-      const int bu = std::min(kChromaBins - 1, (kChromaBins / 2) * (R - G + sum) / sum);
-      const int bv = std::min(kChromaBins - 1, (kChromaBins / 2) * (B - G + sum) / sum);
+      const std::uint32_t k16 = kBinScale[static_cast<std::size_t>(sum)];
+      const int bu = std::min(kChromaBins - 1, static_cast<int>((static_cast<std::uint32_t>(R - G + sum) * k16) >> 16));
+      const int bv = std::min(kChromaBins - 1, static_cast<int>((static_cast<std::uint32_t>(B - G + sum) * k16) >> 16));
       const std::size_t k = static_cast<std::size_t>(bu) * kChromaBins + bv;
       ++count[k];
       sum_u[k] += R - G;
@@ -133,13 +144,17 @@ int standing_regions(const RgbView& img, const VehicleRayTable& rays, const Grou
   const int ww = w.width(), wh = w.height(), stride = PerceptionBuffers::kStride;
   const Chroma g = ground_chroma(img, w, lut, p.chroma_min_sum);
   if (!g.ok) return 0;
+  // In integers, x1024: |(R-G) - u sum| + |(B-G) - v sum| > tol sum.
+  const int u_q = static_cast<int>(std::lround(g.u * 1024)), v_q = static_cast<int>(std::lround(g.v * 1024));
+  const int tol_q = static_cast<int>(std::lround(p.chroma_tol * 1024));
   for (int r = 0; r < wh; ++r) {
     const std::uint8_t* q = img.at(w.col0, w.row0 + r);
     std::uint8_t* m = buf.mask.data() + static_cast<std::size_t>(r) * stride;
+    const GroundMatchLut::Entry* e = &lut.at(0, r);
     for (int c = 0; c < ww; ++c) {
       const int R = q[3 * c], G = q[3 * c + 1], B = q[3 * c + 2], sum = R + G + B;
-      m[c] = lut.at(c, r).b_offset >= 0 && sum >= p.chroma_min_sum &&
-             std::abs((R - G) - g.u * sum) + std::abs((B - G) - g.v * sum) > p.chroma_tol * sum;
+      const int d = std::abs((R - G) * 1024 - u_q * sum) + std::abs((B - G) * 1024 - v_q * sum);
+      m[c] = e[c].b_offset >= 0 && sum >= p.chroma_min_sum && d > tol_q * sum;
     }
   }
   open3x3(buf.mask, buf.tmp1, buf.tmp2, ww, wh, stride);
@@ -183,14 +198,20 @@ int standing_regions(const RgbView& img, const VehicleRayTable& rays, const Grou
     }
   // Each side's bearing along the bottom (where the face meets the ground: the part of the region whose
   // rays meet the ground within 0.3 m beyond its lowest point), to compare with the same side at the top.
+  // Along Mirror A's ray the ground range from its focus is f_z / tan(-eps): the band is an elevation limit.
   std::array<Eigen::Vector2d, kMaxStanding> low{};
   std::array<bool, kMaxStanding> low_ok{};
-  std::array<int, kMaxStanding> bot_lo, bot_hi;
+  std::array<int, kMaxStanding> bot_lo, bot_hi, band_eps;
   bot_lo.fill(1 << 30);
   bot_hi.fill(-(1 << 30));
+  const double f_z = rays.focus_v[static_cast<int>(Mirror::a)].z();
   for (int j = 0; j < n; ++j) {
-    const Cand& k = cand[static_cast<std::size_t>(j)];
-    low_ok[static_cast<std::size_t>(j)] = k.low_i >= 0 && rays.ground_point(k.low_i, low[static_cast<std::size_t>(j)]);
+    const std::size_t sj = static_cast<std::size_t>(j);
+    const Cand& k = cand[sj];
+    low_ok[sj] = k.low_i >= 0 && rays.ground_point(k.low_i, low[sj]);
+    if (!low_ok[sj]) continue;
+    const double range_m = f_z / std::tan(-rays.eps_rad(k.low_i));
+    band_eps[sj] = static_cast<int>(std::floor(-std::atan(f_z / (range_m + 0.3)) / kRayUnitRad));
   }
   for (int r = 0; r < wh; ++r)
     for (int c = 0; c < ww; ++c) {
@@ -199,8 +220,7 @@ int standing_regions(const RgbView& img, const VehicleRayTable& rays, const Grou
       const std::size_t j = static_cast<std::size_t>(slot[static_cast<std::size_t>(l)]);
       if (!low_ok[j] || cand[j].top < 3) continue;
       const int i = rays.index(w.col0 + c, w.row0 + r);
-      Eigen::Vector2d q;
-      if (!rays.ground_point(i, q) || q.norm() > low[j].norm() + 0.3) continue;
+      if (rays.eps_q[i] > band_eps[j]) continue;
       bot_lo[j] = std::min(bot_lo[j], static_cast<int>(rays.psi_q[i]));
       bot_hi[j] = std::max(bot_hi[j], static_cast<int>(rays.psi_q[i]));
     }
