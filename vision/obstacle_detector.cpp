@@ -158,6 +158,35 @@ int standing_regions(const RgbView& img, const VehicleRayTable& rays, const Grou
     }
   }
   open3x3(buf.mask, buf.tmp1, buf.tmp2, ww, wh, stride);
+  // Things of different colours that touch in the image (a bin against the red curb in the corridor's
+  // far wedge) are separate regions: a candidate pixel whose chroma differs by more than chroma_cut
+  // from a candidate neighbour already passed (left, up-left, up, up-right) is cleared, a 1-px cut that
+  // the 8-connected labelling does not cross. In integers: |(R-G)_p s_q - (R-G)_q s_p| + ... > cut s_p s_q.
+  if (p.chroma_cut > 0) {
+    const std::int64_t cut_q = std::lround(p.chroma_cut * 1024);
+    for (int r = wh - 1; r >= 0; --r) {  // bottom-up so that the rows above still hold their candidates
+      const std::uint8_t* q = img.at(w.col0, w.row0 + r);
+      const std::uint8_t* qu = r > 0 ? img.at(w.col0, w.row0 + r - 1) : nullptr;
+      std::uint8_t* m = buf.mask.data() + static_cast<std::size_t>(r) * stride;
+      const std::uint8_t* mu = r > 0 ? m - stride : nullptr;
+      for (int c = ww - 1; c >= 0; --c) {
+        if (!m[c]) continue;
+        const int R = q[3 * c], G = q[3 * c + 1], B = q[3 * c + 2], sp = R + G + B;
+        const auto differs = [&](const std::uint8_t* n) {
+          const int sn = n[0] + n[1] + n[2];
+          const std::int64_t d = std::abs(static_cast<std::int64_t>(R - G) * sn - static_cast<std::int64_t>(n[0] - n[1]) * sp) +
+                                 std::abs(static_cast<std::int64_t>(B - G) * sn - static_cast<std::int64_t>(n[2] - n[1]) * sp);
+          return d * 1024 > cut_q * sp * sn;
+        };
+        bool cut = c > 0 && m[c - 1] && differs(q + 3 * (c - 1));
+        if (!cut && mu) {
+          for (int dc = -1; dc <= 1 && !cut; ++dc)
+            if (c + dc >= 0 && c + dc < ww && mu[c + dc]) cut = differs(qu + 3 * (c + dc));
+        }
+        if (cut) m[c] = 0;
+      }
+    }
+  }
   ComponentLabeler& lab = buf.labeler;
   if (lab.label(buf.mask, ww, wh, stride, buf.mag) != ComponentLabeler::Status::ok) return 0;
   struct Cand {

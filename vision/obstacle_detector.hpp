@@ -3,8 +3,10 @@
 // intensities differ, something does. Morphology removes specks, the obstacle's hue is learned from the
 // detected points and grows the whole obstacle, and its bottom boundary gives its ground position.
 //
-// Flat things (shadows, painted markings, a flush sewer cover) look the same from both mirrors and are not
-// obstacles. A low fixed obstacle (a sewer cover's 5 cm handles) gives too small a parallax to be seen:
+// Beyond the stereo's reach (a uniform face is the same in both mirrors; a tall thing's top is above Mirror
+// A's view), the standing-outline cue finds coloured things that rise to the top of the view with vertical
+// sides (see ObstacleParams). Flat things (shadows, painted markings, a flush sewer cover) look the same from
+// both mirrors and have no such outline: they are not obstacles. A low fixed obstacle (a sewer cover's 5 cm handles) gives too small a parallax to be seen:
 // it is learned into the map by the trainer (thesis §3.6.2) and avoided from there.
 #pragma once
 #include <Eigen/Core>
@@ -61,6 +63,7 @@ struct ObstacleParams {
   bool standing_cue = true;
   double chroma_tol = 0.12;        // L1 distance in (R-G, B-G)/(R+G+B) from the ground's chroma
   int chroma_min_sum = 30;         // R+G+B below this has no trustworthy chroma
+  double chroma_cut = 0.2;         // neighbours whose chroma differs by more are cut apart (0: no cut)
   int standing_min_area = 200;     // pixels of the region after opening
   double standing_side_tol_deg = 0.8;  // a side's bearing at the top of the view against its widest
   double standing_min_width_deg = 1.5;

@@ -133,5 +133,31 @@ TEST_F(ObstacleStanding, WithoutTheSideTestTheStripeWouldBeTakenForAnObstacle) {
   EXPECT_GT(r.standing_area, 0);
 }
 
+TEST_F(ObstacleStanding, ABoxAgainstAStripeOfAnotherColourIsCutFromIt) {
+  // A blue box 2 m ahead whose left edge, at the top of Mirror A's view, touches a red stripe on the
+  // ground farther away (as a bin touches the red curb in the corridor's far wedge): one region, whose
+  // left side turns with distance, unless the colour boundary cuts them apart.
+  sim::Scene s = street();
+  sim::Box b;
+  b.length_m = 0.4;
+  b.width_m = 0.4;
+  b.height_m = 0.75;
+  b.pos_gcs = {2.0 + 0.2, 0.1};
+  s.boxes.push_back(b);
+  s.markings.push_back({{2.3, 0.62}, {7.0, 0.62}, 0.25, {0.8f, 0.1f, 0.1f}});
+  sim::World world(s);
+  renderer_->render(world, {0, 0, 0}, 8.0f, 2, rgb_);
+  vision::ObstacleParams p;
+  p.standing_cue = true;
+  const vision::RgbView img{rgb_.data(), 1600, 1200, 4800};
+  const vision::ObstacleResult cut = vision::detect_obstacle(img, *rays_, *lut_, p, *buf_);
+  ASSERT_TRUE(cut.status.found) << vision::to_string(cut.status.reason);
+  EXPECT_GT(cut.standing_area, 0);
+  EXPECT_NEAR(cut.nearest_v.x(), 2.0, 0.1);
+  p.chroma_cut = 0;
+  const vision::ObstacleResult merged = vision::detect_obstacle(img, *rays_, *lut_, p, *buf_);
+  EXPECT_EQ(merged.standing_area, 0);
+}
+
 }  // namespace
 }  // namespace gd
