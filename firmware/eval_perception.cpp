@@ -464,7 +464,8 @@ struct Evaluator {
     vision::CurbWindowSpec spec;  // left side, 0.9-2.5 m ahead, 0.15-1.9 m out
     vs.grid->build(vs.cal, spec);
     vision::PixelWindow gwin = vision::ground_window(vs.cal, spec.x0_m, spec.x1_m, spec.lat0_m, spec.lat1_m);
-    const sim::Roi roi = roi_of({gwin});
+    // Mirror B's view of the grid too: the gray curb's height check compares the two mirrors.
+    const sim::Roi roi = roi_of({gwin, vs.grid->window_b()});
     struct Colour { const char* name; sim::Rgb rgb; };
     const Colour colours[] = {{"red", like.curb.color}, {"gray", {0.48f, 0.48f, 0.47f}}, {"yellow", {0.75f, 0.62f, 0.08f}}};
     nlohmann::json by;
@@ -548,9 +549,9 @@ struct Evaluator {
           }
         }
         if (opt.verbose)
-          std::fprintf(stderr, "curb %s %d gap=%d found=%d reason=%s dh=%.2f deg dd=%.3f m pts=%d inl=%d bound=%.3f\n", col.name, k, gap, r.status.found,
+          std::fprintf(stderr, "curb %s %d gap=%d found=%d reason=%s dh=%.2f deg dd=%.3f m pts=%d inl=%d bound=%.3f step=%.2f\n", col.name, k, gap, r.status.found,
                        vision::to_string(r.status.reason), (r.heading_rad - true_heading) * 180 / kPi, r.distance_m - true_dist, r.points, r.inliers,
-                       r.s_bound);
+                       r.s_bound, r.step_share);
       }
       by[col.name] = {{"frames", vis},
                       {"detection_rate", vis ? static_cast<double>(det) / vis : NAN},

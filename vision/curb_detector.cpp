@@ -15,6 +15,7 @@ void CurbGrid::build(const PanoCalibration& cal, const CurbWindowSpec& s) {
   height_ = cal.height_px;
   rows_ = std::min(kRows, static_cast<int>(std::floor((s.x1_m - s.x0_m) / s.dx_m)) + 1);
   cols_ = std::min(kCols, static_cast<int>(std::floor((s.lat1_m - s.lat0_m) / s.dlat_m)) + 1);
+  int b0c = width_, b0r = height_, b1c = 0, b1r = 0;
   for (int r = 0; r < rows_; ++r)
     for (int c = 0; c < cols_; ++c) {
       const double x = s.x0_m + r * s.dx_m, y = s.side * (s.lat0_m + c * s.dlat_m);
@@ -26,8 +27,86 @@ void CurbGrid::build(const PanoCalibration& cal, const CurbWindowSpec& s) {
         if (ic >= 1 && ir >= 1 && ic + 1 < width_ && ir + 1 < height_) v = ir * width_ + ic;
       }
       pix_[static_cast<std::size_t>(r) * kCols + c] = v;
+      const Eigen::Vector3d qb = q - focus_b_m(cal.mount);
+      std::int32_t vb = -1;
+      if (v >= 0 && cal.ray_to_pixel(Mirror::b, std::atan2(qb.z(), std::hypot(qb.x(), qb.y())), std::atan2(qb.y(), qb.x()), col, row)) {
+        const int ic = static_cast<int>(std::lround(col)), ir = static_cast<int>(std::lround(row));
+        if (ic >= 1 && ir >= 1 && ic + 1 < width_ && ir + 1 < height_) {
+          vb = ir * width_ + ic;
+          b0c = std::min(b0c, ic - 2); b0r = std::min(b0r, ir - 2); b1c = std::max(b1c, ic + 3); b1r = std::max(b1r, ir + 3);
+        }
+      }
+      pix_b_[static_cast<std::size_t>(r) * kCols + c] = vb;
     }
+  win_b_ = b1c > b0c ? PixelWindow{std::max(0, b0c), std::max(0, b0r), std::min(width_, b1c), std::min(height_, b1r)} : PixelWindow{};
 }
+
+namespace {
+// The share of the grid's rows, among those with contrast beyond the line lateral = a x + b, whose
+// intensity profile outward from the line Mirror B sees shifted inward against Mirror A: on a raised curb
+// the mirrors see its top's edges at different distances (a ray from Mirror A's focus, 0.9 m up, passes
+// over a 0.14 m top at 1.18 times the edge's distance; one from Mirror B's, 0.115 m higher, at 1.16 times:
+// 2 cm nearer at 0.9 m, 3.6 cm at 1.5 m), on flat ground at the same. The profile runs from 0.05 lat to
+// 0.3 + 0.3 lat beyond the line (the top's inner and outer edges); A's samples are 3x3 means, B's single
+// pixels (about three times coarser on the ground). A row counts as raised when the best shift of B's
+// profile is inward by at least half that (and one sample) and fits clearly better than none. Rows without contrast
+// (a uniform band) say nothing; no such rows: 0.
+constexpr int kMaxProfile = CurbGrid::kCols;
+constexpr int kMinShift = -8, kMaxShift = 3;
+int mean3x3(const RgbView& img, std::int32_t i) {
+  const int c = i % img.width_px, r = i / img.width_px;
+  int sum = 0;
+  for (int dr = -1; dr <= 1; ++dr) {
+    const std::uint8_t* q = img.at(c - 1, r + dr);
+    for (int k = 0; k < 9; ++k) sum += q[k];
+  }
+  return sum / 27;
+}
+int intensity_at(const RgbView& img, std::int32_t i) {
+  const std::uint8_t* q = img.at(i % img.width_px, i / img.width_px);
+  return (q[0] + q[1] + q[2]) / 3;
+}
+double step_share(const RgbView& img, const CurbGrid& g, double a, double b) {
+  const CurbWindowSpec& sp = g.spec();
+  std::array<int, kMaxProfile> pa{}, pb{};
+  int rows = 0, raised = 0;
+  for (int r = 0; r < g.rows(); ++r) {
+    const double x = sp.x0_m + r * sp.dx_m, lat = a * x + b;
+    const int c_line = static_cast<int>(std::lround((lat - sp.lat0_m) / sp.dlat_m));
+    if (c_line < 0 || c_line >= g.cols()) continue;
+    const int c0 = c_line + static_cast<int>(std::lround(0.05 * lat / sp.dlat_m));
+    const int c1 = std::min(g.cols() - 1, c_line + static_cast<int>(std::lround((0.3 + 0.3 * lat) / sp.dlat_m)));
+    int n = 0, lo = 255, hi = 0;
+    for (int c = c0; c <= c1; ++c) {
+      const std::int32_t ia = g.pixel(r, c), ib = g.pixel_b(r, c);
+      if (ia < 0 || ib < 0) break;  // the profile ends where either mirror stops seeing the ground
+      pa[static_cast<std::size_t>(n)] = mean3x3(img, ia);
+      pb[static_cast<std::size_t>(n)] = intensity_at(img, ib);
+      lo = std::min(lo, pa[static_cast<std::size_t>(n)]);
+      hi = std::max(hi, pa[static_cast<std::size_t>(n)]);
+      ++n;
+    }
+    if (n < -2 * kMinShift || hi - lo < std::max(16, hi / 5)) continue;
+    ++rows;
+    // Mean absolute difference of A's profile against B's shifted by s samples outward (B's sample k + s
+    // against A's k), over the samples both have.
+    double best = 1e30, at_zero = 0;
+    int best_s = 0;
+    for (int sh = kMinShift; sh <= kMaxShift; ++sh) {
+      long sad = 0;
+      int m = 0;
+      for (int k = std::max(0, -sh); k < n && k + sh < n; ++k, ++m) sad += std::abs(pa[static_cast<std::size_t>(k)] - pb[static_cast<std::size_t>(k + sh)]);
+      const double mean = m ? static_cast<double>(sad) / m : 1e30;
+      if (sh == 0) at_zero = mean;
+      if (mean < best) { best = mean; best_s = sh; }
+    }
+    // At least half the shift a 0.14 m curb gives (0.024 lat), and one sample.
+    const int need = std::max(1, static_cast<int>(std::lround(0.012 * lat / sp.dlat_m)));
+    raised += best_s <= -need && best < 0.7 * at_zero;
+  }
+  return rows ? static_cast<double>(raised) / rows : 0.0;
+}
+}  // namespace
 
 namespace {
 constexpr std::uint32_t recip(int s) { return s > 0 ? static_cast<std::uint32_t>((255u * 65536u) / static_cast<unsigned>(s)) : 0u; }
@@ -200,6 +279,10 @@ CurbResult detect_curb(const RgbView& img, const CurbGrid& g, const CurbParams& 
     }
   }
   if (!any) { res.status = DetectionStatus::fail(why); return res; }
+  if (p.color.any_hue && p.step_min_share > 0) {
+    res.step_share = static_cast<float>(step_share(img, g, res.slope, res.offset_m));
+    if (res.step_share < p.step_min_share) { res.status = DetectionStatus::fail(Reason::too_few_points); return res; }
+  }
   // Back to the vehicle frame: y = side * (a x + b).
   res.heading_rad = std::atan(g.spec().side * res.slope);
   res.distance_m = std::abs(res.offset_m) / std::sqrt(1 + res.slope * res.slope);

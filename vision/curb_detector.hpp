@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "color_kernels.hpp"
+#include "ground_matching.hpp"
 #include "image_view.hpp"
 #include "pano_calibration.hpp"
 #include "perception_types.hpp"
@@ -31,13 +32,18 @@ class CurbGrid {
   int rows() const { return rows_; }
   int cols() const { return cols_; }
   std::int32_t pixel(int r, int c) const { return pix_[static_cast<std::size_t>(r) * kCols + c]; }  // col + row * width, -1: unseen
+  // The same ground point in Mirror B (for the gray curb's height check), -1: unseen.
+  std::int32_t pixel_b(int r, int c) const { return pix_b_[static_cast<std::size_t>(r) * kCols + c]; }
+  // The box of Mirror B's pixels the grid uses, with the 5x5 neighbourhoods of the height check.
+  PixelWindow window_b() const { return win_b_; }
   int width_px() const { return width_; }
   int height_px() const { return height_; }
 
  private:
   CurbWindowSpec spec_;
   int rows_ = 0, cols_ = 0, width_ = 0, height_ = 0;
-  std::array<std::int32_t, kRows * kCols> pix_{};
+  PixelWindow win_b_;
+  std::array<std::int32_t, kRows * kCols> pix_{}, pix_b_{};
 };
 
 struct CurbParams {
@@ -52,6 +58,11 @@ struct CurbParams {
   // Learned brightness of the curb over the sidewalk's beside it (same light, so shade does not change
   // it). Separates a gray curb from the dark road seen through a gap. 0..1e9: not used.
   float intensity_ratio_min = 0.0f, intensity_ratio_max = 1e9f;
+  // A gray curb's colour does not tell it from the road seen through a gap (a driveway): its height
+  // does. Just beyond a raised curb's inner line the two mirrors see different things (Mirror A already
+  // the top, Mirror B still the face; then A the road, B the top), on flat ground the same. Below this
+  // share of rows with such a step the line is the sidewalk's edge, not a curb. 0: not checked.
+  double step_min_share = 0.08;
 };
 
 struct CurbResult {
@@ -62,6 +73,7 @@ struct CurbResult {
   double rms_m = 0;
   int points = 0, inliers = 0;
   float s_bound = 0;        // the separating saturation bound chosen
+  float step_share = -1;    // gray curb: share of rows where the mirrors see a step beyond the line (-1: not checked)
 };
 
 // Scratch: per-sample saturation bytes of one frame.

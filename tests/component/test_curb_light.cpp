@@ -1,6 +1,7 @@
 // The curb detector on rendered frames whose light differs from where the curb's colour was learned:
 // a sunlit red top that clips in its red channel, a face in shade more saturated than the learned range.
-// Against the scene's truth (the curb's inner line 1 m to the left, along the dog's heading).
+// Against the scene's truth (the curb's inner line 1 m to the left, along the dog's heading). And a gray
+// curb with and without a gap, told apart by its height.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -168,6 +169,101 @@ TEST_F(CurbLight, AHydrantsRadialEdgeIsNotTakenForTheCurb) {
   ASSERT_TRUE(r.status.found) << vision::to_string(r.status.reason);
   EXPECT_NEAR(r.distance_m, 1.0, 0.03) << "heading " << r.heading_rad << " rad";
   EXPECT_NEAR(r.heading_rad, 0.0, 0.02);
+}
+
+// A gray curb: its colour is nearly the road's, so a gap (a driveway) shows the road where the curb
+// was, and the colour test draws the sidewalk's edge there as a curb line. The curb's height tells
+// them apart: Mirror B sees the raised top's edges nearer than Mirror A does, flat ground the same.
+class GrayCurb : public CurbLight {
+ protected:
+  static sim::Scene gray_scene(bool gap) {
+    sim::Scene s;
+    s.sidewalk.centerline_gcs = {{-20, 0}, {20, 0}};
+    s.curb.color = {0.48f, 0.48f, 0.47f};
+    if (gap) s.curb.gaps_s_m.push_back({18.5, 24.0});  // over the whole window (0.9-2.5 m ahead)
+    s.light.sun_elevation_deg = 50;
+    s.light.sun_azimuth_deg = 200;
+    s.light.sun_irradiance = 1.0;
+    return s;
+  }
+  static vision::RgbView gray_street(bool gap) {
+    sim::Scene s = gray_scene(gap);
+    sim::World world(s);
+    renderer_->render(world, {0, 0, 0}, 10.0f, 4, rgb_);
+    return {rgb_.data(), 1600, 1200, 4800};
+  }
+  // The trainer's samples (as in teaching; the evaluation learns so too): the 5x5 mean colours of the
+  // grid's pixels that see only the curb (by the renderer's truth), learned, and the curb's brightness
+  // over the sidewalk's (what separates a gray curb from the darker road).
+  static vision::CurbParams learned() {
+    sim::Scene s = gray_scene(false);
+    sim::World world(s);
+    sim::GroundTruth gt;
+    renderer_->render(world, {0, 0, 0}, 10.0f, 5, rgb_, &gt);
+    const auto cls = [&](int j) {
+      return gt.mirror[static_cast<std::size_t>(j)] == 1 && gt.object[static_cast<std::size_t>(j)] < world.objects().size()
+                 ? world.objects()[gt.object[static_cast<std::size_t>(j)]].cls
+                 : sim::ObjectClass::sky;
+    };
+    std::vector<std::uint8_t> sample;
+    double curb = 0, walk = 0;
+    long n_curb = 0, n_walk = 0;
+    for (int r = 0; r < grid_->rows(); ++r)
+      for (int c = 0; c < grid_->cols(); ++c) {
+        const std::int32_t i = grid_->pixel(r, c);
+        if (i < 0) continue;
+        const std::uint8_t* q = &rgb_[3 * static_cast<std::size_t>(i)];
+        const double in = (q[0] + q[1] + q[2]) / 3.0;
+        if (cls(i) == sim::ObjectClass::sidewalk) { walk += in; ++n_walk; }
+        if (cls(i) != sim::ObjectClass::curb) continue;
+        int sum[3] = {0, 0, 0};
+        bool all = true;
+        for (int dr = -2; dr <= 2 && all; ++dr)
+          for (int dc = -2; dc <= 2 && all; ++dc) {
+            const int j = i + dr * 1600 + dc;
+            all = cls(j) == sim::ObjectClass::curb;
+            for (int ch = 0; ch < 3; ++ch) sum[ch] += rgb_[3 * static_cast<std::size_t>(j) + ch];
+          }
+        if (!all) continue;
+        for (int ch = 0; ch < 3; ++ch) sample.push_back(static_cast<std::uint8_t>(sum[ch] / 25));
+        curb += in;
+        ++n_curb;
+      }
+    vision::CurbParams cp;
+    EXPECT_TRUE(vision::learn_hue_sat(sample, cp.color));
+    EXPECT_TRUE(cp.color.any_hue) << "the curb was not learned as gray";
+    if (n_curb > 0 && n_walk > 0 && walk > 0) {
+      const double ratio = (curb / n_curb) / (walk / n_walk);
+      cp.intensity_ratio_min = static_cast<float>(0.7 * ratio);
+      cp.intensity_ratio_max = static_cast<float>(1.6 * ratio);
+    }
+    return cp;
+  }
+};
+
+TEST_F(GrayCurb, IsFoundWithItsHeightSeen) {
+  const vision::CurbParams cp = learned();
+  const vision::CurbResult r = vision::detect_curb(gray_street(false), *grid_, cp, *scratch_);
+  ASSERT_TRUE(r.status.found) << vision::to_string(r.status.reason) << " step share " << r.step_share;
+  // In this light the gray boundary lies 5 cm out (the face's lower part reads like the sidewalk); the
+  // evaluation measures the gray curb's distance error over many lights (median 5 mm).
+  EXPECT_NEAR(r.distance_m, 1.0, 0.06);
+  EXPECT_NEAR(r.heading_rad, 0.0, 0.02);
+  EXPECT_GT(r.step_share, 0.5f);
+}
+
+TEST_F(GrayCurb, AGapIsNoCurbBecauseNothingStandsThere) {
+  vision::CurbParams cp = learned();
+  const vision::RgbView img = gray_street(true);
+  const vision::CurbResult r = vision::detect_curb(img, *grid_, cp, *scratch_);
+  EXPECT_FALSE(r.status.found) << "a line at " << r.distance_m << " m, step share " << r.step_share;
+  EXPECT_EQ(r.status.reason, vision::Reason::too_few_points);
+  // Without the height check the colour alone takes the sidewalk's edge (the curb's outer side,
+  // 0.15 m farther) for a curb: the case the check is for.
+  cp.step_min_share = 0;
+  const vision::CurbResult colour_only = vision::detect_curb(img, *grid_, cp, *scratch_);
+  ASSERT_TRUE(colour_only.status.found);
+  EXPECT_NEAR(colour_only.distance_m, 1.15, 0.04);
 }
 
 }  // namespace
