@@ -16,6 +16,8 @@
 #include "vision/pano_calibration.hpp"
 #include "world.hpp"
 
+#include "../alloc_counter.hpp"
+
 namespace gd {
 namespace {
 
@@ -243,7 +245,12 @@ class GrayCurb : public CurbLight {
 
 TEST_F(GrayCurb, IsFoundWithItsHeightSeen) {
   const vision::CurbParams cp = learned();
-  const vision::CurbResult r = vision::detect_curb(gray_street(false), *grid_, cp, *scratch_);
+  const vision::RgbView img = gray_street(false);
+  g_allocations = 0;
+  g_counting = true;  // the height check included: no heap
+  const vision::CurbResult r = vision::detect_curb(img, *grid_, cp, *scratch_);
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
   ASSERT_TRUE(r.status.found) << vision::to_string(r.status.reason) << " step share " << r.step_share;
   // In this light the gray boundary lies 5 cm out (the face's lower part reads like the sidewalk); the
   // evaluation measures the gray curb's distance error over many lights (median 5 mm).
