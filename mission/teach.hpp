@@ -54,7 +54,10 @@ struct TeachConfig {
   int curb_retries = 2;              // calibrate_curb: looks again this often, each this far on
   double curb_retry_step_m = 0.3;
   double curb_node_spacing_m = 2.5;  // curb-following nodes this far apart along a followed curb
-  double max_unseen_m = 3.0;         // following: stop when the curb has not been seen for this distance
+  // Following: stop when the curb has not been seen for this distance. Longer than a driveway's gap
+  // (stress scene: 4 m, where a gray curb is now refused as no curb by its height; variant 1007's
+  // teaching stopped there at 3 m).
+  double max_unseen_m = 5.0;
   double finish_unseen_m = 1.5;      // ... unless the trainer's stop is no further than this
   double lock_distance_m = 0.05, lock_heading_rad = 0.05;  // a new curb line: two readings this close agree
   double approach_m = 0.2;           // back to the held distance: the cross-track error steered on at most

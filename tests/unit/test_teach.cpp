@@ -199,8 +199,10 @@ TEST(Teacher, ALongCurbGetsANodeEveryFewMetresWithTheCurbWhereItWasSeen) {
 // Curb following stops and tells the trainer when the curb has been out of sight for 3 m, but not in
 // the last 1.5 m before the trainer's stop (a bend there fills the window with the next curb's line).
 TEST(Teacher, ACurbLostForAWhileStopsTheDogUnlessTheTrainersStopIsNear) {
+  // Lost 5 m (odometry, 1 % long) before the trainer's stop at 10 m: stopped there with an error; lost
+  // within 1.5 m of the stop: finishes on the last line.
   struct Case { double seen_until_x, stop_x; int errors; };
-  const Case cases[] = {{4.5, 7.6, 1}, {5.8, 10.0, 0}, {1e9, 10.0, 0}};
+  const Case cases[] = {{2.5, 7.55, 1}, {3.8, 10.0, 0}, {1e9, 10.0, 0}};
   for (const Case& k : cases) {
     SCOPED_TRACE(k.seen_until_x);
     Route route;
@@ -212,6 +214,28 @@ TEST(Teacher, ACurbLostForAWhileStopsTheDogUnlessTheTrainersStopIsNear) {
     ASSERT_TRUE(teacher.saved());
     EXPECT_EQ(teacher.stats().errors, k.errors);
     EXPECT_NEAR(t.odo.x_m, k.stop_x, 0.15);  // where it stopped, by its odometry
+  }
+}
+
+TEST(Teacher, ADrivewayGapInTheCurbIsCrossedByOdometry) {
+  // No curb from 3 to 7 m (a 4 m driveway, as in the stress scene): the dog carries on across it on the
+  // line it holds and finishes at the trainer's stop without an error; a 5.5 m gap is a lost curb.
+  struct Case { double gap_to_x; int errors; };
+  for (const Case& k : {Case{7.0, 0}, Case{8.7, 1}}) {
+    SCOPED_TRACE(k.gap_to_x);
+    Route route;
+    Teacher teacher({}, nullptr);
+    queue_plan(teacher, route, "guidedog_teach 1\nroute t\ncurb left\ncurb_colour 1.0\nfollow_curb 12\nsave\n");
+    Truth t;
+    t.hide_lo_x = 3.0;
+    t.hide_hi_x = k.gap_to_x;
+    run_until_saved(teacher, t);
+    ASSERT_TRUE(teacher.saved());
+    EXPECT_EQ(teacher.stats().errors, k.errors);
+    if (k.errors == 0) {
+      EXPECT_NEAR(t.odo.x_m, 12.0, 0.15);
+      EXPECT_NEAR(t.pose.y_m, 0.0, 0.05);  // still the trainer's distance from the curb after the gap
+    }
   }
 }
 
