@@ -16,6 +16,8 @@
 #include "vision/pano_calibration.hpp"
 #include "world.hpp"
 
+#include "../site_calibration.hpp"
+
 #include "../alloc_counter.hpp"
 
 namespace gd {
@@ -27,13 +29,7 @@ class CurbLight : public ::testing::Test {
     optics_ = std::make_unique<sim::OmniOptics>(sim::camera_spec_for_width(1600));
     renderer_ = std::make_unique<sim::Renderer>(*optics_, 21);
     rgb_.assign(1600u * 1200u * 3u, 0);
-    const sim::Scene site = sim::load_scene(sim::resolve_scene_path("calibration"));
-    sim::World world(site);
-    renderer_->render(world, site.start_pose, 8.0f, 0, rgb_);
-    std::vector<vision::KnownPoint> survey;
-    for (std::size_t i = 0; i < site.markers.size(); ++i)
-      survey.push_back({static_cast<int>(i), -1, -1, site.markers[i].x_m, site.markers[i].y_m, site.markers[i].z_m});
-    const vision::CalibrationResult r = vision::calibrate_from_leds({rgb_.data(), 1600, 1200, 4800}, survey, {});
+    const vision::CalibrationResult r = test::calibrate_at_site(*renderer_, rgb_);
     ASSERT_TRUE(r.ok) << r.reason;
     grid_ = std::make_unique<vision::CurbGrid>();
     grid_->build(r.cal, vision::CurbWindowSpec{});

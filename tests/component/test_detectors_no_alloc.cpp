@@ -21,6 +21,8 @@
 #include "vision/ray_table.hpp"
 #include "world.hpp"
 
+#include "../site_calibration.hpp"
+
 #include "../alloc_counter.hpp"
 
 namespace gd {
@@ -33,13 +35,7 @@ TEST(DetectorsNoAlloc, EveryDetectorOnARenderedFrame) {
   // Start-up: calibrate at the calibration site, build the tables and buffers once.
   vision::PanoCalibration cal;
   {
-    const sim::Scene site = sim::load_scene(sim::resolve_scene_path("calibration"));
-    sim::World world(site);
-    renderer.render(world, site.start_pose, 8.0f, 0, rgb);
-    std::vector<vision::KnownPoint> survey;
-    for (std::size_t i = 0; i < site.markers.size(); ++i)
-      survey.push_back({static_cast<int>(i), -1, -1, site.markers[i].x_m, site.markers[i].y_m, site.markers[i].z_m});
-    const vision::CalibrationResult r = vision::calibrate_from_leds({rgb.data(), 1600, 1200, 4800}, survey, {});
+    const vision::CalibrationResult r = test::calibrate_at_site(renderer, rgb);
     ASSERT_TRUE(r.ok) << r.reason;
     cal = r.cal;
   }
