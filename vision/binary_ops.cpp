@@ -19,28 +19,32 @@ void ComponentStats::covariance(double& cc, double& rr, double& cr) const {
 }
 
 namespace {
-// Horizontal then vertical 3-tap AND (erode) or OR (dilate); border value `edge`.
+// Horizontal then vertical 3-tap AND (erode) or OR (dilate); border value `edge`. The borders are
+// done apart so that the inner loops are straight byte loops the compiler vectorizes.
 template <bool kAnd>
 void morph(std::span<const std::uint8_t> in, std::span<std::uint8_t> out, std::span<std::uint8_t> tmp, int w, int h, int stride) {
   assert(static_cast<std::size_t>(h) * stride <= in.size() && out.size() >= in.size() && tmp.size() >= in.size());
   const std::uint8_t edge = kAnd ? 1 : 0;
+  const auto op = [](std::uint8_t x, std::uint8_t y, std::uint8_t z) -> std::uint8_t { return kAnd ? (x & y & z) : (x | y | z); };
   for (int r = 0; r < h; ++r) {
     const std::uint8_t* a = in.data() + static_cast<std::size_t>(r) * stride;
     std::uint8_t* t = tmp.data() + static_cast<std::size_t>(r) * stride;
-    for (int c = 0; c < w; ++c) {
-      const std::uint8_t l = c > 0 ? a[c - 1] : edge, m = a[c], rr = c + 1 < w ? a[c + 1] : edge;
-      t[c] = kAnd ? (l & m & rr) : (l | m | rr);
-    }
+    if (w == 1) { t[0] = op(edge, a[0], edge); continue; }
+    t[0] = op(edge, a[0], a[1]);
+    for (int c = 1; c + 1 < w; ++c) t[c] = op(a[c - 1], a[c], a[c + 1]);
+    t[w - 1] = op(a[w - 2], a[w - 1], edge);
   }
   for (int r = 0; r < h; ++r) {
-    const std::uint8_t* up = r > 0 ? tmp.data() + static_cast<std::size_t>(r - 1) * stride : nullptr;
     const std::uint8_t* mid = tmp.data() + static_cast<std::size_t>(r) * stride;
-    const std::uint8_t* dn = r + 1 < h ? tmp.data() + static_cast<std::size_t>(r + 1) * stride : nullptr;
     std::uint8_t* o = out.data() + static_cast<std::size_t>(r) * stride;
-    for (int c = 0; c < w; ++c) {
-      const std::uint8_t u = up ? up[c] : edge, d = dn ? dn[c] : edge;
-      o[c] = kAnd ? (u & mid[c] & d) : (u | mid[c] | d);
+    if (r == 0 || r + 1 == h) {
+      const std::uint8_t* other = h == 1 ? nullptr : (r == 0 ? mid + stride : mid - stride);
+      for (int c = 0; c < w; ++c) o[c] = op(edge, mid[c], other ? other[c] : edge);
+      continue;
     }
+    const std::uint8_t* up = mid - stride;
+    const std::uint8_t* dn = mid + stride;
+    for (int c = 0; c < w; ++c) o[c] = op(up[c], mid[c], dn[c]);
   }
 }
 }  // namespace

@@ -6,6 +6,8 @@
 #include <cassert>
 #include <cmath>
 
+#include "vec_clones.hpp"
+
 namespace gd::vision {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
@@ -52,13 +54,7 @@ HueSatTest::HueSatTest(const HueSatRange& r) : any_hue(r.any_hue) {
 
 namespace {
 // One row, the hue mode fixed at compile time so that the body is straight-line integer code the
-// compiler vectorizes. On x86-64 the baseline (SSE2) has no 32-bit multiply or min, so an AVX2 clone is
-// built beside it and chosen at load time; aarch64's NEON has both in its baseline.
-#if defined(__x86_64__)
-#define GD_VEC_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define GD_VEC_CLONES
-#endif
+// compiler vectorizes (in its AVX2 clone on x86-64, see vec_clones.hpp).
 // Every value fits 16 bits (x <= 24480, |2R - G - B| x 64 <= 32640), so the compiler uses 16-bit lanes
 // with high-half multiplies (pmulhw / pmulhuw, NEON's vqdmulh family): 16 pixels per AVX2 operation.
 inline std::int16_t mulhs(std::int16_t a, std::int16_t b) { return static_cast<std::int16_t>((static_cast<std::int32_t>(a) * b) >> 16); }
@@ -125,15 +121,19 @@ void threshold_bytes(std::span<const std::uint8_t> in, int width, int height, in
   }
 }
 
+namespace {
+// (x * 21846) >> 16 == x / 3 for x in 0..765, as a 16-bit high-half multiply (pmulhuw).
+GD_VEC_CLONES void intensity_row(const std::uint8_t* __restrict p, std::uint8_t* __restrict o, int w) {
+  for (int c = 0; c < w; ++c) {
+    const auto sum = static_cast<std::uint16_t>(p[3 * c] + p[3 * c + 1] + p[3 * c + 2]);
+    o[c] = static_cast<std::uint8_t>(mulhu(sum, 21846));
+  }
+}
+}  // namespace
+
 void intensity(const RgbView& img, const PixelWindow& win, std::span<std::uint8_t> out, int stride) {
   assert(win.width() <= stride && static_cast<std::size_t>(win.height()) * stride <= out.size());
-  const int w = win.width();
-  for (int r = win.row0; r < win.row1; ++r) {
-    const std::uint8_t* p = img.at(win.col0, r);
-    std::uint8_t* o = out.data() + static_cast<std::size_t>(r - win.row0) * stride;
-    // (x * 21846) >> 16 == x / 3 for x in 0..765.
-    for (int c = 0; c < w; ++c) o[c] = static_cast<std::uint8_t>(((p[3 * c] + p[3 * c + 1] + p[3 * c + 2]) * 21846) >> 16);
-  }
+  for (int r = win.row0; r < win.row1; ++r) intensity_row(img.at(win.col0, r), out.data() + static_cast<std::size_t>(r - win.row0) * stride, win.width());
 }
 
 bool learn_hue_sat(std::span<const std::uint8_t> rgb, HueSatRange& out, double margin_deg, double margin_s, double min_colourful_s) {

@@ -8,6 +8,7 @@
 
 #include "binary_ops.hpp"
 #include "color_kernels.hpp"
+#include "vec_clones.hpp"
 
 namespace gd::vision {
 
@@ -55,11 +56,16 @@ void GroundMatchLut::build(const GroundMatchTable& t, const VehicleRayTable& ray
       ++n_;
     }
   win_b_ = n_ ? clip_window(PixelWindow{b0c, b0r, b1c, b1r}, w, h) : PixelWindow{};
-  for (Entry& e : e_) {
+  for (std::size_t k = 0; k < e_.size(); ++k) {
+    Entry& e = e_[k];
+    flags_[k] = 0;
+    b_off_[k] = 0;
     if (e.index < 0) continue;
     const int bc = e.index % w - 1 - win_b_.col0, br = e.index / w - 1 - win_b_.row0;
     if (bc < 0 || br < 0 || bc + 4 > win_b_.width() || br + 4 > win_b_.height()) { e = {}; --n_; continue; }
     e.b_offset = br * kWinMaxWidth + bc;
+    b_off_[k] = e.b_offset;
+    flags_[k] = static_cast<std::uint8_t>(kMatched | (e.top_edge ? kTopEdge : 0));
   }
 }
 
@@ -94,8 +100,9 @@ Chroma ground_chroma(const RgbView& img, const PixelWindow& w, const GroundMatch
   std::uint32_t total = 0;
   for (int r = 0; r < w.height(); r += 2) {
     const std::uint8_t* q = img.at(w.col0, w.row0 + r);
+    const std::uint8_t* f = lut.flags_row(r);
     for (int c = 0; c < w.width(); c += 2) {
-      if (lut.at(c, r).b_offset < 0) continue;
+      if (!(f[c] & GroundMatchLut::kMatched)) continue;
       const int R = q[3 * c], G = q[3 * c + 1], B = q[3 * c + 2], sum = R + G + B;
       if (sum < min_sum) continue;
       const std::uint32_t k16 = kBinScale[static_cast<std::size_t>(sum)];
@@ -130,6 +137,26 @@ Chroma ground_chroma(const RgbView& img, const PixelWindow& w, const GroundMatch
   return g;
 }
 
+// One row of candidates: matched pixels of R+G+B >= min_sum whose chroma is farther than tol (L1) from the
+// ground's (u, v): |(R-G) - u s| + |(B-G) - v s| > tol s for s = R+G+B, all x16 in 16-bit lanes
+// (u, v, tol as x32767 multipliers of 32 s, high halves: pmulhw), so that the compiler vectorizes it
+// (see vec_clones.hpp). The sum of the two terms stays within 2 (255 + 765) 16 = 32640.
+inline std::int16_t mulhs(std::int16_t a, std::int16_t b) { return static_cast<std::int16_t>((static_cast<std::int32_t>(a) * b) >> 16); }
+GD_VEC_CLONES void chroma_row(const std::uint8_t* __restrict q, const std::uint8_t* __restrict flags, std::uint8_t* __restrict m, int w,
+                              std::int16_t u_q, std::int16_t v_q, std::int16_t tol_q, std::int16_t min_sum32) {
+  for (int c = 0; c < w; ++c) {
+    const std::uint16_t R = q[3 * c], G = q[3 * c + 1], B = q[3 * c + 2];
+    const auto s32 = static_cast<std::int16_t>((R + G + B) << 5);
+    const auto du = static_cast<std::int16_t>(static_cast<std::int16_t>((R - G) * 16) - mulhs(u_q, s32));
+    const auto dv = static_cast<std::int16_t>(static_cast<std::int16_t>((B - G) * 16) - mulhs(v_q, s32));
+    const std::int16_t adu = du < 0 ? static_cast<std::int16_t>(-du) : du, adv = dv < 0 ? static_cast<std::int16_t>(-dv) : dv;
+    const bool ok = (s32 >= min_sum32) & (static_cast<std::int16_t>(adu + adv) > mulhs(tol_q, s32));
+    m[c] = static_cast<std::uint8_t>(ok);
+  }
+  // Apart: a byte operand among the 16-bit lanes keeps the loop above from vectorizing.
+  for (int c = 0; c < w; ++c) m[c] &= flags[c] & GroundMatchLut::kMatched;
+}
+
 // The standing-outline cue: regions of a colour other than the ground's (opened, labelled into
 // buf.mag) that rise from a bottom inside the corridor (not at its sides) to the top of Mirror A's view,
 // whose sides keep their bearing from the bottom up to there (a vertical edge has one bearing at every
@@ -138,25 +165,24 @@ Chroma ground_chroma(const RgbView& img, const PixelWindow& w, const GroundMatch
 // one side must be free. Marks them 1 in buf.labels and returns their pixels; sums their colour into
 // sr, sg, sb (pixels not already seeds).
 constexpr int kMaxStanding = 16;
+// An inclusive pixel box in window coordinates that the passes over labels visit instead of the window.
+struct Box {
+  int c0 = 1 << 30, r0 = 1 << 30, c1 = -1, r1 = -1;
+  void add(int c, int r) { c0 = std::min(c0, c), c1 = std::max(c1, c), r0 = std::min(r0, r), r1 = std::max(r1, r); }
+  void add(const Box& b) {
+    if (b.c1 >= 0) add(b.c0, b.r0), add(b.c1, b.r1);
+  }
+};
 int standing_regions(const RgbView& img, const VehicleRayTable& rays, const GroundMatchLut& lut, const ObstacleParams& p, PerceptionBuffers& buf,
-                     long& sr, long& sg, long& sb) {
+                     long& sr, long& sg, long& sb, Box& marked) {
   const PixelWindow& w = lut.window();
   const int ww = w.width(), wh = w.height(), stride = PerceptionBuffers::kStride;
   const Chroma g = ground_chroma(img, w, lut, p.chroma_min_sum);
   if (!g.ok) return 0;
-  // In integers, x1024: |(R-G) - u sum| + |(B-G) - v sum| > tol sum.
-  const int u_q = static_cast<int>(std::lround(g.u * 1024)), v_q = static_cast<int>(std::lround(g.v * 1024));
-  const int tol_q = static_cast<int>(std::lround(p.chroma_tol * 1024));
-  for (int r = 0; r < wh; ++r) {
-    const std::uint8_t* q = img.at(w.col0, w.row0 + r);
-    std::uint8_t* m = buf.mask.data() + static_cast<std::size_t>(r) * stride;
-    const GroundMatchLut::Entry* e = &lut.at(0, r);
-    for (int c = 0; c < ww; ++c) {
-      const int R = q[3 * c], G = q[3 * c + 1], B = q[3 * c + 2], sum = R + G + B;
-      const int d = std::abs((R - G) * 1024 - u_q * sum) + std::abs((B - G) * 1024 - v_q * sum);
-      m[c] = e[c].b_offset >= 0 && sum >= p.chroma_min_sum && d > tol_q * sum;
-    }
-  }
+  const auto q15 = [](double x) { return static_cast<std::int16_t>(std::lround(std::clamp(x, -1.0, 1.0) * 32767)); };
+  for (int r = 0; r < wh; ++r)
+    chroma_row(img.at(w.col0, w.row0 + r), lut.flags_row(r), buf.mask.data() + static_cast<std::size_t>(r) * stride, ww, q15(g.u), q15(g.v),
+               q15(p.chroma_tol), static_cast<std::int16_t>(32 * std::min(p.chroma_min_sum, 765)));
   open3x3(buf.mask, buf.tmp1, buf.tmp2, ww, wh, stride);
   // Things of different colours that touch in the image (a bin against the red curb in the corridor's
   // far wedge) are separate regions: a candidate pixel whose chroma differs by more than chroma_cut
@@ -198,11 +224,15 @@ int standing_regions(const RgbView& img, const VehicleRayTable& rays, const Grou
   std::array<std::int8_t, ComponentLabeler::kMaxComponents + 1> slot;
   slot.fill(-1);
   int n = 0;
-  for (int l = 1; l <= lab.count() && n < kMaxStanding; ++l)
-    if (lab.stats(l).area >= p.standing_min_area) {
-      slot[static_cast<std::size_t>(l)] = static_cast<std::int8_t>(n);
-      cand[static_cast<std::size_t>(n++)].label = l;
-    }
+  // The candidates' bounding box: the passes below visit only it.
+  int bc0 = ww, br0 = wh, bc1 = -1, br1 = -1;
+  for (int l = 1; l <= lab.count() && n < kMaxStanding; ++l) {
+    const ComponentStats& st = lab.stats(l);
+    if (st.area < p.standing_min_area) continue;
+    slot[static_cast<std::size_t>(l)] = static_cast<std::int8_t>(n);
+    cand[static_cast<std::size_t>(n++)].label = l;
+    bc0 = std::min(bc0, st.col0), bc1 = std::max(bc1, st.col1), br0 = std::min(br0, st.row0), br1 = std::max(br1, st.row1);
+  }
   if (n == 0) return 0;
   const GroundRect& gr = lut.rect();
   const auto on_side = [&](int i) {
@@ -211,14 +241,14 @@ int standing_regions(const RgbView& img, const VehicleRayTable& rays, const Grou
     const double half = q.x() <= gr.far_m ? gr.half_width_m : gr.half_width_m * q.x() / gr.far_m;
     return std::abs(q.y()) > half - 0.03;
   };
-  for (int r = 0; r < wh; ++r)
-    for (int c = 0; c < ww; ++c) {
+  for (int r = br0; r <= br1; ++r)
+    for (int c = bc0; c <= bc1; ++c) {
       const int l = buf.mag[static_cast<std::size_t>(r) * stride + c];
       if (!l || slot[static_cast<std::size_t>(l)] < 0) continue;
       Cand& k = cand[static_cast<std::size_t>(slot[static_cast<std::size_t>(l)])];
       const int i = rays.index(w.col0 + c, w.row0 + r);
       const int psi = rays.psi_q[i];
-      if (lut.at(c, r).top_edge) {
+      if (lut.flags_row(r)[c] & GroundMatchLut::kTopEdge) {
         ++k.top;
         if (psi < k.top_lo) { k.top_lo = psi; k.top_lo_edge = on_side(i); }
         if (psi > k.top_hi) { k.top_hi = psi; k.top_hi_edge = on_side(i); }
@@ -242,8 +272,8 @@ int standing_regions(const RgbView& img, const VehicleRayTable& rays, const Grou
     const double range_m = f_z / std::tan(-rays.eps_rad(k.low_i));
     band_eps[sj] = static_cast<int>(std::floor(-std::atan(f_z / (range_m + 0.3)) / kRayUnitRad));
   }
-  for (int r = 0; r < wh; ++r)
-    for (int c = 0; c < ww; ++c) {
+  for (int r = br0; r <= br1; ++r)
+    for (int c = bc0; c <= bc1; ++c) {
       const int l = buf.mag[static_cast<std::size_t>(r) * stride + c];
       if (!l || slot[static_cast<std::size_t>(l)] < 0) continue;
       const std::size_t j = static_cast<std::size_t>(slot[static_cast<std::size_t>(l)]);
@@ -271,9 +301,9 @@ int standing_regions(const RgbView& img, const VehicleRayTable& rays, const Grou
   }
   if (!any) return 0;
   int area = 0;
-  for (int r = 0; r < wh; ++r) {
+  for (int r = br0; r <= br1; ++r) {
     const std::uint8_t* q = img.at(w.col0, w.row0 + r);
-    for (int c = 0; c < ww; ++c) {
+    for (int c = bc0; c <= bc1; ++c) {
       const std::size_t j = static_cast<std::size_t>(r) * stride + c;
       const int l = buf.mag[j];
       if (!l || slot[static_cast<std::size_t>(l)] < 0 || !take[static_cast<std::size_t>(slot[static_cast<std::size_t>(l)])]) continue;
@@ -283,10 +313,32 @@ int standing_regions(const RgbView& img, const VehicleRayTable& rays, const Grou
         sb += q[3 * c + 2];
       }
       buf.labels[j] = 1;
+      marked.add(c, r);
       ++area;
     }
   }
   return area;
+}
+
+// The min and max over three rows (r, r + stride, r + 2 * stride) of the 3-wide row ranges: A's 3x3 range.
+void col3_range(const std::uint8_t* __restrict lo, const std::uint8_t* __restrict hi, int stride, std::uint8_t* __restrict out_lo,
+                std::uint8_t* __restrict out_hi, int w) {
+  for (int c = 0; c < w; ++c) {
+    out_lo[c] = std::min(std::min(lo[c], lo[c + stride]), lo[c + 2 * stride]);
+    out_hi[c] = std::max(std::max(hi[c], hi[c + stride]), hi[c + 2 * stride]);
+  }
+}
+// One row of the stereo difference: 1 where A's 3x3 range and B's 4x4 range at the match are apart by
+// more than the threshold of the brighter. Branch-free (unmatched pixels read B's first pixel, then are
+// masked out).
+void stereo_row(const std::uint8_t* __restrict a_lo, const std::uint8_t* __restrict a_hi, const std::int32_t* __restrict b_off,
+                const std::uint8_t* __restrict flags, const std::uint8_t* __restrict b_lo4, const std::uint8_t* __restrict b_hi4,
+                const std::uint8_t* __restrict thr_of, std::uint8_t* __restrict m, int w) {
+  for (int c = 0; c < w; ++c) {
+    const int b_lo = b_lo4[b_off[c]], b_hi = b_hi4[b_off[c]], lo = a_lo[c], hi = a_hi[c];
+    const int d = std::max({0, lo - b_hi, b_lo - hi});
+    m[c] = static_cast<std::uint8_t>((flags[c] & GroundMatchLut::kMatched) & (d > thr_of[std::max(hi, b_hi)]));
+  }
 }
 }  // namespace
 
@@ -343,40 +395,43 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
       hi[c] = std::max(g[c - 1], std::max(g[c], g[c + 1]));
     }
   }
+  // The threshold by the brighter intensity, once per frame instead of a float multiply per pixel.
+  std::array<std::uint8_t, 256> thr_of;
+  for (int v = 0; v < 256; ++v)
+    thr_of[static_cast<std::size_t>(v)] = static_cast<std::uint8_t>(std::clamp(std::max(p.diff_min, static_cast<int>(p.diff_rel * static_cast<float>(v))), 0, 255));
   for (int r = 0; r < wh; ++r) {
     std::uint8_t* m = buf.mask.data() + static_cast<std::size_t>(r) * stride;
     if (r == 0 || r + 1 == wh) {
       for (int c = 0; c < ww; ++c) m[c] = 0;
       continue;
     }
-    const std::uint8_t* l0 = buf.row_min.data() + static_cast<std::size_t>(r - 1) * stride;
-    const std::uint8_t* h0 = buf.row_max.data() + static_cast<std::size_t>(r - 1) * stride;
-    const GroundMatchLut::Entry* er = &lut.at(0, r);
+    const std::size_t o = static_cast<std::size_t>(r - 1) * stride;
+    std::array<std::uint8_t, kWinMaxWidth> a_lo, a_hi;
+    col3_range(buf.row_min.data() + o, buf.row_max.data() + o, stride, a_lo.data(), a_hi.data(), ww);
+    // Sampling-insensitive difference (in the manner of Birchfield and Tomasi): the ranges of A's 3x3
+    // and of B's 4x4 around the match must not overlap. A thin shadow or seam that B's coarser pixels
+    // blur keeps overlapping ranges; an obstacle against the ground does not.
+    stereo_row(a_lo.data(), a_hi.data(), lut.b_offset_row(r), lut.flags_row(r), buf.tmp1.data(), buf.tmp2.data(), thr_of.data(), m, ww);
     m[0] = m[ww - 1] = 0;
-    for (int c = 1; c + 1 < ww; ++c) {
-      const GroundMatchLut::Entry& e = er[c];
-      if (e.b_offset < 0) { m[c] = 0; continue; }
-      // Sampling-insensitive difference (in the manner of Birchfield and Tomasi): the ranges of A's 3x3
-      // and of B's 4x4 around the match must not overlap. A thin shadow or seam that B's coarser pixels
-      // blur keeps overlapping ranges; an obstacle against the ground does not.
-      const int a_lo = std::min({l0[c], l0[c + stride], l0[c + 2 * stride]});
-      const int a_hi = std::max({h0[c], h0[c + stride], h0[c + 2 * stride]});
-      const int b_lo = buf.tmp1[static_cast<std::size_t>(e.b_offset)], b_hi = buf.tmp2[static_cast<std::size_t>(e.b_offset)];
-      const int d = std::max({0, a_lo - b_hi, b_lo - a_hi});
-      const int thr = std::max(p.diff_min, static_cast<int>(p.diff_rel * static_cast<float>(std::max(a_hi, b_hi))));
-      m[c] = d > thr;
-    }
   }
   open3x3(buf.mask, buf.tmp1, buf.tmp2, ww, wh, stride);
   if (buf.labeler.label(buf.mask, ww, wh, stride, buf.labels) != ComponentLabeler::Status::ok) { res.status = DetectionStatus::fail(Reason::capacity); return res; }
   // Seeds: every component big enough; the obstacle's hue and saturation are those of the seeds' mean
   // colour (integer sums here, one conversion after).
+  // From here on the passes over labels visit only the box of what is labelled: all components' box
+  // (the small ones are cleared), then the seeds', the standing regions' and the hue growth's.
+  Box all, box;
+  for (int l = 1; l <= buf.labeler.count(); ++l) {
+    const ComponentStats& st = buf.labeler.stats(l);
+    all.add(st.col0, st.row0), all.add(st.col1, st.row1);
+    if (st.area >= p.min_area) box.add(st.col0, st.row0), box.add(st.col1, st.row1);
+  }
   long sr = 0, sg = 0, sb = 0;
   int seeds = 0;
-  for (int r = 0; r < wh; ++r) {
+  for (int r = std::max(all.r0, 0); r <= all.r1; ++r) {
     std::uint16_t* l = buf.labels.data() + static_cast<std::size_t>(r) * stride;
     const std::uint8_t* q = img.at(w.col0, w.row0 + r);
-    for (int c = 0; c < ww; ++c) {
+    for (int c = all.c0; c <= all.c1; ++c) {
       if (!l[c]) continue;
       if (buf.labeler.stats(l[c]).area < p.min_area) { l[c] = 0; continue; }
       l[c] = 1;
@@ -388,7 +443,7 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
   }
   res.seed_area = seeds;
   const long seed_r = sr, seed_g = sg, seed_b = sb;
-  if (p.standing_cue) res.standing_area = standing_regions(img, rays, lut, p, buf, sr, sg, sb);
+  if (p.standing_cue) res.standing_area = standing_regions(img, rays, lut, p, buf, sr, sg, sb, box);
   if (seeds == 0 && res.standing_area == 0) { res.status = DetectionStatus::fail(Reason::too_few_points); return res; }
   {
     // The obstacle's colour from the stereo seeds where there are any (they are on the obstacle by
@@ -402,8 +457,8 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
   }
   // Hue growth from the seeds through 4-connected pixels of the obstacle's colour.
   int area = 0;
-  for (int r = 0; r < wh; ++r)
-    for (int c = 0; c < ww; ++c) area += buf.labels[static_cast<std::size_t>(r) * stride + c] != 0;
+  for (int r = std::max(box.r0, 0); r <= box.r1; ++r)
+    for (int c = box.c0; c <= box.c1; ++c) area += buf.labels[static_cast<std::size_t>(r) * stride + c] != 0;
   if (res.sat >= p.min_growth_s) {
     HueSatRange hr;
     hr.any_hue = false;
@@ -414,8 +469,8 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
     const HueSatTest test(hr);
     hue_sat_threshold(img, w, test, buf.tmp1, stride);
     std::size_t top = 0;
-    for (int r = 0; r < wh; ++r)
-      for (int c = 0; c < ww; ++c)
+    for (int r = std::max(box.r0, 0); r <= box.r1; ++r)
+      for (int c = box.c0; c <= box.c1; ++c)
         if (buf.labels[static_cast<std::size_t>(r) * stride + c]) buf.stack[top++] = static_cast<std::uint32_t>(r * stride + c);
     while (top > 0) {
       const std::uint32_t k = buf.stack[--top];
@@ -427,6 +482,7 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
         if (buf.labels[j] || !buf.tmp1[j]) continue;
         buf.labels[j] = 1;
         buf.stack[top++] = static_cast<std::uint32_t>(j);
+        box.add(n[1], n[0]);
         ++area;
       }
     }
@@ -439,11 +495,11 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
   std::array<int, kBearingBins> bin_eps, bin_i;
   bin_eps.fill(1 << 30);
   bin_i.fill(-1);
-  for (int r = 0; r < wh; ++r)
-    for (int c = 0; c < ww; ++c) {
+  for (int r = std::max(box.r0, 0); r <= box.r1; ++r)
+    for (int c = box.c0; c <= box.c1; ++c) {
       // Only pixels whose ray meets the ground in the corridor or its wedge (those the table matches):
       // the hue growth may reach the window's corners, nearer than the corridor's start.
-      if (!buf.labels[static_cast<std::size_t>(r) * stride + c] || lut.at(c, r).b_offset < 0) continue;
+      if (!buf.labels[static_cast<std::size_t>(r) * stride + c] || !(lut.flags_row(r)[c] & GroundMatchLut::kMatched)) continue;
       const int i = rays.index(w.col0 + c, w.row0 + r);
       if (rays.mirror[i] != static_cast<std::uint8_t>(Mirror::a)) continue;
       const int b = bearing_bin(rays.psi_q[i]);

@@ -38,6 +38,11 @@ class GroundMatchLut {
   // limit), where a thing taller than that view leaves the image.
   struct Entry { std::int32_t index = -1; std::int32_t b_offset = -1; std::uint8_t fx = 0, fy = 0; bool top_edge = false; };
   const Entry& at(int c, int r) const { return e_[static_cast<std::size_t>(r) * kWinMaxWidth + c]; }
+  // The same per pixel as flat planes (stride kWinMaxWidth) for the per-frame passes to stream:
+  // flags (kMatched, kTopEdge) and b_offset with 0 where there is no match (read, then masked by the flag).
+  static constexpr std::uint8_t kMatched = 1, kTopEdge = 2;
+  const std::uint8_t* flags_row(int r) const { return flags_.data() + static_cast<std::size_t>(r) * kWinMaxWidth; }
+  const std::int32_t* b_offset_row(int r) const { return b_off_.data() + static_cast<std::size_t>(r) * kWinMaxWidth; }
   const GroundRect& rect() const { return rect_; }
   const PixelWindow& window_b() const { return win_b_; }
   int entries() const { return n_; }
@@ -47,6 +52,8 @@ class GroundMatchLut {
   GroundRect rect_;
   int n_ = 0;
   std::array<Entry, kWinMaxPixels> e_{};
+  std::array<std::uint8_t, kWinMaxPixels> flags_{};
+  std::array<std::int32_t, kWinMaxPixels> b_off_{};
 };
 
 struct ObstacleParams {
