@@ -260,9 +260,14 @@ struct Dog {
       d->repeat->set_near_echoes(d->front_echoes(now_ms));
       const mission::MissionTick t = d->repeat->update(now_ms, d->odometry(), d->take_fresh());
       d->apply(t, now_ms);
-      if (t.fire && !d->o.quiet && t.trigger != mission::Trigger::avoided)
-        std::printf("  %7.2f s  %s (%s), estimate (%.2f, %.2f)\n", now_ms * 1e-3, mission::to_string(t.trigger), mission::to_string(d->repeat->phase()),
+      if (t.fire && !d->o.quiet && t.trigger != mission::Trigger::avoided) {
+        std::printf("  %7.2f s  %s (%s), estimate (%.2f, %.2f)", now_ms * 1e-3, mission::to_string(t.trigger), mission::to_string(d->repeat->phase()),
                     d->repeat->estimate(d->odometry()).x_m, d->repeat->estimate(d->odometry()).y_m);
+        const mission::DetourRefusal away = d->repeat->refusal_away(), curb = d->repeat->refusal_curb_side();
+        if (d->repeat->phase() == mission::RepeatPhase::blocked && (away != mission::DetourRefusal::none || curb != mission::DetourRefusal::none))
+          std::printf(": no way around away from the curb (%s), toward it (%s)", mission::to_string(away), mission::to_string(curb));
+        std::printf("\n");
+      }
       if (!t.fire) return false;
       fire = t.trigger;
       return true;

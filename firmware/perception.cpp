@@ -176,6 +176,10 @@ void Perception::process(const hal::FrameView& f, const mission::PerceptionReque
     out.obstacle_left_v = {r.left_v.x(), r.left_v.y()};
     out.obstacle_right_v = {r.right_v.x(), r.right_v.y()};
     n_.obstacle_found += r.status.found;
+    if (debug_)
+      std::fprintf(stderr, "vision: frame %u obstacle found %d %s near (%.2f, %.2f) left %.2f right %.2f seeds %d standing %d area %d hue %.0f sat %.2f\n", f.sequence,
+                   r.status.found, vision::to_string(r.status.reason), r.nearest_v.x(), r.nearest_v.y(), r.left_v.y(), r.right_v.y(), r.seed_area,
+                   r.standing_area, r.area, r.hue_deg, r.sat);
   }
   if (req.landmark != mission::LandmarkKind::none && lwin.a.width() > 0 && lwin.b.width() > 0) {
     ++n_.landmark_looks;

@@ -34,10 +34,12 @@ struct RenderOptions {
   double time_s = 0;
   std::string out = "omni.png";
   std::string truth_out;
+  std::uint64_t variant = 0;  // as run --variant
 };
 
 int render(const RenderOptions& o) {
-  const sim::Scene scene = sim::load_scene(sim::resolve_scene_path(o.scene));
+  sim::Scene scene = sim::load_scene(sim::resolve_scene_path(o.scene));
+  if (o.variant) sim::vary_scene(scene, o.variant);
   sim::World world(scene);
   const sim::OmniOptics optics(sim::camera_spec_for_width(o.width_px, o.mount_height_m, o.slant_deg));
   sim::Renderer renderer(optics, scene.seed);
@@ -145,6 +147,7 @@ void add_board_tools(CLI::App& app, std::vector<std::pair<CLI::App*, CommandFn>>
     sub->add_option("--slant", opt->slant_deg, "slant of the optical axis, deg")->capture_default_str();
     sub->add_option("--exposure", opt->exposure_ms, "exposure in ms")->capture_default_str();
     sub->add_option("--time", opt->time_s, "scene time in s (clouds, pedestrians)")->capture_default_str();
+    sub->add_option("--variant", opt->variant, "the seeded variation of the scene (as run --variant; 0: as written)")->capture_default_str();
     sub->add_option("--out", opt->out, "output PNG")->capture_default_str();
     sub->add_option("--truth", opt->truth_out, "also write a false-colour PNG of the ground-truth object classes");
     out.emplace_back(sub, [opt]() { return render(*opt); });

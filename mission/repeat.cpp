@@ -1,5 +1,7 @@
 // Alg 4.3 node by node; see repeat.hpp. All storage is fixed; nothing here allocates after begin().
 #include "repeat.hpp"
+#include <cstdio>
+#include <cstdlib>
 
 #include <algorithm>
 #include <cassert>
@@ -32,6 +34,20 @@ const char* to_string(RepeatPhase p) {
   return "?";
 }
 
+const char* to_string(DetourRefusal r) {
+  switch (r) {
+    case DetourRefusal::none: return "none";
+    case DetourRefusal::no_segment: return "no taught segment";
+    case DetourRefusal::curb_barred: return "curb seen inside the band";
+    case DetourRefusal::curb_unseen: return "curb not seen lately";
+    case DetourRefusal::off_sidewalk: return "off the sidewalk";
+    case DetourRefusal::too_steep: return "first leg too steep";
+    case DetourRefusal::map_in_way: return "map obstacle in the way";
+    case DetourRefusal::no_way_back: return "no clear way back";
+  }
+  return "?";
+}
+
 bool Repeat::begin(const Route& route, std::string& why) {
   why = validate(route);
   if (!why.empty()) return false;
@@ -59,7 +75,7 @@ bool Repeat::begin(const Route& route, std::string& why) {
   touched_next_ = last_touch_ = 0;
   touch_group_.clear();
   near_stop_ms_ = close_wait_ms_ = -1;
-  curb_fix_valid_ = false;
+  curb_fix_valid_ = sighted_curb_valid_ = false;
   last_seen_ms_ = -1;
   last_seen_moving_ = stepping_back_ = stepped_back_ = stopped_on_detour_ = curb_barred_ = false;
   first_sight_ms_ = -1;
@@ -242,6 +258,9 @@ Command Repeat::follow_segment(const Pose2& est, const Vec2& a, const Vec2& b, d
 
 void Repeat::curb_update(std::int64_t now_ms, const Pose2& odo, const PerceptionResult& r, const Node& taught, double gain, bool reacquire) {
   const int side = route_->curb_side;
+  sighted_curb_odo_ = line_from_measurement(odo, r.curb_heading_rad, r.curb_distance_m, side);
+  sighted_at_odo_ = odo;
+  sighted_curb_valid_ = true;
   const Line2 lt = line_from_measurement(taught.pose, taught.curb_heading_rad, taught.curb_distance_m, side);
   const Pose2 est = pe_.estimate(odo);
   double th_p = 0, d_p = 0;
@@ -557,6 +576,7 @@ bool Repeat::plan_detour(const Pose2& est, const InWay* given, std::size_t n_giv
 bool Repeat::plan_detour_around(const Pose2& est, const InWay* obs, std::size_t n) {
   assert(n > 0);
   too_steep_ = false;
+  refused_away_ = refused_curb_ = DetourRefusal::no_segment;
   // Planned along the taught segment it stands on (the pass line parallel to the taught path, offsets
   // from it): the current one, or the next when it lies beyond the current one's end. Along a way
   // around a fixed obstacle (offset, and angled back at its end) or along the current segment extended
@@ -614,12 +634,14 @@ bool Repeat::plan_detour_around(const Pose2& est, const InWay* obs, std::size_t 
   bool measured = false;
   for (std::size_t i = 0; i < n; ++i) measured = measured || obs[i].measured;
   constexpr int kSqueezeSteps = 4;
+  refused_away_ = refused_curb_ = DetourRefusal::none;
   for (const double dir : {away, static_cast<double>(side)}) {
-    if (dir == side && curb_barred_) continue;
+    DetourRefusal& refused = dir == side ? refused_curb_ : refused_away_;
+    if (dir == side && curb_barred_) { refused = DetourRefusal::curb_barred; continue; }
     // Toward the curb only where the curb window has just seen it: the guard that stops the dog inside
     // Dist1 needs sightings, and where the curb has a gap (a driveway) nothing would stop it short of the
     // road (stress variant 1018 stepped toward the road so in the driveway gap).
-    if (dir == side && !curb_seen_lately()) continue;
+    if (dir == side && !curb_seen_lately()) { refused = DetourRefusal::curb_unseen; continue; }
     bool found = false;
     double off = 0;
     Vec2 pre, post;
@@ -636,6 +658,12 @@ bool Repeat::plan_detour_around(const Pose2& est, const InWay* obs, std::size_t 
       // at its box after the sewer cover): the frame is that segment's, so the offset is from it.
       const bool path_room = dir == away && taught_frame && dir * off <= route_->free_m - cfg_.half_width_m;
       bool on_sidewalk = true;
+      // Toward the curb also against the curb as last seen: the estimate may be off across the sidewalk
+      // by more than the band's margin (stress variant 1018 planned a way that the map put at least
+      // 0.67 m from the curb; the curb seen a moment before put it 0.55 m away, and the dog came 5 cm
+      // inside Dist1 there).
+      if (dir == side)
+        for (const Vec2& p : {pre, post}) on_sidewalk = on_sidewalk && sighted_room_m(est, p) >= room_min;
       for (const Vec2& p : {pre, post}) {
         if (const Node* cn = curb_node_near(p)) {
           const double room = curb_room_m(*cn, p);
@@ -645,6 +673,8 @@ bool Repeat::plan_detour_around(const Pose2& est, const InWay* obs, std::size_t 
           on_sidewalk = on_sidewalk && dir * off <= (dir == away ? route_->free_m - cfg_.half_width_m : route_->dist2_m - room_min);
         }
       }
+      if (std::getenv("GD_DEBUG_DETOUR"))
+        std::fprintf(stderr, "detour dir %+.0f q %d: lat [%.3f %.3f] along [%.3f %.3f] p %.3f off %.3f path_room %d free %.3f width %.3f pre(%.2f %.2f) post(%.2f %.2f) taught %d ok %d\n", dir, q, lat_lo, lat_hi, along_lo, along_hi, along_p, off, path_room, route_->free_m, sidewalk_width_m_, pre.x, pre.y, post.x, post.y, taught_frame, on_sidewalk);
       if (!on_sidewalk) continue;
       found = true;
       // Toward the curb, the first leg no steeper than 45 deg: a sharp turn that close to the band swings
@@ -656,8 +686,12 @@ bool Repeat::plan_detour_around(const Pose2& est, const InWay* obs, std::size_t 
         break;
       }
     }
-    if (!found) continue;
-    if (map_clearance(pos_of(est), pre) < 0.05 || map_clearance(pre, post) < 0.05 || !return_clear(post)) continue;
+    if (!found) {
+      refused = too_steep_ && dir == side ? DetourRefusal::too_steep : DetourRefusal::off_sidewalk;
+      continue;
+    }
+    if (map_clearance(pos_of(est), pre) < 0.05 || map_clearance(pre, post) < 0.05) { refused = DetourRefusal::map_in_way; continue; }
+    if (!return_clear(post)) { refused = DetourRefusal::no_way_back; continue; }
     detour_.clear();
     (void)detour_.push_back(pre);
     (void)detour_.push_back(post);
@@ -715,6 +749,7 @@ void Repeat::next_waypoint(std::int64_t now_ms, MissionTick& t) {
 MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const PerceptionResult* fresh) {
   // Every stop from motion for something in the way (seen, echoed, touched, the curb inside Dist1) brakes.
   const bool moving = phase_ == RepeatPhase::drive || phase_ == RepeatPhase::avoid;
+  refused_away_ = refused_curb_ = DetourRefusal::none;  // what this tick's plan (if any) refuses
   MissionTick t = step(now_ms, odometry, fresh);
   t.brake = moving && phase_ == RepeatPhase::blocked;
   return t;
@@ -1212,6 +1247,15 @@ bool Repeat::backing_keeps_band(const Pose2& est) const {
   const double room_behind = curb_room_m(*cn, behind);
   const double far_m = sidewalk_width_m_ - cfg_.half_width_m;
   return room_behind >= route_->dist1_m && (room_behind <= far_m || room_behind <= curb_room_m(*cn, pos_of(est)));
+}
+
+double Repeat::sighted_room_m(const Pose2& est, const Vec2& p) const {
+  if (!sighted_curb_valid_ || std::hypot(odo_.x_m - sighted_at_odo_.x_m, odo_.y_m - sighted_at_odo_.y_m) > cfg_.curb_seen_within_m) return 1e9;
+  // p relative to the dog now, then into the odometry frame where the sighting's line lies.
+  const Vec2 q = to_parent(odo_, to_vehicle(est, p));
+  double th = 0, d = 0;
+  measure_line(sighted_curb_odo_, Pose2{q.x, q.y, 0}, route_->curb_side, th, d);
+  return d;
 }
 
 bool Repeat::curb_seen_lately() const {

@@ -75,6 +75,18 @@ struct RepeatConfig {
 
 enum class RepeatPhase : std::uint8_t { confirm_start, ready, drive, curb_calibration, localize, avoid, blocked, arrived };
 const char* to_string(RepeatPhase p);
+// Why the last detour plan took no way on one side (for the engineer's log; the user hears "blocked").
+enum class DetourRefusal : std::uint8_t {
+  none,           // a way was taken on this side, or it was not tried
+  no_segment,     // no taught segment to plan along
+  curb_barred,    // toward the curb: the curb was seen inside the band on this segment
+  curb_unseen,    // toward the curb: the curb window has not seen the curb lately (a gap, a driveway)
+  off_sidewalk,   // beside it on this side leaves the sidewalk (or the safe band)
+  too_steep,      // toward the curb: the first leg steeper than 45 deg from this close (steps back)
+  map_in_way,     // a hydrant, a pole or a fixed obstacle of the map is in the way
+  no_way_back,    // the way back onto the route after it is not clear of the map
+};
+const char* to_string(DetourRefusal r);
 
 struct RepeatStats {
   int landmark_fixes = 0, landmarks_missed = 0, landmark_rejected = 0;
@@ -111,6 +123,10 @@ class Repeat {
       if (!near_.push_back(e)) break;
   }
   RepeatPhase phase() const { return phase_; }
+  // Why this tick's detour plan found no way away from the curb and toward it (none: taken, not tried,
+  // or no plan this tick).
+  DetourRefusal refusal_away() const { return refused_away_; }
+  DetourRefusal refusal_curb_side() const { return refused_curb_; }
   bool start_confirmed() const { return phase_ != RepeatPhase::confirm_start; }
   Pose2 estimate(const Pose2& odometry) const { return pe_.estimate(odometry); }
   const RepeatStats& stats() const { return stats_; }
@@ -209,6 +225,13 @@ class Repeat {
   double near_gap_m(NearEcho* nearest = nullptr) const;
   Pose2 curb_fix_odo_;               // the odometry at the last curb sighting taken
   bool curb_fix_valid_ = false;
+  // The last curb sighting itself, as a line in the odometry frame (a fix moves the estimate only by
+  // its gain, so the estimate and the map may stay off across the sidewalk; odometry over a few metres
+  // is not): the room a detour toward the curb leaves is checked against it too.
+  Line2 sighted_curb_odo_;
+  Pose2 sighted_at_odo_;
+  bool sighted_curb_valid_ = false;
+  double sighted_room_m(const Pose2& est, const Vec2& p) const;
   bool curb_seen_lately() const;
   MissionTick step(std::int64_t now_ms, const Pose2& odometry, const PerceptionResult* fresh);  // update() without the brake
   bool map_object_in_curb_window(const Pose2& est) const;  // a hydrant, pole or fixed obstacle where the curb window looks
@@ -225,6 +248,7 @@ class Repeat {
   // The curb seen inside Dist1 on a detour toward it: none toward it until the next waypoint.
   bool curb_barred_ = false, detour_toward_curb_ = false;
   bool too_steep_ = false;  // the last plan refused a way toward the curb only for its steep first leg
+  DetourRefusal refused_away_ = DetourRefusal::none, refused_curb_ = DetourRefusal::none;  // the last plan's, per side
   double sidewalk_width_m_ = 0;  // from the curb line to the far edge (begin())
   Vec2 avoided_c_;
   double avoided_r_ = 0;

@@ -510,14 +510,15 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
     }
   const GroundRect& gr = lut.rect();
   int best_eps = 1 << 30, bins = 0;
+  std::array<Eigen::Vector2d, kBearingBins> bottom;
+  std::array<bool, kBearingBins> in_corridor{};
   for (std::size_t b = 0; b < bin_i.size(); ++b) {
     if (bin_i[b] < 0) continue;
     // The bottom must stand in the corridor itself (near..far, +-half width), not in its wedge beyond:
     // a bin whose lowest pixel meets the ground beyond it sees only the obstacle's upper part.
-    Eigen::Vector2d q;
+    Eigen::Vector2d& q = bottom[b];
     if (!rays.ground_point(bin_i[b], q) || q.x() < gr.near_m || q.x() > gr.far_m || std::abs(q.y()) > gr.half_width_m) continue;
-    if (bins == 0 || q.y() > res.left_v.y()) res.left_v = q;
-    if (bins == 0 || q.y() < res.right_v.y()) res.right_v = q;
+    in_corridor[b] = true;
     if (bin_eps[b] < best_eps) {
       best_eps = bin_eps[b];
       res.nearest_v = q;
@@ -525,6 +526,21 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
     ++bins;
   }
   if (bins == 0) { res.status = DetectionStatus::fail(Reason::not_in_window); return res; }  // only beyond the corridor
+  // The extent across the way from the bins' bottom points, each no farther than max_depth_m beyond the
+  // nearest: a bin that sees only the thing's top face or upper corner has its lowest pixel on a ray that
+  // meets the ground far behind it, and proportionally wider (stress variant 1018's box, 0.3 m wide, was
+  // reported 0.5 m wider on one side and left no way around it). The bearing is right at any height, so
+  // such a point is pulled in along it: of a thing no deeper than max_depth_m that bounds it from outside.
+  const double reach_m = res.nearest_v.norm() + p.max_depth_m;
+  bool first = true;
+  for (std::size_t b = 0; b < bin_i.size(); ++b) {
+    if (!in_corridor[b]) continue;
+    Eigen::Vector2d q = bottom[b];
+    if (q.norm() > reach_m) q *= reach_m / q.norm();
+    if (first || q.y() > res.left_v.y()) res.left_v = q;
+    if (first || q.y() < res.right_v.y()) res.right_v = q;
+    first = false;
+  }
   res.range_m = res.nearest_v.norm();
   if (res.range_m < p.min_range_m) { res.status = DetectionStatus::fail(Reason::geometry); return res; }
   res.status = DetectionStatus::success(static_cast<float>(

@@ -63,6 +63,7 @@ struct ObstacleParams {
   double hue_tol_deg = 25;    // hue growth around the learned obstacle hue
   double min_growth_s = 0.10; // below this mean saturation the obstacle's hue is not used (gray)
   double min_range_m = 0.3;
+  double max_depth_m = 0.6;   // the deepest thing assumed: its extent's points lie no farther behind the nearest
   // The standing-outline cue (for what the stereo difference cannot see: a uniform face is the same in
   // both mirrors, so only its top edge differs, and a tall thing's top lies above Mirror A's view):
   // a region of a colour other than the ground's that rises from a bottom inside the corridor to the top
