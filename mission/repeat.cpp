@@ -1,7 +1,5 @@
 // Alg 4.3 node by node; see repeat.hpp. All storage is fixed; nothing here allocates after begin().
 #include "repeat.hpp"
-#include <cstdio>
-#include <cstdlib>
 
 #include <algorithm>
 #include <cassert>
@@ -673,8 +671,6 @@ bool Repeat::plan_detour_around(const Pose2& est, const InWay* obs, std::size_t 
           on_sidewalk = on_sidewalk && dir * off <= (dir == away ? route_->free_m - cfg_.half_width_m : route_->dist2_m - room_min);
         }
       }
-      if (std::getenv("GD_DEBUG_DETOUR"))
-        std::fprintf(stderr, "detour dir %+.0f q %d: lat [%.3f %.3f] along [%.3f %.3f] p %.3f off %.3f path_room %d free %.3f width %.3f pre(%.2f %.2f) post(%.2f %.2f) taught %d ok %d\n", dir, q, lat_lo, lat_hi, along_lo, along_hi, along_p, off, path_room, route_->free_m, sidewalk_width_m_, pre.x, pre.y, post.x, post.y, taught_frame, on_sidewalk);
       if (!on_sidewalk) continue;
       found = true;
       // Toward the curb, the first leg no steeper than 45 deg: a sharp turn that close to the band swings
