@@ -2,6 +2,7 @@
 #include "repeat.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cassert>
 #include <cmath>
 #include <iterator>
@@ -1148,7 +1149,7 @@ MissionTick Repeat::step(std::int64_t now_ms, const Pose2& odometry, const Perce
         if (std::abs(err) < 1.5 * kDeg) {
           turning_ = false;
           frames_ = found_ = 0;
-          sum_a_ = sum_b_ = 0;
+          look_odo_.clear();
         } else {
           t.cmd.w_rad_s = std::clamp(1.2 * err, -0.4, 0.4);
           if (std::abs(t.cmd.w_rad_s) < 0.05) t.cmd.w_rad_s = err > 0 ? 0.05 : -0.05;
@@ -1167,12 +1168,14 @@ MissionTick Repeat::step(std::int64_t now_ms, const Pose2& odometry, const Perce
       if (fresh) {
         ++frames_;
         if (fresh->landmark_found && fresh->exposure_settled) {
-          sum_a_ += fresh->landmark_v.x;
-          sum_b_ += fresh->landmark_v.y;
+          if (!look_odo_.full()) (void)look_odo_.push_back(to_parent(odometry, fresh->landmark_v));
           ++found_;
         }
-        if (found_ >= 2) {
-          const Vec2 l{sum_a_ / found_, sum_b_ / found_};
+        // Several sightings that agree, not the mean of the first two: one stray sighting of two moved
+        // default variant 1020's last fix 13 cm along the route (arrived 11.9 cm off; 2.9 cm without fixes).
+        Vec2 l_odo;
+        if (agreeing_sightings(l_odo)) {
+          const Vec2 l = to_vehicle(odometry, l_odo);
           const Vec2 p = position_from_landmark(pos_of(lm.pose), l, est.heading_rad);  // eq 4.2
           if (norm(sub(p, pos_of(est))) <= cfg_.landmark_gate_m) {
             Pose2 fixed = est;
@@ -1252,6 +1255,26 @@ double Repeat::sighted_room_m(const Pose2& est, const Vec2& p) const {
   double th = 0, d = 0;
   measure_line(sighted_curb_odo_, Pose2{q.x, q.y, 0}, route_->curb_side, th, d);
   return d;
+}
+
+bool Repeat::agreeing_sightings(Vec2& mean_odo) const {
+  const std::size_t n = look_odo_.size();
+  if (n < static_cast<std::size_t>(cfg_.landmark_agree_n)) return false;
+  std::array<double, kMaxLookSightings> xs{}, ys{};
+  for (std::size_t i = 0; i < n; ++i) xs[i] = look_odo_[i].x, ys[i] = look_odo_[i].y;
+  std::nth_element(xs.begin(), xs.begin() + static_cast<long>(n / 2), xs.begin() + static_cast<long>(n));
+  std::nth_element(ys.begin(), ys.begin() + static_cast<long>(n / 2), ys.begin() + static_cast<long>(n));
+  const Vec2 med{xs[n / 2], ys[n / 2]};
+  Vec2 sum{0, 0};
+  int k = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (norm(sub(look_odo_[i], med)) <= cfg_.landmark_agree_m) {
+      sum = add_scaled(sum, look_odo_[i], 1.0);
+      ++k;
+    }
+  if (k < cfg_.landmark_agree_n) return false;
+  mean_odo = {sum.x / k, sum.y / k};
+  return true;
 }
 
 bool Repeat::curb_seen_lately() const {

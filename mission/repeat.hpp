@@ -40,6 +40,8 @@ struct RepeatConfig {
   double curb_window_far_m = 2.5;    // the curb window's far edge ahead (perception's CurbWindowSpec)
   double bend_rad = 0.1;             // a turn at a node bigger than this is a bend the curb window can see past
   double landmark_gate_m = 0.6;      // a landmark fix further than this from the estimate is refused
+  int landmark_agree_n = 3;          // settled sightings of one look that must agree before a fix
+  double landmark_agree_m = 0.05;    // ... within this of their median (a stray sighting is left out)
   int landmark_retries = 3;          // new poses to look from (§2.4.2) before going on blind
   int landmark_frames = 10;          // frames per look, exposure included
   int blocked_wait_ms = 3000;        // blocked: wait, then look again
@@ -273,7 +275,10 @@ class Repeat {
   Pose2 backoff_from_;
   int rejected_run_ = 0;
   double last_rej_dth_ = 0, last_rej_dd_ = 0;
-  double sum_a_ = 0, sum_b_ = 0;
+  // One look's settled landmark sightings, in the odometry frame (the dog may still roll while it looks).
+  static constexpr std::size_t kMaxLookSightings = 16;
+  FixedVector<Vec2, kMaxLookSightings> look_odo_;
+  bool agreeing_sightings(Vec2& mean_odo) const;
   Vec2 detour_from_;
   std::int64_t phase_ms_ = 0;
 };

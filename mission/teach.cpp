@@ -486,8 +486,8 @@ MissionTick Teacher::step_landmark(std::int64_t now_ms, const Pose2& odo, const 
   }
   if (!add_node(vp, now_ms) || !add_node(lm, now_ms)) { fail(now_ms, "the route is full"); return t; }
   ++stats_.landmarks;
-  say("%s at (%.2f, %.2f) m from %d sightings at %d poses, spread %.3f m; look from (%.2f, %.2f) m, %.1f deg", hydrant ? "hydrant" : "light pole",
-      lm.pose.x_m, lm.pose.y_m, learned.observations, learned.positions, learned.spread_m, vp.pose.x_m, vp.pose.y_m, vp.pose.heading_rad / kDeg);
+  say("%s at (%.2f, %.2f) m from %d sightings (%d agreeing) at %d poses, spread %.3f m; look from (%.2f, %.2f) m, %.1f deg", hydrant ? "hydrant" : "light pole",
+      lm.pose.x_m, lm.pose.y_m, learned.observations, learned.agreeing, learned.positions, learned.spread_m, vp.pose.x_m, vp.pose.y_m, vp.pose.heading_rad / kDeg);
   finish_command();
   return t;
 }

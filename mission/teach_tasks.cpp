@@ -22,26 +22,50 @@ Vec2 to_global(const Pose2& p, const Vec2& v) {
 }
 }  // namespace
 
-bool learn_landmark(std::span<const LandmarkObservation> obs, LearnedLandmark& out, std::string& why, double same_m) {
+bool learn_landmark(std::span<const LandmarkObservation> obs, LearnedLandmark& out, std::string& why, double same_m, double agree_m) {
   if (obs.empty()) {
     why = "no landmark observations";
     return false;
   }
+  // Eq 3.9's mean, over the observations that agree with their median (within agree_m): a stray one
+  // (a person passing behind the pole, a reflection) moves a plain mean of eight by an eighth of its
+  // error, and every fix at this landmark after it (default variant 1007's last pole: eight sightings
+  // with a spread of 0.18 m; its fix moved the dog 11 cm, arriving 8.8 cm off, 1.3 cm without fixes).
+  // Fewer than half agreeing: the mean of all, and the spread tells the trainer.
+  constexpr std::size_t kMaxObs = 256;
+  const std::size_t n_all = std::min(obs.size(), kMaxObs);
+  std::array<double, kMaxObs> xs{}, ys{};
+  for (std::size_t i = 0; i < n_all; ++i) {
+    const Vec2 g = to_global(obs[i].vehicle_gcs, obs[i].landmark_v);
+    xs[i] = g.x;
+    ys[i] = g.y;
+  }
+  std::array<double, kMaxObs> sx_sorted = xs, sy_sorted = ys;
+  std::nth_element(sx_sorted.begin(), sx_sorted.begin() + static_cast<long>(n_all / 2), sx_sorted.begin() + static_cast<long>(n_all));
+  std::nth_element(sy_sorted.begin(), sy_sorted.begin() + static_cast<long>(n_all / 2), sy_sorted.begin() + static_cast<long>(n_all));
+  const Vec2 med{sx_sorted[n_all / 2], sy_sorted[n_all / 2]};
   double sx = 0, sy = 0;
-  for (const LandmarkObservation& o : obs) {
-    const Vec2 g = to_global(o.vehicle_gcs, o.landmark_v);
-    sx += g.x;
-    sy += g.y;
+  int kept = 0;
+  for (std::size_t i = 0; i < n_all; ++i)
+    if (std::hypot(xs[i] - med.x, ys[i] - med.y) <= agree_m) {
+      sx += xs[i];
+      sy += ys[i];
+      ++kept;
+    }
+  if (2 * kept < static_cast<int>(n_all)) {
+    sx = sy = 0;
+    for (std::size_t i = 0; i < n_all; ++i) {
+      sx += xs[i];
+      sy += ys[i];
+    }
+    kept = static_cast<int>(n_all);
   }
-  const double n = static_cast<double>(obs.size());
-  out.position_gcs = {sx / n, sy / n};
+  out.position_gcs = {sx / kept, sy / kept};
   double e2 = 0;
-  for (const LandmarkObservation& o : obs) {
-    const Vec2 g = to_global(o.vehicle_gcs, o.landmark_v);
-    e2 += (g.x - out.position_gcs.x) * (g.x - out.position_gcs.x) + (g.y - out.position_gcs.y) * (g.y - out.position_gcs.y);
-  }
-  out.spread_m = std::sqrt(e2 / n);
+  for (std::size_t i = 0; i < n_all; ++i) e2 += (xs[i] - out.position_gcs.x) * (xs[i] - out.position_gcs.x) + (ys[i] - out.position_gcs.y) * (ys[i] - out.position_gcs.y);
+  out.spread_m = std::sqrt(e2 / static_cast<double>(n_all));
   out.observations = static_cast<int>(obs.size());
+  out.agreeing = kept;
   // Step 9: the recorded vehicle position nearest the landmark.
   std::size_t best = 0;
   double best_d = 1e300;

@@ -17,15 +17,18 @@ struct LandmarkObservation {
 };
 
 struct LearnedLandmark {
-  Vec2 position_gcs;     // eq 3.9: the mean of all observations
+  Vec2 position_gcs;     // eq 3.9: the mean of the observations that agree with their median
   Pose2 vehicle_pose;    // Step 9-10: the recorded position nearest the landmark, the median orientation there
-  double spread_m = 0;   // RMS distance of the observations from the mean (the trainer sees it)
+  double spread_m = 0;   // RMS distance of all observations from the position (the trainer sees it)
   int observations = 0, positions = 0;
+  int agreeing = 0;      // observations within agree_m of their median (all of them when under half agree)
 };
 
 // Positions within same_position_m of each other count as one vehicle position (several orientations
-// and images there). False with a reason when there are no observations.
-bool learn_landmark(std::span<const LandmarkObservation> obs, LearnedLandmark& out, std::string& why, double same_position_m = 0.05);
+// and images there). Observations farther than agree_m from the median position are left out of the
+// mean unless fewer than half agree. False with a reason when there are no observations.
+bool learn_landmark(std::span<const LandmarkObservation> obs, LearnedLandmark& out, std::string& why, double same_position_m = 0.05,
+                    double agree_m = 0.05);
 
 struct ClickedPair {
   double col_a_px = 0, row_a_px = 0;  // the point in Mirror A

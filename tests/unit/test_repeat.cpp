@@ -106,6 +106,9 @@ struct Truth {
   double scale_err = 0.005;        // odometry distance reads 0.5 % long (the wheel error)
   double drift_rad_per_m = 0.002;  // and turns 0.11 deg per metre it should not
   bool landmark_visible = true;
+  int landmark_stray_every = 0;         // every k-th landmark sighting is a stray one, this far off (vehicle frame)
+  Vec2 landmark_stray_v{0.25, 0.13};
+  mutable int landmark_sightings = 0;  // counted by the (const) detector model
   bool box = false;
   Vec2 box_c{6.0, 0.0};
   double box_r = 0.25;
@@ -188,6 +191,7 @@ struct Truth {
     if (req.landmark != LandmarkKind::none && landmark_visible) {
       r.landmark_found = true;
       r.landmark_v = to_vehicle(pose, {11.7, 0.72});
+      if (landmark_stray_every > 0 && ++landmark_sightings % landmark_stray_every == 0) r.landmark_v = {r.landmark_v.x + landmark_stray_v.x, r.landmark_v.y + landmark_stray_v.y};
     }
     if (req.obstacle && box && camera_sees_box) {
       const Vec2 c = to_vehicle(pose, box_c);
@@ -291,6 +295,33 @@ TEST(Repeat, ArrivesAtTheTaughtEndDespiteOdometryErrorsAndFixesItsPosition) {
   EXPECT_GT(t.min_curb, route.dist1_m - 0.05);
   // Odometry alone (0.5 % long, turning 0.11 deg per metre) ends far from where the dog is.
   EXPECT_GT(std::hypot(t.odo.x_m - t.pose.x_m, t.odo.y_m - t.pose.y_m), 0.3);
+}
+
+// Every second sighting of the hydrant is a stray one, 0.25 m farther and 0.13 m aside (a person passing
+// behind it, a reflection): the fix takes the sightings that agree, not the mean of the first two. Against
+// the fix without strays: the rule of the first two (agree_n 2, any spread) moves it by half the offset.
+TEST(Repeat, AStrayLandmarkSightingDoesNotMoveTheFix) {
+  const Route route = straight_route();
+  const auto fixed_at = [&](int stray_every, int agree_n, double agree_m) {
+    RepeatConfig cfg;
+    cfg.landmark_agree_n = agree_n;
+    cfg.landmark_agree_m = agree_m;
+    Repeat rep(cfg);
+    start(rep, route);
+    Truth t;
+    t.landmark_stray_every = stray_every;
+    EXPECT_TRUE(drive(rep, t).arrived);
+    EXPECT_EQ(rep.stats().landmark_fixes, 1);
+    for (const MissionEvent& e : rep.log().events)
+      if (e.kind == EventKind::position_fix) return Vec2{e.after.x_m, e.after.y_m};
+    return Vec2{1e9, 1e9};
+  };
+  const RepeatConfig defaults;
+  const Vec2 clean = fixed_at(0, defaults.landmark_agree_n, defaults.landmark_agree_m);
+  const Vec2 agreeing = fixed_at(2, defaults.landmark_agree_n, defaults.landmark_agree_m);
+  const Vec2 first_two = fixed_at(2, 2, 1e9);
+  EXPECT_LT(std::hypot(agreeing.x - clean.x, agreeing.y - clean.y), 0.01);
+  EXPECT_GT(std::hypot(first_two.x - clean.x, first_two.y - clean.y), 0.1);
 }
 
 TEST(Repeat, WithoutLandmarksTheAlongTrackErrorOfOdometryRemains) {

@@ -50,6 +50,40 @@ TEST(TeachTasks, LandmarkIsTheMeanAndThePoseTheNearestWithTheMedianHeading) {
   EXPECT_FALSE(why.empty());
 }
 
+// Two of eight sightings are strays (taken while the dog turned: 0.4 m and 0.25 m off): the position is
+// the mean of the six that agree, and the spread still shows the trainer the strays. Under half agreeing,
+// the mean of all.
+TEST(TeachTasks, StraySightingsAreLeftOutOfTheLandmarkPosition) {
+  const Vec2 pole{20.0, 1.0};
+  std::vector<mission::LandmarkObservation> obs;
+  for (int k = 0; k < 8; ++k) {
+    const Pose2 p{18.3, 0.1, -0.1 + 0.03 * k};
+    Vec2 l = truth_to_vehicle(p, pole);
+    l.x += 0.004 * ((k % 3) - 1);
+    if (k == 3) l.x += 0.4;
+    if (k == 6) { l.x += 0.2; l.y += 0.15; }
+    obs.push_back({p, l});
+  }
+  mission::LearnedLandmark out;
+  std::string why;
+  ASSERT_TRUE(mission::learn_landmark(obs, out, why)) << why;
+  EXPECT_EQ(out.agreeing, 6);
+  EXPECT_NEAR(out.position_gcs.x, 20.0, 0.005);
+  EXPECT_NEAR(out.position_gcs.y, 1.0, 0.005);
+  EXPECT_GT(out.spread_m, 0.1);
+  // Every sighting at its own place (none within 5 cm of the median of the others): all count.
+  std::vector<mission::LandmarkObservation> scattered;
+  for (int k = 0; k < 5; ++k) {
+    const Pose2 p{18.3, 0.1, 0};
+    Vec2 l = truth_to_vehicle(p, pole);
+    l.x += 0.2 * (k - 2);
+    scattered.push_back({p, l});
+  }
+  ASSERT_TRUE(mission::learn_landmark(scattered, out, why)) << why;
+  EXPECT_EQ(out.agreeing, 5);
+  EXPECT_NEAR(out.position_gcs.x, 20.0, 1e-9);
+}
+
 TEST(TeachTasks, FixedObstacleFromClickedPairs) {
   const vision::PanoCalibration cal = test::synthetic_calibration(4.0);
   // Points on a sewer cover's handle, 1.6 m ahead and 0.4 m left, a few cm up; the dog at (20, 1, 0.3 rad).
