@@ -75,6 +75,7 @@ bool Repeat::begin(const Route& route, std::string& why) {
   touch_group_.clear();
   near_stop_ms_ = close_wait_ms_ = -1;
   curb_fix_valid_ = sighted_curb_valid_ = false;
+  driven_since_fix_m_ = 0;
   last_seen_ms_ = -1;
   last_seen_moving_ = stepping_back_ = stepped_back_ = stopped_on_detour_ = curb_barred_ = false;
   first_sight_ms_ = -1;
@@ -754,6 +755,9 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
 
 MissionTick Repeat::step(std::int64_t now_ms, const Pose2& odometry, const PerceptionResult* fresh) {
   MissionTick t;
+  // The distance driven (not the displacement: the odometry's along-track error grows with it); a jump
+  // of a metre in one tick is no drive (the first tick after start-up).
+  if (const double step_m = std::hypot(odometry.x_m - odo_.x_m, odometry.y_m - odo_.y_m); step_m < 1.0) driven_since_fix_m_ += step_m;
   odo_ = odometry;
   now_ms_ = now_ms;
   if (!route_) return t;
@@ -1177,7 +1181,9 @@ MissionTick Repeat::step(std::int64_t now_ms, const Pose2& odometry, const Perce
         if (agreeing_sightings(l_odo)) {
           const Vec2 l = to_vehicle(odometry, l_odo);
           const Vec2 p = position_from_landmark(pos_of(lm.pose), l, est.heading_rad);  // eq 4.2
-          if (norm(sub(p, pos_of(est))) <= cfg_.landmark_gate_m) {
+          const double gate_m = std::min(cfg_.landmark_gate_m, cfg_.landmark_gate_base_m + cfg_.landmark_gate_per_m * driven_since_fix_m_);
+          if (norm(sub(p, pos_of(est))) <= gate_m) {
+            driven_since_fix_m_ = 0;
             Pose2 fixed = est;
             fixed.x_m = p.x;
             fixed.y_m = p.y;

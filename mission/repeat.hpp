@@ -40,6 +40,11 @@ struct RepeatConfig {
   double curb_window_far_m = 2.5;    // the curb window's far edge ahead (perception's CurbWindowSpec)
   double bend_rad = 0.1;             // a turn at a node bigger than this is a bend the curb window can see past
   double landmark_gate_m = 0.6;      // a landmark fix further than this from the estimate is refused
+  // ... and one further than base + per_m x the distance driven since the last fix (more than odometry
+  // drifts there) is looked at again from a turned pose: standing still, a wrong detection repeats in
+  // every frame, so agreeing sightings alone do not prove it.
+  double landmark_gate_base_m = 0.08;
+  double landmark_gate_per_m = 0.01;
   int landmark_agree_n = 3;          // settled sightings of one look that must agree before a fix
   double landmark_agree_m = 0.05;    // ... within this of their median (a stray sighting is left out)
   int landmark_retries = 3;          // new poses to look from (§2.4.2) before going on blind
@@ -278,6 +283,7 @@ class Repeat {
   // One look's settled landmark sightings, in the odometry frame (the dog may still roll while it looks).
   static constexpr std::size_t kMaxLookSightings = 16;
   FixedVector<Vec2, kMaxLookSightings> look_odo_;
+  double driven_since_fix_m_ = 0;  // odometry path length since the last landmark fix (or the start)
   bool agreeing_sightings(Vec2& mean_odo) const;
   Vec2 detour_from_;
   std::int64_t phase_ms_ = 0;

@@ -324,6 +324,30 @@ TEST(Repeat, AStrayLandmarkSightingDoesNotMoveTheFix) {
   EXPECT_GT(std::hypot(first_two.x - clean.x, first_two.y - clean.y), 0.1);
 }
 
+// Every sighting of the hydrant is off by the same 0.25 m along and 0.13 m aside (a wrong detection that
+// repeats in every frame while the dog stands): more than odometry drifts over the 12 m to it, so it is
+// looked at again from turned poses and then reported missed, not taken. With the gate as wide as the
+// old one (0.6 m), it is taken.
+TEST(Repeat, AFixFurtherThanTheOdometryDriftsIsLookedAtAgainNotTaken) {
+  const Route route = straight_route();
+  struct Case {
+    double gate_per_m;
+    int fixes, missed;
+  };
+  for (const Case c : {Case{RepeatConfig{}.landmark_gate_per_m, 0, 1}, Case{1.0, 1, 0}}) {
+    SCOPED_TRACE(c.gate_per_m);
+    RepeatConfig cfg;
+    cfg.landmark_gate_per_m = c.gate_per_m;
+    Repeat rep(cfg);
+    start(rep, route);
+    Truth t;
+    t.landmark_stray_every = 1;
+    ASSERT_TRUE(drive(rep, t).arrived);
+    EXPECT_EQ(rep.stats().landmark_fixes, c.fixes);
+    EXPECT_EQ(rep.stats().landmarks_missed, c.missed);
+  }
+}
+
 TEST(Repeat, WithoutLandmarksTheAlongTrackErrorOfOdometryRemains) {
   const Route route = straight_route();
   RepeatConfig cfg;
