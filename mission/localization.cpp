@@ -1,6 +1,9 @@
 // Eqs 4.1 and 4.2, derived.
 #include "localization.hpp"
 
+#include <algorithm>
+#include <array>
+#include <cassert>
 #include <cmath>
 
 namespace gd::mission {
@@ -14,6 +17,28 @@ double wrap_angle(double a) {
 
 double heading_from_curb(double taught_heading, double taught_curb, double measured_curb) {
   return wrap_angle(taught_heading - (measured_curb - taught_curb));
+}
+
+int agreeing_mean(std::span<const Vec2> pts, double agree_m, Vec2& mean) {
+  constexpr std::size_t kMax = 256;
+  assert(pts.size() <= kMax);
+  const std::size_t n = std::min(pts.size(), kMax);
+  if (n == 0) return 0;
+  std::array<double, kMax> xs{}, ys{};
+  for (std::size_t i = 0; i < n; ++i) xs[i] = pts[i].x, ys[i] = pts[i].y;
+  std::nth_element(xs.begin(), xs.begin() + static_cast<long>(n / 2), xs.begin() + static_cast<long>(n));
+  std::nth_element(ys.begin(), ys.begin() + static_cast<long>(n / 2), ys.begin() + static_cast<long>(n));
+  const double mx = xs[n / 2], my = ys[n / 2];
+  double sx = 0, sy = 0;
+  int k = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (std::hypot(pts[i].x - mx, pts[i].y - my) <= agree_m) {
+      sx += pts[i].x;
+      sy += pts[i].y;
+      ++k;
+    }
+  if (k > 0) mean = {sx / k, sy / k};
+  return k;
 }
 
 Vec2 position_from_landmark(const Vec2& c, const Vec2& l, double h) {

@@ -2,6 +2,8 @@
 // position from a landmark whose map position is known (eq 4.2). Both equations are derived here in our
 // frames (vehicle x forward, y left; GCS counter-clockwise); docs/mission.md shows the thesis's typos.
 #pragma once
+#include <span>
+
 #include "path_map.hpp"
 
 namespace gd::mission {
@@ -27,6 +29,9 @@ double heading_from_curb(double taught_heading_rad, double taught_curb_angle_rad
 // A landmark at map position c_gcs, measured at l_v in the vehicle frame, with the vehicle's true
 // heading h: the vehicle is at c - R(h) l (eq 4.2).
 Vec2 position_from_landmark(const Vec2& c_gcs, const Vec2& l_v, double heading_rad);
+// The points within agree_m of the points' component-wise median: their mean into `mean`, their number
+// returned (0 for no points). A stray landmark sighting is left out so, in teaching and in a fix.
+int agreeing_mean(std::span<const Vec2> pts, double agree_m, Vec2& mean);
 
 // Wraps an angle to (-pi, pi].
 double wrap_angle(double a_rad);

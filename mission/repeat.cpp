@@ -1264,22 +1264,10 @@ double Repeat::sighted_room_m(const Pose2& est, const Vec2& p) const {
 }
 
 bool Repeat::agreeing_sightings(Vec2& mean_odo) const {
-  const std::size_t n = look_odo_.size();
-  if (n < static_cast<std::size_t>(cfg_.landmark_agree_n)) return false;
-  std::array<double, kMaxLookSightings> xs{}, ys{};
-  for (std::size_t i = 0; i < n; ++i) xs[i] = look_odo_[i].x, ys[i] = look_odo_[i].y;
-  std::nth_element(xs.begin(), xs.begin() + static_cast<long>(n / 2), xs.begin() + static_cast<long>(n));
-  std::nth_element(ys.begin(), ys.begin() + static_cast<long>(n / 2), ys.begin() + static_cast<long>(n));
-  const Vec2 med{xs[n / 2], ys[n / 2]};
-  Vec2 sum{0, 0};
-  int k = 0;
-  for (std::size_t i = 0; i < n; ++i)
-    if (norm(sub(look_odo_[i], med)) <= cfg_.landmark_agree_m) {
-      sum = add_scaled(sum, look_odo_[i], 1.0);
-      ++k;
-    }
-  if (k < cfg_.landmark_agree_n) return false;
-  mean_odo = {sum.x / k, sum.y / k};
+  if (look_odo_.size() < static_cast<std::size_t>(cfg_.landmark_agree_n)) return false;
+  Vec2 m;
+  if (agreeing_mean(std::span<const Vec2>(look_odo_.begin(), look_odo_.size()), cfg_.landmark_agree_m, m) < cfg_.landmark_agree_n) return false;
+  mean_odo = m;
   return true;
 }
 

@@ -34,35 +34,21 @@ bool learn_landmark(std::span<const LandmarkObservation> obs, LearnedLandmark& o
   // Fewer than half agreeing: the mean of all, and the spread tells the trainer.
   constexpr std::size_t kMaxObs = 256;
   const std::size_t n_all = std::min(obs.size(), kMaxObs);
-  std::array<double, kMaxObs> xs{}, ys{};
-  for (std::size_t i = 0; i < n_all; ++i) {
-    const Vec2 g = to_global(obs[i].vehicle_gcs, obs[i].landmark_v);
-    xs[i] = g.x;
-    ys[i] = g.y;
-  }
-  std::array<double, kMaxObs> sx_sorted = xs, sy_sorted = ys;
-  std::nth_element(sx_sorted.begin(), sx_sorted.begin() + static_cast<long>(n_all / 2), sx_sorted.begin() + static_cast<long>(n_all));
-  std::nth_element(sy_sorted.begin(), sy_sorted.begin() + static_cast<long>(n_all / 2), sy_sorted.begin() + static_cast<long>(n_all));
-  const Vec2 med{sx_sorted[n_all / 2], sy_sorted[n_all / 2]};
-  double sx = 0, sy = 0;
-  int kept = 0;
-  for (std::size_t i = 0; i < n_all; ++i)
-    if (std::hypot(xs[i] - med.x, ys[i] - med.y) <= agree_m) {
-      sx += xs[i];
-      sy += ys[i];
-      ++kept;
-    }
+  std::array<Vec2, kMaxObs> g{};
+  for (std::size_t i = 0; i < n_all; ++i) g[i] = to_global(obs[i].vehicle_gcs, obs[i].landmark_v);
+  const std::span<const Vec2> pts(g.data(), n_all);
+  int kept = agreeing_mean(pts, agree_m, out.position_gcs);
   if (2 * kept < static_cast<int>(n_all)) {
-    sx = sy = 0;
-    for (std::size_t i = 0; i < n_all; ++i) {
-      sx += xs[i];
-      sy += ys[i];
+    double sx = 0, sy = 0;
+    for (const Vec2& q : pts) {
+      sx += q.x;
+      sy += q.y;
     }
     kept = static_cast<int>(n_all);
+    out.position_gcs = {sx / kept, sy / kept};
   }
-  out.position_gcs = {sx / kept, sy / kept};
   double e2 = 0;
-  for (std::size_t i = 0; i < n_all; ++i) e2 += (xs[i] - out.position_gcs.x) * (xs[i] - out.position_gcs.x) + (ys[i] - out.position_gcs.y) * (ys[i] - out.position_gcs.y);
+  for (const Vec2& q : pts) e2 += (q.x - out.position_gcs.x) * (q.x - out.position_gcs.x) + (q.y - out.position_gcs.y) * (q.y - out.position_gcs.y);
   out.spread_m = std::sqrt(e2 / static_cast<double>(n_all));
   out.observations = static_cast<int>(obs.size());
   out.agreeing = kept;
