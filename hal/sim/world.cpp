@@ -431,6 +431,14 @@ void World::set_time(double t_s) {
           }
           ped_side_m_[i] = std::min(0.9, ped_side_m_[i] + 0.5 * dt);
         }
+        // Still kept waiting after stepping aside (the dog stands in a passage too narrow for both):
+        // gives up and walks back the way it came. Its ping-pong path folds at 2 x total, so the walked
+        // distance mirrored in that fold is the same place with the direction reversed.
+        if (ped_wait_s_[i] > 8.0 && total > 0) {
+          const double d = std::fmod(ped_walked_m_[i], 2 * total);
+          ped_walked_m_[i] += 2 * total - 2 * d;
+          ped_wait_s_[i] = 0;
+        }
       }
     }
     Vec2 pos = where(ped_walked_m_[i]);
