@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <limits>
+#include <span>
 
 #include "omni_geometry.hpp"
 
@@ -50,7 +52,9 @@ namespace {
 // 0.3 + 0.3 lat beyond the line (the top's inner and outer edges); A's samples are 3x3 means, B's single
 // pixels (about three times coarser on the ground). A row counts as raised when the best shift of B's
 // profile is inward by at least half that (and one sample) and fits clearly better than none. Rows without contrast
-// (a uniform band) say nothing; no such rows: 0.
+// (a uniform band) say nothing; no such rows: 0. Only the line's own rows count (row_lat within tol of
+// it): beside a gap's end the curb's rows are raised, but their boundary is the curb's, not the line's
+// drawn along the gap's sidewalk edge, and must not vouch for it.
 constexpr int kMaxProfile = CurbGrid::kCols;
 constexpr int kMinShift = -8, kMaxShift = 3;
 int mean3x3(const RgbView& img, std::int32_t i) {
@@ -66,12 +70,14 @@ int intensity_at(const RgbView& img, std::int32_t i) {
   const std::uint8_t* q = img.at(i % img.width_px, i / img.width_px);
   return (q[0] + q[1] + q[2]) / 3;
 }
-double step_share(const RgbView& img, const CurbGrid& g, double a, double b) {
+double step_share(const RgbView& img, const CurbGrid& g, double a, double b, std::span<const float> row_lat, double tol) {
   const CurbWindowSpec& sp = g.spec();
   std::array<int, kMaxProfile> pa{}, pb{};
   int rows = 0, raised = 0;
   for (int r = 0; r < g.rows(); ++r) {
     const double x = sp.x0_m + r * sp.dx_m, lat = a * x + b;
+    // NaN fails the comparison: a row without a boundary is not the line's either.
+    if (!(std::abs(row_lat[static_cast<std::size_t>(r)] - lat) <= tol)) continue;
     const int c_line = static_cast<int>(std::lround((lat - sp.lat0_m) / sp.dlat_m));
     if (c_line < 0 || c_line >= g.cols()) continue;
     const int c0 = c_line + static_cast<int>(std::lround(0.05 * lat / sp.dlat_m));
@@ -163,6 +169,96 @@ bool fit_line(const float* x, const float* y, int n, double tol, double min_dist
 }
 }  // namespace
 
+namespace {
+// The gray curb's height check of the best line (res), written into res.step_share. Where the best
+// fit's boundary jumps (boundary_jump_m) the rows are split into stretches. Beside a gap's end (the
+// gap's sidewalk edge near, the curb's inner line 0.15 m nearer far) the best line may bridge the
+// two (a line 1.26 m out at the dog and 5 deg off, beside a curb 1 m out), and then neither part alone
+// is a good line either (the curb's end distorts its short stretch: 3.7 deg off): no curb. Otherwise
+// the longest stretch's line, with every boundary row on it, replaces res and is height-checked with
+// only its own rows (a real curb's boundary jumps where something stands in front of a stretch of it,
+// or the boundary strays for a few rows). False: no raised line.
+bool check_gray_height(const RgbView& img, const CurbGrid& g, const CurbParams& p, CurbScratch& s, CurbResult& res) {
+  const CurbWindowSpec& sp = g.spec();
+  const int rows = g.rows();
+  // The rows that have a boundary, in order; s.px / s.py are free (the levels are done).
+  std::array<std::int16_t, CurbGrid::kRows> at{};
+  int n = 0;
+  for (int r = 0; r < rows; ++r)
+    if (!std::isnan(s.best_row_lat[static_cast<std::size_t>(r)])) at[static_cast<std::size_t>(n++)] = static_cast<std::int16_t>(r);
+  constexpr int kSide = 5;
+  auto median_of = [&](int from, int to) {  // boundary medians over at[from..to)
+    std::array<float, kSide> v{};
+    int m = 0;
+    for (int k = std::max(0, from); k < std::min(n, to); ++k) v[static_cast<std::size_t>(m++)] = s.best_row_lat[static_cast<std::size_t>(at[static_cast<std::size_t>(k)])];
+    for (int i = 1; i < m; ++i)  // insertion sort of at most kSide values
+      for (int j = i; j > 0 && v[static_cast<std::size_t>(j)] < v[static_cast<std::size_t>(j - 1)]; --j) std::swap(v[static_cast<std::size_t>(j)], v[static_cast<std::size_t>(j - 1)]);
+    return m ? v[static_cast<std::size_t>(m / 2)] : std::numeric_limits<float>::quiet_NaN();
+  };
+  // Stretch boundaries: indices into at[] where a new stretch begins (at most one per kSide rows).
+  std::array<int, CurbGrid::kRows + 1> cut{};
+  int n_cut = 0;
+  cut[static_cast<std::size_t>(n_cut++)] = 0;
+  for (int k = kSide; k + kSide <= n; ++k) {
+    if (k - cut[static_cast<std::size_t>(n_cut - 1)] < kSide) continue;
+    if (std::abs(median_of(k, k + kSide) - median_of(k - kSide, k)) > p.boundary_jump_m) cut[static_cast<std::size_t>(n_cut++)] = k;
+  }
+  cut[static_cast<std::size_t>(n_cut)] = n;
+  if (n_cut == 1) {
+    res.step_share = static_cast<float>(step_share(img, g, res.slope, res.offset_m, s.best_row_lat, p.inlier_m));
+    return res.step_share >= p.step_min_share;
+  }
+  res.step_share = 0;
+  int pick = 0;
+  for (int c = 1; c < n_cut; ++c)
+    if (cut[static_cast<std::size_t>(c + 1)] - cut[static_cast<std::size_t>(c)] > cut[static_cast<std::size_t>(pick + 1)] - cut[static_cast<std::size_t>(pick)]) pick = c;
+  const int k0 = cut[static_cast<std::size_t>(pick)], k1 = cut[static_cast<std::size_t>(pick + 1)];
+  if (k1 - k0 < p.min_points) return false;
+  // The longest stretch's own line, then every boundary row on it (the curb on both sides of what
+  // stood in front of it), fitted again.
+  int m = 0;
+  for (int k = k0; k < k1; ++k) {
+    const int r = at[static_cast<std::size_t>(k)];
+    s.px[static_cast<std::size_t>(m)] = static_cast<float>(sp.x0_m + r * sp.dx_m);
+    s.py[static_cast<std::size_t>(m)] = s.best_row_lat[static_cast<std::size_t>(r)];
+    ++m;
+  }
+  double a = 0, b = 0, rms = 0, span = 0;
+  int inl = 0;
+  if (!fit_line(s.px.data(), s.py.data(), m, p.inlier_m, p.min_distance_m, a, b, rms, inl, span)) return false;
+  // Grown: the rows on the line, the line fitted to them again (a short stretch's slope is off enough
+  // to miss the far rows of the same curb), three times.
+  std::array<float, CurbGrid::kRows> lat{};
+  for (int round = 0; round < 3; ++round) {
+    lat.fill(std::numeric_limits<float>::quiet_NaN());
+    m = 0;
+    for (int k = 0; k < n; ++k) {
+      const int r = at[static_cast<std::size_t>(k)];
+      const float x = static_cast<float>(sp.x0_m + r * sp.dx_m), y = s.best_row_lat[static_cast<std::size_t>(r)];
+      if (!(std::abs(y - (a * x + b)) < p.inlier_m)) continue;
+      s.px[static_cast<std::size_t>(m)] = x;
+      s.py[static_cast<std::size_t>(m)] = lat[static_cast<std::size_t>(r)] = y;
+      ++m;
+    }
+    if (!fit_line(s.px.data(), s.py.data(), m, p.inlier_m, p.min_distance_m, a, b, rms, inl, span)) return false;
+  }
+  // A line bridging two stretches holds more rows than either stretch's own: the window sees two
+  // things (measured: real curbs' longest-stretch line holds as many rows as the best line, within a
+  // few; beside a gap's end 32 against the bridge's 42).
+  if (10 * inl < 9 * res.inliers) return false;
+  if (inl < p.min_points || span < p.min_span_m) return false;
+  const double share = step_share(img, g, a, b, lat, p.inlier_m);
+  if (share < p.step_min_share) return false;
+  res.slope = a;
+  res.offset_m = b;
+  res.rms_m = rms;
+  res.points = m;
+  res.inliers = inl;
+  res.step_share = static_cast<float>(share);
+  return true;
+}
+}  // namespace
+
 CurbResult detect_curb(const RgbView& img, const CurbGrid& g, const CurbParams& p, CurbScratch& s) {
   CurbResult res;
   if (g.rows() == 0 || img.width_px != g.width_px() || img.height_px != g.height_px()) { res.status = DetectionStatus::fail(Reason::not_in_window); return res; }
@@ -233,6 +329,7 @@ CurbResult detect_curb(const RgbView& img, const CurbGrid& g, const CurbParams& 
     const int hi = vary_max ? std::max(1, static_cast<int>(std::lround(bound * 255))) : static_cast<int>(std::lround(upper * 255));
     if (hi < lo) continue;
     int n = 0;
+    s.row_lat.fill(std::numeric_limits<float>::quiet_NaN());
     for (int r = 0; r < rows; ++r) {
       const std::uint8_t* row = s.s8.data() + static_cast<std::size_t>(r) * CurbGrid::kCols;
       const std::uint8_t* irow = s.i8.data() + static_cast<std::size_t>(r) * CurbGrid::kCols;
@@ -254,6 +351,7 @@ CurbResult detect_curb(const RgbView& img, const CurbGrid& g, const CurbParams& 
           }
           s.px[n] = static_cast<float>(g.spec().x0_m + r * g.spec().dx_m);
           s.py[n] = static_cast<float>(g.spec().lat0_m + (c0 - 0.5) * g.spec().dlat_m);
+          s.row_lat[static_cast<std::size_t>(r)] = s.py[n];
           ++n;
           break;
         }
@@ -276,13 +374,11 @@ CurbResult detect_curb(const RgbView& img, const CurbGrid& g, const CurbParams& 
       res.inliers = inl;
       res.s_bound = bound;
       best_inliers = inl;
+      s.best_row_lat = s.row_lat;
     }
   }
   if (!any) { res.status = DetectionStatus::fail(why); return res; }
-  if (p.color.any_hue && p.step_min_share > 0) {
-    res.step_share = static_cast<float>(step_share(img, g, res.slope, res.offset_m));
-    if (res.step_share < p.step_min_share) { res.status = DetectionStatus::fail(Reason::too_few_points); return res; }
-  }
+  if (p.color.any_hue && p.step_min_share > 0 && !check_gray_height(img, g, p, s, res)) { res.status = DetectionStatus::fail(Reason::too_few_points); return res; }
   // Back to the vehicle frame: y = side * (a x + b).
   res.heading_rad = std::atan(g.spec().side * res.slope);
   res.distance_m = std::abs(res.offset_m) / std::sqrt(1 + res.slope * res.slope);

@@ -63,6 +63,10 @@ struct CurbParams {
   // the top, Mirror B still the face; then A the road, B the top), on flat ground the same. Below this
   // share of rows with such a step the line is the sidewalk's edge, not a curb. 0: not checked.
   double step_min_share = 0.08;
+  // A gray curb's boundary that jumps by more than this between neighbouring stretches of rows (the
+  // medians of 5 rows either side) is two things: beside a gap's end, the gap's sidewalk edge and the
+  // curb 0.15 m nearer. Each stretch is then fitted and height-checked alone, the longest first.
+  double boundary_jump_m = 0.08;
 };
 
 struct CurbResult {
@@ -81,6 +85,9 @@ struct CurbScratch {
   std::array<std::uint8_t, CurbGrid::kRows * CurbGrid::kCols> s8{};
   std::array<std::uint8_t, CurbGrid::kRows * CurbGrid::kCols> i8{};  // mean intensity of the sample
   std::array<float, CurbGrid::kRows> px{}, py{};
+  // Per grid row, the boundary's lateral position at the level being scanned and at the best fit's
+  // (NaN: none in that row): the gray curb's height check reads only the rows of the line it checks.
+  std::array<float, CurbGrid::kRows> row_lat{}, best_row_lat{};
 };
 
 CurbResult detect_curb(const RgbView& img, const CurbGrid& grid, const CurbParams& p, CurbScratch& scratch);

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "omni_optics.hpp"
@@ -174,18 +175,19 @@ TEST_F(CurbLight, AHydrantsRadialEdgeIsNotTakenForTheCurb) {
 // them apart: Mirror B sees the raised top's edges nearer than Mirror A does, flat ground the same.
 class GrayCurb : public CurbLight {
  protected:
-  static sim::Scene gray_scene(bool gap) {
+  // gap_end_s: where the gap ends (arc length from x = -20; the window sees 0.9-2.5 m ahead, s 20.9-22.5).
+  static sim::Scene gray_scene(bool gap, double gap_end_s = 24.0, double gap_start_s = 18.5) {
     sim::Scene s;
     s.sidewalk.centerline_gcs = {{-20, 0}, {20, 0}};
     s.curb.color = {0.48f, 0.48f, 0.47f};
-    if (gap) s.curb.gaps_s_m.push_back({18.5, 24.0});  // over the whole window (0.9-2.5 m ahead)
+    if (gap) s.curb.gaps_s_m.push_back({gap_start_s, gap_end_s});  // 24: over the whole window
     s.light.sun_elevation_deg = 50;
     s.light.sun_azimuth_deg = 200;
     s.light.sun_irradiance = 1.0;
     return s;
   }
-  static vision::RgbView gray_street(bool gap) {
-    sim::Scene s = gray_scene(gap);
+  static vision::RgbView gray_street(bool gap, double gap_end_s = 24.0, double gap_start_s = 18.5) {
+    sim::Scene s = gray_scene(gap, gap_end_s, gap_start_s);
     sim::World world(s);
     renderer_->render(world, {0, 0, 0}, 10.0f, 4, rgb_);
     return {rgb_.data(), 1600, 1200, 4800};
@@ -267,6 +269,25 @@ TEST_F(GrayCurb, AGapIsNoCurbBecauseNothingStandsThere) {
   const vision::CurbResult colour_only = vision::detect_curb(img, *grid_, cp, *scratch_);
   ASSERT_TRUE(colour_only.status.found);
   EXPECT_NEAR(colour_only.distance_m, 1.15, 0.04);
+}
+
+// The dog beside a gap's end: the road seen through the gap over part of the window's rows, the curb
+// again in the farther ones (and the same beside a gap's start). The line the colour draws along the gap's sidewalk edge holds most rows; the
+// curb's rows beyond it are raised (its top), but they are not that line's rows: they must not vouch
+// for it (stress variant 1018 took such a line, 0.15 m beyond the curb line, for the curb). Either no
+// curb, or the curb where it is.
+TEST_F(GrayCurb, AGapEndingInTheWindowDoesNotLendTheCurbsHeightToTheGapsEdge) {
+  const vision::CurbParams cp = learned();
+  for (const auto& [start_s, end_s] : {std::pair{18.5, 21.6}, {18.5, 21.9}, {18.5, 22.2}, {21.6, 30.0}, {21.9, 30.0}}) {
+    const vision::RgbView img = gray_street(true, end_s, start_s);
+    const vision::CurbResult r = vision::detect_curb(img, *grid_, cp, *scratch_);
+    if (r.status.found) {
+      EXPECT_NEAR(r.distance_m, 1.0, 0.05) << "gap " << start_s - 20 << " to " << end_s - 20 << " m ahead: step share " << r.step_share;
+      EXPECT_NEAR(r.heading_rad, 0.0, 0.02);
+    }
+    std::printf("gap %.1f to %.1f m ahead: found %d at %.3f m, step share %.2f, inliers %d of %d\n", start_s - 20, end_s - 20, r.status.found, r.distance_m, r.step_share,
+                r.inliers, r.points);
+  }
 }
 
 }  // namespace
