@@ -27,6 +27,7 @@ void add_board_options(CLI::App* sub, DogOptions& o) {
   sub->add_option("--exposure-latency", o.board.exposure_latency_frames, "sim: frames until a new exposure shows")->capture_default_str();
   sub->add_option("--seed", o.board.seed, "sim: random seed (0 = the scene's)")->capture_default_str();
   sub->add_option("--odometry-scale", o.board.odometry_error_scale, "sim: multiply the scene's odometry errors")->capture_default_str();
+  sub->add_option("--wheel-scale", o.board.wheel_scale, "sim: both wheels' true diameter over the nominal (a tyre's pressure or load on the day), 0.9..1.1")->capture_default_str();
   sub->add_flag("--realtime", o.board.realtime, "sim: run on the wall clock instead of the stepped clock");
   sub->add_option("--press", o.board.presses, "sim: the user's button presses, e.g. stop@20.5 or go@3,select@9:2500 (s, hold ms)");
   sub->add_option("--unplug", o.board.unplug, "sim: pull a device and put it back, e.g. camera@30:5,serial@60:4 (at s, away s)");

@@ -431,6 +431,7 @@ struct EvalMissionOptions {
   int width_px = 1600;
   std::string out_dir = "out/eval_mission";
   bool keep = false;
+  double wheel_scale = 1.0;  // the repeat only: the wheels' diameter on the day against the teaching's
   bool only_taught = false;  // worlds whose teaching failed before count as failed, not taught again
 };
 
@@ -471,10 +472,14 @@ int eval_mission(const EvalMissionOptions& o) {
       }
       const std::string common = " --scene " + o.scene + " --variant " + std::to_string(variant) + " --width " + std::to_string(o.width_px) +
                                  " --calibration " + cal_path + " --state-dir " + (d / "state").string() + " --quiet";
-      const std::string rep_dir = (d / (o.no_landmarks ? "repeat_no_landmarks" : "repeat")).string();
+      char wheel[32];
+      std::snprintf(wheel, sizeof wheel, "%g", o.wheel_scale);
+      const std::string rep_dir =
+          (d / ((o.no_landmarks ? std::string("repeat_no_landmarks") : std::string("repeat")) + (o.wheel_scale != 1.0 ? std::string("_w") + wheel : std::string()))).string();
       std::string teach = exe + " teach" + common + " --no-dynamic --plan " + (d / "teach.plan").string() + " --out " + (d / "teach").string();
       std::string rep = exe + " run" + common + " --auto-go --route " + o.scene + " --out " + rep_dir;
       if (o.no_landmarks) rep += " --no-landmarks";
+      if (o.wheel_scale != 1.0) rep += std::string(" --wheel-scale ") + wheel;
       if (o.odometry_scale != 1.0) {
         teach += std::string(" --odometry-scale ") + scale;
         rep += std::string(" --odometry-scale ") + scale;
@@ -521,6 +526,7 @@ int eval_mission(const EvalMissionOptions& o) {
   out["seed"] = o.seed;
   out["use_landmarks"] = !o.no_landmarks;
   out["odometry_error_scale"] = o.odometry_scale;
+  out["wheel_scale"] = o.wheel_scale;
   int failed = 0, blocked = 0;
   for (int i = 0; i < o.runs; ++i) {
     const nlohmann::json& s = results[static_cast<std::size_t>(i)];
@@ -596,6 +602,7 @@ void add_mission_tools(CLI::App& app, CLI::App* eval, std::vector<std::pair<CLI:
     sub->add_flag("--no-landmarks", o->no_landmarks, "repeat without position fixes from landmarks");
     sub->add_option("--odometry-scale", o->odometry_scale, "odometry errors times this (2: twice the issue's)")->capture_default_str();
     sub->add_option("--jobs", o->jobs, "runs at once")->capture_default_str();
+    sub->add_option("--wheel-scale", o->wheel_scale, "the repeat's wheels' true diameter over the nominal (taught at 1: a tyre's pressure or load on the day)")->capture_default_str();
     sub->add_flag("--only-taught", o->only_taught, "repeat only the worlds an earlier evaluation in --out taught (others count as failed)");
     sub->add_option("--width", o->width_px, "camera width")->capture_default_str();
     sub->add_option("--out", o->out_dir, "work folder (one sub-folder per run)")->capture_default_str();

@@ -38,8 +38,8 @@ PioneerSim::PioneerSim(const World* world, BaseParams params, Odometry err, std:
   rot_decel_ = params_.rot_decel_deg_s2 * kDeg;
   // UMBmark: E_d = D_R / D_L with the mean diameter nominal; E_b = b_true / b_nominal.
   const double ed = err_.wheel_diameter_ratio;
-  left_diam_m_ = params_.wheel_diameter_m * 2.0 / (ed + 1.0);
-  right_diam_m_ = params_.wheel_diameter_m * 2.0 * ed / (ed + 1.0);
+  left_diam_m_ = params_.wheel_diameter_m * err_.mean_diameter_ratio * 2.0 / (ed + 1.0);
+  right_diam_m_ = params_.wheel_diameter_m * err_.mean_diameter_ratio * 2.0 * ed / (ed + 1.0);
   true_base_m_ = params_.wheelbase_m * err_.wheelbase_ratio;
 }
 

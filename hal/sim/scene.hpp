@@ -113,6 +113,7 @@ struct Odometry {  // UMBmark-style systematic errors plus random slip
   double wheel_diameter_ratio = 1.0;   // E_d = D_right / D_left (true)
   double wheelbase_ratio = 1.0;        // E_b = b_true / b_nominal
   double slip_sigma_per_sqrt_m = 0.0;  // std dev of each wheel's distance error after 1 m, metres
+  double mean_diameter_ratio = 1.0;    // the wheels' true mean diameter over the nominal (not UMBmark's: a scale)
 };
 
 struct Pose2 {

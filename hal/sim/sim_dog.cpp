@@ -34,6 +34,8 @@ Scene load_checked(const hal::BoardOptions& opt) {
   if (opt.no_dynamic) remove_dynamic(s);
   if (!(opt.odometry_error_scale >= 0 && opt.odometry_error_scale <= 100)) throw std::runtime_error("--odometry-scale must be in [0, 100]");
   scale_odometry_errors(s, opt.odometry_error_scale);
+  if (!(opt.wheel_scale >= 0.9 && opt.wheel_scale <= 1.1)) throw std::runtime_error("--wheel-scale must be in [0.9, 1.1]");
+  s.odometry.mean_diameter_ratio *= opt.wheel_scale;
   if (opt.seed != 0) s.seed = opt.seed;
   return s;
 }

@@ -37,6 +37,19 @@ TEST(Odometry, UnequalWheelDiametersBendTheTruePathAsPredicted) {
   EXPECT_NEAR(r.true_pose().heading_rad, kappa * s, 0.2 * kappa * s);
 }
 
+TEST(Odometry, LargerWheelsOnTheDayCarryTheBaseFartherThanItsOdometrySays) {
+  Odometry e;
+  e.mean_diameter_ratio = 1.01;  // both wheels 1 % larger than the nominal (a tyre's pressure, the load)
+  PioneerSim r(nullptr, BaseParams{}, e, 1, Pose2{});
+  std::int64_t t = 0;
+  drive_straight(r, t, 50);
+  const double s = r.odometry_pose().x_m;
+  EXPECT_GT(s, 49.0);
+  // Straight (equal wheels) and 1 % farther than the odometry's s.
+  EXPECT_NEAR(r.true_pose().x_m, 1.01 * s, 0.002 * s);
+  EXPECT_NEAR(r.true_pose().y_m, 0.0, 1e-6);
+}
+
 TEST(Odometry, WrongWheelbaseTurnsTheSquareAsPredicted) {
   // UMBmark: a 25 m square (100 m) with 90 deg turns measured by odometry.
   Odometry e;

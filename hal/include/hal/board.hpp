@@ -26,6 +26,7 @@ struct BoardOptions {
   std::uint64_t variant = 0;      // sim: a seeded variation of the scene's world (0: as written)
   bool no_dynamic = false;        // sim: without pedestrians and boxes (teaching on a clear day)
   double odometry_error_scale = 1.0;  // sim: the scene's (or variant's) odometry errors times this
+  double wheel_scale = 1.0;       // sim: both wheels' true diameter over the nominal (a tyre's pressure or load on the day)
   std::string unplug;             // sim: devices pulled and put back, "camera@30:5,serial@60:4" (at s, away s)
 };
 
