@@ -804,9 +804,14 @@ int run_dog(const DogOptions& o) {
   if (dog.trainer_moved && !fault) rc = 9;       // ... and starts over on this one
   if (log) {
     nlohmann::json ev = nlohmann::json::array();
-    for (const mission::MissionEvent& e : log->events)
+    for (const mission::MissionEvent& e : log->events) {
       ev.push_back({{"kind", mission::to_string(e.kind)}, {"t_s", e.t_ms * 1e-3}, {"before", pose_json(e.before)}, {"after", pose_json(e.after)},
                     {"point", {e.point.x, e.point.y}}, {"node", e.node}});
+      if (e.kind == mission::EventKind::blocked) {  // why no way around, per side (the engineer's question at a wait)
+        ev.back()["refused_away"] = mission::to_string(static_cast<mission::DetourRefusal>(e.refused_away));
+        ev.back()["refused_curb_side"] = mission::to_string(static_cast<mission::DetourRefusal>(e.refused_curb_side));
+      }
+    }
     j["events"] = ev;
     j["events_dropped"] = log->dropped;
   }

@@ -23,6 +23,8 @@ struct MissionEvent {
   Pose2 before, after;  // the estimate (route frame) before and after a fix; otherwise both the estimate
   Vec2 point;           // an obstacle, an avoidance node, a landmark
   int node = -1;        // route node index, when there is one
+  // blocked: why no way around was taken on each side (a DetourRefusal of repeat.hpp; 0: none or not tried)
+  std::uint8_t refused_away = 0, refused_curb_side = 0;
 };
 constexpr std::size_t kMaxEvents = 1024;
 

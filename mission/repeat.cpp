@@ -907,7 +907,7 @@ MissionTick Repeat::step(std::int64_t now_ms, const Pose2& odometry, const Perce
           t.fire = true;
           t.trigger = Trigger::obstacle;
           t.cue = Cue::blocked_waiting;
-          log_.add({EventKind::blocked, now_ms, e, e, g, -1});
+          log_.add({EventKind::blocked, now_ms, e, e, g, -1, static_cast<std::uint8_t>(refused_away_), static_cast<std::uint8_t>(refused_curb_)});
           break;
         }
         ow = remember_seen(e, *fresh, now_ms, moving);
@@ -936,7 +936,7 @@ MissionTick Repeat::step(std::int64_t now_ms, const Pose2& odometry, const Perce
           ++stats_.blocked;
           ++stats_.moving_waits;
           t.cue = Cue::blocked_waiting;
-          log_.add({EventKind::blocked, now_ms, e, e, og, -1});
+          log_.add({EventKind::blocked, now_ms, e, e, og, -1, static_cast<std::uint8_t>(refused_away_), static_cast<std::uint8_t>(refused_curb_)});
         } else if (plan_detour(e, around, n)) {
           enter_avoid(now_ms, e, t);
         } else {
@@ -944,7 +944,7 @@ MissionTick Repeat::step(std::int64_t now_ms, const Pose2& odometry, const Perce
           stopped_on_detour_ = false;
           ++stats_.blocked;
           t.cue = Cue::blocked_waiting;
-          log_.add({EventKind::blocked, now_ms, e, e, og, -1});
+          log_.add({EventKind::blocked, now_ms, e, e, og, -1, static_cast<std::uint8_t>(refused_away_), static_cast<std::uint8_t>(refused_curb_)});
           if (too_steep_) {  // a way toward the curb from a step back
             backoff_from_ = odometry;
             stepping_back_ = true;
@@ -996,7 +996,7 @@ MissionTick Repeat::step(std::int64_t now_ms, const Pose2& odometry, const Perce
         phase_ms_ = now_ms;
         ++stats_.blocked;
         t.cue = Cue::blocked_waiting;
-        log_.add({EventKind::blocked, now_ms, e, e, pos_of(e), -1});
+        log_.add({EventKind::blocked, now_ms, e, e, pos_of(e), -1, static_cast<std::uint8_t>(refused_away_), static_cast<std::uint8_t>(refused_curb_)});
         break;
       }
       if (fresh && obstacle_in_way(e, *fresh, cfg_.obstacle_blocked_m)) {
@@ -1006,7 +1006,7 @@ MissionTick Repeat::step(std::int64_t now_ms, const Pose2& odometry, const Perce
         phase_ms_ = now_ms;
         ++stats_.blocked;
         t.cue = Cue::blocked_waiting;
-        log_.add({EventKind::blocked, now_ms, e, e, to_parent(e, fresh->obstacle_v), -1});
+        log_.add({EventKind::blocked, now_ms, e, e, to_parent(e, fresh->obstacle_v), -1, static_cast<std::uint8_t>(refused_away_), static_cast<std::uint8_t>(refused_curb_)});
         break;
       }
       const Vec2 from = detour_i_ == 0 ? detour_from_ : detour_[detour_i_ - 1];
@@ -1108,7 +1108,7 @@ MissionTick Repeat::step(std::int64_t now_ms, const Pose2& odometry, const Perce
           // No way around from here: step back until the camera can look at it again, then look.
           ++stats_.blocked;
           t.cue = Cue::blocked_waiting;
-          log_.add({EventKind::blocked, now_ms, e, e, last_seen_.near, -1});
+          log_.add({EventKind::blocked, now_ms, e, e, last_seen_.near, -1, static_cast<std::uint8_t>(refused_away_), static_cast<std::uint8_t>(refused_curb_)});
           backoff_from_ = odometry;
           stepping_back_ = true;
         }
@@ -1239,7 +1239,7 @@ void Repeat::stop_blocked(std::int64_t now_ms, const Pose2& est, MissionTick& t)
     t.fire = true;
     t.trigger = Trigger::obstacle;
   }
-  log_.add({EventKind::blocked, now_ms, est, est, pos_of(est), -1});
+  log_.add({EventKind::blocked, now_ms, est, est, pos_of(est), -1, static_cast<std::uint8_t>(refused_away_), static_cast<std::uint8_t>(refused_curb_)});
 }
 
 bool Repeat::backing_keeps_band(const Pose2& est) const {

@@ -472,6 +472,16 @@ TEST(Repeat, NoRoomOnTheSidewalkMeansStopWaitAndLookAgain) {
   EXPECT_GE(rep.stats().blocked, 2);
   EXPECT_EQ(rep.stats().obstacles_avoided, 0);
   EXPECT_GT(t.min_box_clear, 0.5);  // stopped well before it
+  // The log says why, per side: away from the curb the sidewalk ends (0.2 m free), toward it the curb
+  // is right there (0.95 m sidewalk, the band leaves no room).
+  int blocked_events = 0;
+  for (const MissionEvent& e : rep.log().events) {
+    if (e.kind != EventKind::blocked) continue;
+    ++blocked_events;
+    EXPECT_EQ(static_cast<DetourRefusal>(e.refused_away), DetourRefusal::off_sidewalk) << to_string(static_cast<DetourRefusal>(e.refused_away));
+    EXPECT_NE(static_cast<DetourRefusal>(e.refused_curb_side), DetourRefusal::none) << to_string(static_cast<DetourRefusal>(e.refused_curb_side));
+  }
+  EXPECT_GE(blocked_events, 2);
 }
 
 // No room on the side away from the curb (free space 0.2 m): the way around goes toward the curb only
