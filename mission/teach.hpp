@@ -55,9 +55,10 @@ struct TeachConfig {
   double curb_retry_step_m = 0.3;
   double curb_node_spacing_m = 2.5;  // curb-following nodes this far apart along a followed curb
   // Following: stop when the curb has not been seen for this distance. Longer than a driveway's gap
-  // (stress scene: 4 m, where a gray curb is now refused as no curb by its height; variant 1007's
-  // teaching stopped there at 3 m).
-  double max_unseen_m = 5.0;
+  // and the window's length (stress scene: 4 m, where a gray curb is refused as no curb by its height,
+  // and also while the window holds the gap's start or end, for about 0.8 m on each side, since a line
+  // bridging gap and curb is refused; variant 1007's teaching stopped there at 3 m, then at 5 m).
+  double max_unseen_m = 7.0;
   double finish_unseen_m = 1.5;      // ... unless the trainer's stop is no further than this
   double lock_distance_m = 0.05, lock_heading_rad = 0.05;  // a new curb line: two readings this close agree
   double approach_m = 0.2;           // back to the held distance: the cross-track error steered on at most

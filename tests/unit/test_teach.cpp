@@ -196,13 +196,13 @@ TEST(Teacher, ALongCurbGetsANodeEveryFewMetresWithTheCurbWhereItWasSeen) {
   EXPECT_NEAR(route.nodes[4].pose.x_m, 10.0, 0.05);
 }
 
-// Curb following stops and tells the trainer when the curb has been out of sight for 3 m, but not in
+// Curb following stops and tells the trainer when the curb has been out of sight for 7 m, but not in
 // the last 1.5 m before the trainer's stop (a bend there fills the window with the next curb's line).
 TEST(Teacher, ACurbLostForAWhileStopsTheDogUnlessTheTrainersStopIsNear) {
-  // Lost 5 m (odometry, 1 % long) before the trainer's stop at 10 m: stopped there with an error; lost
-  // within 1.5 m of the stop: finishes on the last line.
+  // Lost at 1 m, 7 m (odometry, 1 % long) before the trainer's stop at 10 m: stopped there with an
+  // error; lost within 1.5 m of the stop: finishes on the last line.
   struct Case { double seen_until_x, stop_x; int errors; };
-  const Case cases[] = {{2.5, 7.55, 1}, {3.8, 10.0, 0}, {1e9, 10.0, 0}};
+  const Case cases[] = {{1.0, 8.07, 1}, {1.8, 10.0, 0}, {1e9, 10.0, 0}};
   for (const Case& k : cases) {
     SCOPED_TRACE(k.seen_until_x);
     Route route;
@@ -218,10 +218,11 @@ TEST(Teacher, ACurbLostForAWhileStopsTheDogUnlessTheTrainersStopIsNear) {
 }
 
 TEST(Teacher, ADrivewayGapInTheCurbIsCrossedByOdometry) {
-  // No curb from 3 to 7 m (a 4 m driveway, as in the stress scene): the dog carries on across it on the
-  // line it holds and finishes at the trainer's stop without an error; a 5.5 m gap is a lost curb.
+  // No curb from 3 to 7 m (a 4 m driveway, as in the stress scene), or to 9 m (the same seen through
+  // the window, whose gap ends are refused too): the dog carries on across it on the line it holds and
+  // finishes at the trainer's stop without an error; a 7.5 m gap is a lost curb.
   struct Case { double gap_to_x; int errors; };
-  for (const Case& k : {Case{7.0, 0}, Case{8.7, 1}}) {
+  for (const Case& k : {Case{7.0, 0}, Case{9.0, 0}, Case{10.5, 1}}) {
     SCOPED_TRACE(k.gap_to_x);
     Route route;
     Teacher teacher({}, nullptr);
