@@ -306,7 +306,13 @@ std::string mission_report(const ReportOptions& o) {
         return true;
       };
       const bool away_ok = lo - pass >= path_l - (route.free_m - rules.half_width_m) && clear_at(lo - pass);
-      const bool curb_ok = half - (hi + pass) >= route.dist1_m + rules.curb_band_margin_m && clear_at(hi + pass);
+      // Toward the curb the dog goes only where it has seen the curb in the last metre (RepeatConfig::
+      // curb_seen_within_m: a driveway's gap shows no edge to keep the band from; stress 1018 detoured
+      // there 5-19 cm inside Dist1 while a gray gap still read as a curb). It stands up to 2.5 m before the
+      // box and its detour ends 0.6 m after it: a gap in the curb over that stretch leaves no way there.
+      bool curb_beside = true;
+      for (const auto& [g0, g1] : scene.curb.gaps_s_m) curb_beside &= g1 < s_lo - 2.5 || g0 > s_hi + 0.6;
+      const bool curb_ok = curb_beside && half - (hi + pass) >= route.dist1_m + rules.curb_band_margin_m && clear_at(hi + pass);
       const bool passage = away_ok || curb_ok;
       boxes.push_back({{"s_m", s_lo}, {"lateral_m", {lo, hi}}, {"passage", passage}});
       // Waiting in front of it at the end (within 2.5 m before it).
