@@ -173,8 +173,9 @@ namespace {
 // The gray curb's height check of the best line (res), written into res.step_share. Where the best
 // fit's boundary jumps (boundary_jump_m) the rows are split into stretches. Beside a gap's end (the
 // gap's sidewalk edge near, the curb's inner line 0.15 m nearer far) the best line may bridge the
-// two (a line 1.26 m out at the dog and 5 deg off, beside a curb 1 m out), and then neither part alone
-// is a good line either (the curb's end distorts its short stretch: 3.7 deg off): no curb. Otherwise
+// two (a line 1.26 m out at the dog and 5 deg off, beside a curb 1 m out: component.GrayCurb), and then
+// neither part alone is a good line either (the curb's end distorts its short stretch: a first form of
+// this check that fitted it alone found it 3.7 deg off): no curb. Otherwise
 // the longest stretch's line, with every boundary row on it, replaces res and is height-checked with
 // only its own rows (a real curb's boundary jumps where something stands in front of a stretch of it,
 // or the boundary strays for a few rows). False: no raised line.
@@ -215,36 +216,32 @@ bool check_gray_height(const RgbView& img, const CurbGrid& g, const CurbParams& 
   const int k0 = cut[static_cast<std::size_t>(pick)], k1 = cut[static_cast<std::size_t>(pick + 1)];
   if (k1 - k0 < p.min_points) return false;
   // The longest stretch's own line, then every boundary row on it (the curb on both sides of what
-  // stood in front of it), fitted again.
-  int m = 0;
-  for (int k = k0; k < k1; ++k) {
-    const int r = at[static_cast<std::size_t>(k)];
-    s.px[static_cast<std::size_t>(m)] = static_cast<float>(sp.x0_m + r * sp.dx_m);
-    s.py[static_cast<std::size_t>(m)] = s.best_row_lat[static_cast<std::size_t>(r)];
-    ++m;
-  }
-  double a = 0, b = 0, rms = 0, span = 0;
-  int inl = 0;
-  if (!fit_line(s.px.data(), s.py.data(), m, p.inlier_m, p.min_distance_m, a, b, rms, inl, span)) return false;
-  // Grown: the rows on the line, the line fitted to them again (a short stretch's slope is off enough
-  // to miss the far rows of the same curb), three times.
+  // stood in front of it), fitted again: grown three times (a short stretch's slope is off enough to
+  // miss the far rows of the same curb). gather() puts the rows of at[k_from..k_to) that lie within
+  // inlier_m of the line (any, when all) into s.px / s.py and their boundaries into lat.
   std::array<float, CurbGrid::kRows> lat{};
-  for (int round = 0; round < 3; ++round) {
+  double a = 0, b = 0, rms = 0, span = 0;
+  int inl = 0, m = 0;
+  auto gather = [&](int k_from, int k_to, bool all) {
     lat.fill(std::numeric_limits<float>::quiet_NaN());
     m = 0;
-    for (int k = 0; k < n; ++k) {
+    for (int k = k_from; k < k_to; ++k) {
       const int r = at[static_cast<std::size_t>(k)];
       const float x = static_cast<float>(sp.x0_m + r * sp.dx_m), y = s.best_row_lat[static_cast<std::size_t>(r)];
-      if (!(std::abs(y - (a * x + b)) < p.inlier_m)) continue;
+      if (!all && !(std::abs(y - (a * x + b)) < p.inlier_m)) continue;
       s.px[static_cast<std::size_t>(m)] = x;
       s.py[static_cast<std::size_t>(m)] = lat[static_cast<std::size_t>(r)] = y;
       ++m;
     }
-    if (!fit_line(s.px.data(), s.py.data(), m, p.inlier_m, p.min_distance_m, a, b, rms, inl, span)) return false;
-  }
+    return fit_line(s.px.data(), s.py.data(), m, p.inlier_m, p.min_distance_m, a, b, rms, inl, span);
+  };
+  if (!gather(k0, k1, true)) return false;
+  for (int round = 0; round < 3; ++round)
+    if (!gather(0, n, false)) return false;
   // A line bridging two stretches holds more rows than either stretch's own: the window sees two
-  // things (measured: real curbs' longest-stretch line holds as many rows as the best line, within a
-  // few; beside a gap's end 32 against the bridge's 42).
+  // things (measured with a debug print while writing this, session 15: on real gray curbs of the
+  // curb evaluation's seeds the grown line held as many rows as the best line, within a few; beside
+  // the component test's gap end, 1.6 m ahead, 32 against the bridge's 42).
   if (10 * inl < 9 * res.inliers) return false;
   if (inl < p.min_points || span < p.min_span_m) return false;
   const double share = step_share(img, g, a, b, lat, p.inlier_m);

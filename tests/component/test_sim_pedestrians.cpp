@@ -4,24 +4,12 @@
 
 #include <cmath>
 
+#include "empty_street.hpp"
 #include "scene.hpp"
 #include "world.hpp"
 
 namespace gd {
 namespace {
-
-sim::Scene empty_street() {
-  sim::Scene s = sim::load_scene(sim::resolve_scene_path("short"));
-  s.boxes.clear();
-  s.bins.clear();
-  s.pedestrians.clear();
-  s.hydrants.clear();
-  s.poles.clear();
-  s.sewers.clear();
-  s.trees.clear();
-  s.walls.clear();
-  return s;
-}
 
 // The body (first prim) of the only pedestrian.
 const sim::Prim& body(const sim::World& w) {
@@ -33,8 +21,8 @@ const sim::Prim& body(const sim::World& w) {
 
 // A person walking along the street from x = 2 to x = 12 at 1.2 m/s toward a dog standing at x = 6 on
 // its line; at move_at_s the dog moves to (ahead_m, aside_m) from where the person is then (into its
-// way again). Stepped at 10 Hz for t_end_s. Returns the nearest the person's centre came to the dog's
-// , its distance at the end and the longest it stayed within 1.5 m of the dog.
+// way again). Stepped at 10 Hz for t_end_s. Returns the nearest the person's centre came to the dog's,
+// its distance at the end and the longest it stayed within 1.5 m of the dog.
 struct Walk { double nearest_m = 1e9, end_dist_m = 0, end_x = 0, end_y = 0, longest_near_s = 0; };
 Walk walk_toward_dog(double t_end_s, double move_at_s = 1e9, double ahead_m = 0.0, double aside_m = 0.0) {
   sim::Scene s = empty_street();

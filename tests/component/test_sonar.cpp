@@ -6,6 +6,7 @@
 #include <cmath>
 #include <memory>
 
+#include "empty_street.hpp"
 #include "hal/linux/serial_termios.hpp"
 #include "hal/pioneer/arcos_base_link.hpp"
 #include "hal/pioneer/sonar_ring.hpp"
@@ -16,20 +17,6 @@
 
 namespace gd {
 namespace {
-
-// The short street (curb 1 m to the left of the centre line, y = 1) with nothing on it but what a case adds.
-sim::Scene empty_street() {
-  sim::Scene s = sim::load_scene(sim::resolve_scene_path("short"));
-  s.boxes.clear();
-  s.bins.clear();
-  s.pedestrians.clear();
-  s.hydrants.clear();
-  s.poles.clear();
-  s.sewers.clear();
-  s.trees.clear();
-  s.walls.clear();
-  return s;
-}
 
 struct Ring {
   std::array<hal::SonarRange, hal::kMaxSonars> sonar{};
