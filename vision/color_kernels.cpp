@@ -6,6 +6,7 @@
 #include <cassert>
 #include <cmath>
 
+#include "color_threshold_simd.hpp"
 #include "vec_clones.hpp"
 
 namespace gd::vision {
@@ -42,56 +43,77 @@ HueSatTest::HueSatTest(const HueSatRange& r) : any_hue(r.any_hue) {
   s1 = static_cast<std::int32_t>(std::lround(1024 * std::sin(h1)));
   k_lo = static_cast<std::int32_t>(std::lround(1024 * (1.0 - std::clamp<double>(r.s_min, 0, 1))));
   k_hi = static_cast<std::int32_t>(std::lround(1024 * (1.0 - std::clamp<double>(r.s_max, 0, 1))));
-  auto q15 = [](double v) { return static_cast<std::int16_t>(std::lround(16384 * v)); };
-  q_c0 = q15(std::sqrt(3.0) * std::cos(h0));
-  q_s0 = q15(std::sin(h0));
-  q_c1 = q15(std::sqrt(3.0) * std::cos(h1));
-  q_s1 = q15(std::sin(h1));
-  auto u16 = [](double v) { return static_cast<std::uint16_t>(std::clamp<long>(std::lround(65536 * v), 0, 65535)); };
-  q_smin = u16(std::clamp<double>(r.s_min, 0, 1));
-  q_kmax = u16(1.0 - std::clamp<double>(r.s_max, 0, 1));
+  // One edge's form w_r (R - B) + w_g (G - B), +-(-2 sin h, sqrt(3) cos h + sin h) scaled so that the
+  // pixel that maximizes it (255 on the positive weights, w_b = -w_r - w_g) stays <= 255 x 128.
+  auto edge = [](double h, double sign, std::int16_t& wr, std::int16_t& wg) {
+    const double ur = sign * -2.0 * std::sin(h), ug = sign * (std::sqrt(3.0) * std::cos(h) + std::sin(h));
+    auto pos_sum = [](double a, double b) { return (std::abs(a) + std::abs(b) + std::abs(a + b)) / 2; };
+    for (double k = 128.0 / pos_sum(ur, ug);; k *= 0.995) {
+      const long ir = std::lround(k * ur), ig = std::lround(k * ug);
+      if (pos_sum(static_cast<double>(ir), static_cast<double>(ig)) <= 128.0) {
+        wr = static_cast<std::int16_t>(ir);
+        wg = static_cast<std::int16_t>(ig);
+        return;
+      }
+    }
+  };
+  edge(h0, 1.0, q_r0, q_g0);   // cross(u0, p) >= 0
+  edge(h1, -1.0, q_r1, q_g1);  // cross(p, u1) >= 0
+  auto q = [](double smax_or_min) { return static_cast<std::uint16_t>(std::lround(65536.0 * 2.0 * (1.0 - std::clamp(smax_or_min, 0.0, 1.0)) / 3.0)); };
+  q_lo = q(r.s_min);
+  q_hi = q(r.s_max);
+  s_lo = r.s_min > 0;
+  s_hi = r.s_max < 1 && q_hi > 0;
 }
 
 namespace {
-// One row, the hue mode fixed at compile time so that the body is straight-line integer code the
-// compiler vectorizes (in its AVX2 clone on x86-64, see vec_clones.hpp).
-// Every value fits 16 bits (x <= 24480, |2R - G - B| x 64 <= 32640), so the compiler uses 16-bit lanes
-// with high-half multiplies (pmulhw / pmulhuw, NEON's vqdmulh family): 16 pixels per AVX2 operation.
-inline std::int16_t mulhs(std::int16_t a, std::int16_t b) { return static_cast<std::int16_t>((static_cast<std::int32_t>(a) * b) >> 16); }
-inline std::uint16_t mulhu(std::uint16_t a, std::uint16_t b) {
-  return static_cast<std::uint16_t>((static_cast<std::uint32_t>(a) * b) >> 16);
-}
-template <int kMode>  // 0: any hue, 1: narrow wedge, 2: wide wedge
-GD_VEC_CLONES void threshold_row(const std::uint8_t* __restrict p, std::uint8_t* __restrict out, int w, std::int16_t c0, std::int16_t s0,
-                                 std::int16_t c1, std::int16_t s1, std::uint16_t smin, std::uint16_t kmax) {
+// One row, the hue mode and which saturation bounds apply fixed at compile time, so that the body is
+// straight-line 16-bit integer code the compiler vectorizes (16 pixels per AVX2 operation in its clone on
+// x86-64, see vec_clones.hpp; 8 per NEON one). Every value fits int16 (128 min <= 32640, hi16 < 32640),
+// and the hue forms <= 255 x 128 by the choice of their weights; their products wrap in 16 bits, the sums
+// do not.
+inline std::int16_t mulhu(std::uint16_t a, std::uint16_t b) { return static_cast<std::int16_t>((static_cast<std::uint32_t>(a) * b) >> 16); }
+template <int kMode, bool kSmax, bool kSmin>  // kMode 0: any hue, 1: narrow wedge, 2: wide wedge
+GD_VEC_CLONES void threshold_row(const std::uint8_t* __restrict p, std::uint8_t* __restrict out, int w, std::int16_t r0, std::int16_t g0,
+                                 std::int16_t r1, std::int16_t g1, std::uint16_t qlo, std::uint16_t qhi) {
   for (int c = 0; c < w; ++c) {
-    const std::uint16_t R = p[3 * c], G = p[3 * c + 1], B = p[3 * c + 2];
-    const std::uint16_t x = static_cast<std::uint16_t>((R + G + B) << 5);
-    const std::uint16_t m96 = static_cast<std::uint16_t>(std::min(R, std::min(G, B)) * 96);
-    // S >= s_min: 3 min <= (1 - s_min) sum; S <= s_max: 3 min >= (1 - s_max) sum (both x 32).
-    const std::uint16_t lo = static_cast<std::uint16_t>(x - mulhu(smin, x)), hi = mulhu(kmax, x);
-    bool ok = (x != 0) & (m96 <= lo) & (m96 >= hi);
+    const std::int16_t R = p[3 * c], G = p[3 * c + 1], B = p[3 * c + 2];
+    const auto sum = static_cast<std::int16_t>(R + G + B);
+    const auto s64 = static_cast<std::uint16_t>(sum * 64);
+    const auto m128 = static_cast<std::int16_t>(std::min(R, std::min(G, B)) * 128);
+    // S >= s_min: 3 min < (1 - s_min) sum, strict so that black fails; with s_min = 0 only black fails.
+    bool ok = kSmin ? m128 < mulhu(s64, qlo) : sum > 0;
+    if constexpr (kSmax) ok &= m128 >= mulhu(s64, qhi);  // S <= s_max: 3 min >= (1 - s_max) sum
     if constexpr (kMode != 0) {
-      const std::int16_t a = static_cast<std::int16_t>((2 * R - G - B) * 64), bb = static_cast<std::int16_t>((G - B) * 64);
-      const std::int16_t x0 = static_cast<std::int16_t>(mulhs(c0, bb) - mulhs(s0, a)), x1 = static_cast<std::int16_t>(mulhs(s1, a) - mulhs(c1, bb));
-      if constexpr (kMode == 1) ok &= (x0 >= 0) & (x1 >= 0);
-      else ok &= (x0 >= 0) | (x1 >= 0);
+      const auto drb = static_cast<std::uint16_t>(R - B), dgb = static_cast<std::uint16_t>(G - B);
+      const auto x0 = static_cast<std::int16_t>(static_cast<std::uint16_t>(r0 * drb + g0 * dgb));
+      const auto x1 = static_cast<std::int16_t>(static_cast<std::uint16_t>(r1 * drb + g1 * dgb));
+      if constexpr (kMode == 1) ok &= (x0 | x1) >= 0;  // both >= 0
+      else ok &= (x0 & x1) >= 0;                      // not both < 0
     }
     out[c] = static_cast<std::uint8_t>(ok);
   }
 }
+using RowFn = void (*)(const std::uint8_t*, std::uint8_t*, int, std::int16_t, std::int16_t, std::int16_t, std::int16_t, std::uint16_t,
+                       std::uint16_t);
+// [mode][s_max < 1][s_min > 0]
+constexpr RowFn kRows[3][2][2] = {
+    {{threshold_row<0, false, false>, threshold_row<0, false, true>}, {threshold_row<0, true, false>, threshold_row<0, true, true>}},
+    {{threshold_row<1, false, false>, threshold_row<1, false, true>}, {threshold_row<1, true, false>, threshold_row<1, true, true>}},
+    {{threshold_row<2, false, false>, threshold_row<2, false, true>}, {threshold_row<2, true, false>, threshold_row<2, true, true>}}};
 }  // namespace
 
 void hue_sat_threshold(const RgbView& img, const PixelWindow& win, const HueSatTest& t, std::span<std::uint8_t> mask, int stride) {
   assert(win.width() <= stride && static_cast<std::size_t>(win.height()) * stride <= mask.size());
   const int w = win.width();
   const int mode = t.any_hue ? 0 : (t.wide ? 2 : 1);
+  const RowFn row = kRows[mode][t.s_hi][t.s_lo];
+  const detail::ThresholdRowArgs args{t.q_r0, t.q_g0, t.q_r1, t.q_g1, t.q_lo, t.q_hi, mode, t.s_lo, t.s_hi};
   for (int r = win.row0; r < win.row1; ++r) {
     const std::uint8_t* p = img.at(win.col0, r);
     std::uint8_t* out = mask.data() + static_cast<std::size_t>(r - win.row0) * stride;
-    if (mode == 0) threshold_row<0>(p, out, w, t.q_c0, t.q_s0, t.q_c1, t.q_s1, t.q_smin, t.q_kmax);
-    else if (mode == 1) threshold_row<1>(p, out, w, t.q_c0, t.q_s0, t.q_c1, t.q_s1, t.q_smin, t.q_kmax);
-    else threshold_row<2>(p, out, w, t.q_c0, t.q_s0, t.q_c1, t.q_s1, t.q_smin, t.q_kmax);
+    const int done = detail::threshold_row_simd(p, out, w, args);  // by hand where the CPU has AVX2
+    row(p + 3 * done, out + done, w - done, t.q_r0, t.q_g0, t.q_r1, t.q_g1, t.q_lo, t.q_hi);
   }
 }
 

@@ -27,11 +27,15 @@ struct HueSatTest {
   std::int32_t c0 = 0, s0 = 0, c1 = 0, s1 = 0;  // wedge edges, x1024
   bool wide = false, any_hue = true;            // wide: the wedge spans more than 180 deg
   std::int32_t k_lo = 0, k_hi = 0;              // 1024 (1 - s_min), 1024 (1 - s_max)
-  // The same tests in 16-bit lanes for the kernel (twice the lanes of 32-bit ones): wedge edges as
-  // 16384 (sqrt(3) cos h, sin h) against (G - B, 2R - G - B) x 64 by high-half products, and the
-  // saturation as 96 min <= x - hi16(s_min' x), 96 min >= hi16(k_max x) with x = 32 (R + G + B).
-  std::int16_t q_c0 = 0, q_s0 = 0, q_c1 = 0, q_s1 = 0;
-  std::uint16_t q_smin = 0, q_kmax = 0;  // 65536 s_min and 65536 (1 - s_max), clamped to 65535
+  // The same tests for the kernel, every value in 16 bits (16 pixels per AVX2 operation, 8 per NEON one).
+  // Hue: the wedge edges as exact integer forms w_r (R - B) + w_g (G - B) = k cross(u, p), with
+  // k ~ 64..74 chosen so that |form| <= 255 x 128 for every pixel; the rounding of w_r, w_g moves an
+  // edge by at most 0.3 deg (tests/unit: PerceptionKernels.*). Saturation: S >= s_min is
+  // 128 min < hi16(64 sum x q_lo), S <= s_max is 128 min >= hi16(64 sum x q_hi), q = 65536 x 2 (1 - s) / 3;
+  // the floor puts the boundary within 3 / (128 sum) of the threshold in S.
+  std::int16_t q_r0 = 0, q_g0 = 0, q_r1 = 0, q_g1 = 0;
+  std::uint16_t q_lo = 0, q_hi = 0;
+  bool s_lo = false, s_hi = false;  // s_min > 0, s_max < 1 (otherwise the test is only "not black")
   explicit HueSatTest(const HueSatRange& r);
   bool hue_ok(int r, int g, int b) const {
     if (any_hue) return true;

@@ -43,7 +43,8 @@ TEST(PerceptionKernels, HsiMatchesEquation522) {
 }
 
 // The integer wedge and saturation tests agree with thresholds on eq 5.22's floating-point H and S, except
-// within a hair of a boundary (the x1024 coefficients).
+// within a hair of a boundary: 0.3 deg of hue (the wedge edges' integer weights move them by at most
+// 0.26 deg) and, in S, 2e-3 or the floor's 3 / (128 (R + G + B)) on dark pixels.
 TEST(PerceptionKernels, FusedThresholdEqualsFloatingPointThresholds) {
   std::mt19937 rng(7);
   const int w = 320, h = 200;
@@ -61,7 +62,8 @@ TEST(PerceptionKernels, FusedThresholdEqualsFloatingPointThresholds) {
       const double span = std::fmod(rg.h_max_deg - rg.h_min_deg + 720.0, 360.0), off = std::fmod(hh - rg.h_min_deg + 720.0, 360.0);
       const bool hue = rg.any_hue || off <= span;
       const bool want = hue && s >= rg.s_min && s <= rg.s_max && in > 0;
-      const bool edge = std::abs(s - rg.s_min) < 2e-3 || std::abs(s - rg.s_max) < 2e-3 || (!rg.any_hue && (off < 0.2 || std::abs(off - span) < 0.2 || off > 359.8));
+      const double ds = std::max(2e-3, 3.0 / (128.0 * std::max(1.0, 765.0 * in)));
+      const bool edge = std::abs(s - rg.s_min) < ds || std::abs(s - rg.s_max) < ds || (!rg.any_hue && (off < 0.3 || std::abs(off - span) < 0.3 || off > 359.7));
       ASSERT_LE(mask[i], 1);
       if ((mask[i] != 0) != want) {
         ++disagree;
@@ -70,6 +72,34 @@ TEST(PerceptionKernels, FusedThresholdEqualsFloatingPointThresholds) {
     }
     EXPECT_EQ(disagree, near_edge) << "disagreements away from a threshold";
     EXPECT_LT(disagree, w * h / 500);
+  }
+}
+
+// The hand-written AVX2 rows (32 pixels a step, where the CPU has AVX2) decide every pixel as the portable
+// row does: one window whole (SIMD for the first multiple of 32 of each row) against 1-pixel windows
+// (portable only). Black, white, grays and the saturated primaries are in the image beside random pixels.
+TEST(PerceptionKernels, SimdRowsEqualThePortableRowBitForBit) {
+  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "no AVX2: only the portable row runs here";
+  std::mt19937 rng(11);
+  const int w = 96 + 7, h = 64;
+  std::vector<std::uint8_t> rgb(w * h * 3);
+  for (auto& v : rgb) v = static_cast<std::uint8_t>(rng() % 256);
+  const std::uint8_t special[][3] = {{0, 0, 0}, {255, 255, 255}, {128, 128, 128}, {1, 1, 1}, {255, 0, 0}, {0, 255, 0}, {0, 0, 255}, {255, 255, 0}, {0, 1, 0}};
+  for (std::size_t k = 0; k < std::size(special); ++k)
+    for (int ch = 0; ch < 3; ++ch) rgb[3 * (5 * k) + ch] = special[k][ch];
+  for (const vision::HueSatRange& rg : {vision::HueSatRange{340, 25, 0.4f, 0.95f, false}, vision::HueSatRange{30, 70, 0.5f, 1.0f, false},
+                                        vision::HueSatRange{100, 330, 0.1f, 0.6f, false}, vision::HueSatRange{0, 360, 0.0f, 0.05f, true},
+                                        vision::HueSatRange{0, 360, 0.0f, 1.0f, true}, vision::HueSatRange{200, 210, 0.0f, 1.0f, false}}) {
+    const vision::HueSatTest t(rg);
+    std::vector<std::uint8_t> whole(w * h, 9), single(1, 9);
+    vision::hue_sat_threshold({rgb.data(), w, h, w * 3}, {0, 0, w, h}, t, whole, w);
+    int differ = 0;
+    for (int r = 0; r < h; ++r)
+      for (int c = 0; c < w; ++c) {
+        vision::hue_sat_threshold({rgb.data(), w, h, w * 3}, {c, r, c + 1, r + 1}, t, single, 1);
+        differ += single[0] != whole[r * w + c];
+      }
+    EXPECT_EQ(differ, 0) << rg.h_min_deg << ".." << rg.h_max_deg << " S " << rg.s_min << ".." << rg.s_max;
   }
 }
 
