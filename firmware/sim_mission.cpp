@@ -2,6 +2,8 @@
 // firmware (dog.cpp and what it runs) never does.
 #include "sim_mission.hpp"
 
+#include "box_passage.hpp"
+
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -260,14 +262,12 @@ std::string mission_report(const ReportOptions& o) {
     const std::string final_state = m.value("final_state", std::string());
     const bool ended_waiting = (m["repeat"].value("phase", std::string()) == "blocked" || last_kind == "blocked" || last_kind == "obstacle") &&
                                !final_state.empty() && final_state != "arrived";
-    const double pass = rules.half_width_m + rules.avoid_margin_m;
     double end_s = 0, end_l = 0;
     world.route_coords(rep.back().x, rep.back().y, end_s, end_l);
     // What the map keeps the dog clear of, by the truth: raised sewer covers with the plan's avoidance
     // distance (teach_plan_for_scene's 0.10 m), hydrants, poles. A way past a box through one of them is
     // no way (stress variant 1017: a box 0.8 m past a sewer cover).
-    struct Keep { double s, l, r; };
-    std::vector<Keep> keep;
+    std::vector<PassageKeep> keep;
     auto add_keep = [&](const sim::Vec2& p, double r) {
       double sm = 0, lm = 0;
       world.route_coords(p.x, p.y, sm, lm);
@@ -297,23 +297,12 @@ std::string mission_report(const ReportOptions& o) {
         world.route_coords(q.x, q.y, sm, lm);
         if (std::abs(sm - s_lo) < best) { best = std::abs(sm - s_lo); path_l = side * lm; }
       }
-      // The dog's detour: a line beside the box from 0.6 m before it to 0.6 m after it.
-      auto clear_at = [&](double l) {
-        for (const Keep& k : keep) {
-          const double ds = std::max({0.0, s_lo - 0.6 - k.s, k.s - (s_hi + 0.6)});
-          if (std::hypot(ds, k.l - l) - k.r - rules.half_width_m < 0.05) return false;
-        }
-        return true;
-      };
-      const bool away_ok = lo - pass >= path_l - (route.free_m - rules.half_width_m) && clear_at(lo - pass);
-      // Toward the curb the dog goes only where it has seen the curb in the last metre (RepeatConfig::
-      // curb_seen_within_m: a driveway's gap shows no edge to keep the band from; stress 1018 detoured
-      // there 5-19 cm inside Dist1 while a gray gap still read as a curb). It stands up to 2.5 m before the
-      // box and its detour ends 0.6 m after it: a gap in the curb over that stretch leaves no way there.
-      bool curb_beside = true;
-      for (const auto& [g0, g1] : scene.curb.gaps_s_m) curb_beside &= g1 < s_lo - 2.5 || g0 > s_hi + 0.6;
-      const bool curb_ok = curb_beside && half - (hi + pass) >= route.dist1_m + rules.curb_band_margin_m && clear_at(hi + pass);
-      const bool passage = away_ok || curb_ok;
+      PassageQuery pq;
+      pq.s_lo_m = s_lo, pq.s_hi_m = s_hi, pq.l_lo_m = lo, pq.l_hi_m = hi, pq.path_l_m = path_l;
+      pq.half_sidewalk_m = half, pq.dist1_m = route.dist1_m, pq.free_m = route.free_m;
+      pq.keep = keep;
+      pq.curb_gaps_s_m = scene.curb.gaps_s_m;
+      const bool passage = box_passage(pq, rules).any();
       boxes.push_back({{"s_m", s_lo}, {"lateral_m", {lo, hi}}, {"passage", passage}});
       // Waiting in front of it at the end (within 2.5 m before it).
       const bool waiting = ended_waiting && end_s < s_lo && end_s > s_lo - 2.5;
