@@ -101,9 +101,13 @@ constexpr RowFn kRows[3][2][2] = {{{row<0, false, false>, row<0, false, true>}, 
                                   {{row<2, false, false>, row<2, false, true>}, {row<2, true, false>, row<2, true, true>}}};
 }  // namespace
 
-int threshold_row_simd(const std::uint8_t* rgb, std::uint8_t* out, int w, const ThresholdRowArgs& a) {
+bool threshold_simd_available() {
   static const bool kHasAvx2 = __builtin_cpu_supports("avx2");
-  if (!kHasAvx2 || w < 32) return 0;
+  return kHasAvx2;
+}
+
+int threshold_row_simd(const std::uint8_t* rgb, std::uint8_t* out, int w, const ThresholdRowArgs& a) {
+  if (w < 32 || !threshold_simd_available()) return 0;
   return kRows[a.mode][a.s_hi][a.s_lo](rgb, out, w, a);
 }
 
@@ -113,6 +117,7 @@ int threshold_row_simd(const std::uint8_t* rgb, std::uint8_t* out, int w, const 
 
 namespace gd::vision::detail {
 int threshold_row_simd(const std::uint8_t*, std::uint8_t*, int, const ThresholdRowArgs&) { return 0; }
+bool threshold_simd_available() { return false; }
 }  // namespace gd::vision::detail
 
 #endif

@@ -17,4 +17,7 @@ struct ThresholdRowArgs {
 // nothing (the caller's portable row does it).
 int threshold_row_simd(const std::uint8_t* rgb, std::uint8_t* out, int w, const ThresholdRowArgs& a);
 
+// Whether threshold_row_simd does rows on this CPU (for the test that compares it with the portable row).
+bool threshold_simd_available();
+
 }  // namespace gd::vision::detail

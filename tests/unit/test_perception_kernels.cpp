@@ -15,6 +15,7 @@
 
 #include "vision/binary_ops.hpp"
 #include "vision/color_kernels.hpp"
+#include "vision/color_threshold_simd.hpp"
 #include "vision/edges.hpp"
 
 namespace gd {
@@ -79,7 +80,7 @@ TEST(PerceptionKernels, FusedThresholdEqualsFloatingPointThresholds) {
 // row does: one window whole (SIMD for the first multiple of 32 of each row) against 1-pixel windows
 // (portable only). Black, white, grays and the saturated primaries are in the image beside random pixels.
 TEST(PerceptionKernels, SimdRowsEqualThePortableRowBitForBit) {
-  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "no AVX2: only the portable row runs here";
+  if (!vision::detail::threshold_simd_available()) GTEST_SKIP() << "no hand-written rows for this CPU: only the portable row runs here";
   std::mt19937 rng(11);
   const int w = 96 + 7, h = 64;
   std::vector<std::uint8_t> rgb(w * h * 3);
