@@ -414,7 +414,11 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
     stereo_row(a_lo.data(), a_hi.data(), lut.b_offset_row(r), lut.flags_row(r), buf.tmp1.data(), buf.tmp2.data(), thr_of.data(), m, ww);
     m[0] = m[ww - 1] = 0;
   }
-  open3x3(buf.mask, buf.tmp1, buf.tmp2, ww, wh, stride);
+  // No opening before the labelling: a box's top edge, the only place where the two mirrors see its
+  // uniform face differently, is a band 1-2 px wide at 1-2.5 m that a 3x3 opening erases (session 16,
+  // `eval perception --only obstacle`, seeds 1, 2, 3: 74.5 / 77.5 / 74.5 % -> 81 / 82 / 77.5 % found,
+  // 0 false alarms before and after; the components' area limit alone removes the specks). The
+  // standing-outline cue still opens its own mask.
   if (buf.labeler.label(buf.mask, ww, wh, stride, buf.labels) != ComponentLabeler::Status::ok) { res.status = DetectionStatus::fail(Reason::capacity); return res; }
   // Seeds: every component big enough; the obstacle's hue and saturation are those of the seeds' mean
   // colour (integer sums here, one conversion after).

@@ -59,7 +59,7 @@ class GroundMatchLut {
 struct ObstacleParams {
   int diff_min = 8;          // intensity difference (0..255) that is not noise
   float diff_rel = 0.06f;     // ... or this fraction of the brighter of the two
-  int min_area = 30;         // pixels of the seed component after morphology
+  int min_area = 30;         // pixels of a seed component of the (unopened) difference mask
   double hue_tol_deg = 25;    // hue growth around the learned obstacle hue
   double min_growth_s = 0.10; // below this mean saturation the obstacle's hue is not used (gray)
   double min_range_m = 0.3;

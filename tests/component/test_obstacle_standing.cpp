@@ -103,6 +103,28 @@ TEST_F(ObstacleStanding, ATallBoxBeyondWhatTheStereoSeesIsFoundByItsOutline) {
   EXPECT_NEAR(r.right_v.y(), -0.15, 0.08);
 }
 
+TEST_F(ObstacleStanding, ShortBoxesAreFoundByTheirThinTopEdges) {
+  // Short green boxes: both mirrors see the same uniform face and top, and differ only along the top
+  // edges, a band 1-2 px wide. Stereo alone (no cue). With a 3x3 opening of the difference mask before the
+  // labelling (before session 16) neither was found: 0 seed pixels.
+  struct Case { double near_m, height_m; };
+  for (const Case& c : {Case{1.2, 0.2}, Case{2.1, 0.3}}) {
+    sim::Scene s = street();
+    sim::Box b;
+    b.length_m = 0.4;
+    b.width_m = 0.5;
+    b.height_m = c.height_m;
+    b.color = {0.15f, 0.45f, 0.15f};
+    b.pos_gcs = {c.near_m + 0.2, 0.05};
+    s.boxes.push_back(b);
+    const vision::ObstacleResult r = detect(s, false);
+    ASSERT_TRUE(r.status.found) << c.near_m << " m: " << vision::to_string(r.status.reason) << ", seeds " << r.seed_area;
+    // Its near face from 0.2 m right to 0.3 m left: the reported point lies on or behind it.
+    EXPECT_GT(r.nearest_v.x(), c.near_m - 0.1) << c.near_m << " m";
+    EXPECT_LT(r.nearest_v.x(), c.near_m + 0.45) << c.near_m << " m";
+  }
+}
+
 TEST_F(ObstacleStanding, AFlatStripeOfTheSameColourAlongTheWayIsNotAnObstacle) {
   // Painted flat, from 1.6 m to 7 m ahead, 0.2 m wide, 0.3 m to the left: its region also runs from
   // inside the corridor to the top of Mirror A's view, but its sides turn toward the dog's heading
