@@ -16,10 +16,12 @@ PassageVerdict box_passage(const PassageQuery& q, const mission::RepeatConfig& r
     return true;
   };
   PassageVerdict v;
-  v.away = q.l_lo_m - pass >= q.path_l_m - (q.free_m - rules.half_width_m) && clear_at(q.l_lo_m - pass);
+  v.away_margin_m = (q.l_lo_m - pass) - (q.path_l_m - (q.free_m - rules.half_width_m));
+  v.away = v.away_margin_m >= 0 && clear_at(q.l_lo_m - pass);
   bool curb_beside = true;
   for (const auto& [g0, g1] : q.curb_gaps_s_m) curb_beside &= g1 < q.s_lo_m - 2.5 || g0 > q.s_hi_m + 0.6;
-  v.toward = curb_beside && q.half_sidewalk_m - (q.l_hi_m + pass) >= q.dist1_m + rules.curb_band_margin_m && clear_at(q.l_hi_m + pass);
+  v.toward_margin_m = q.half_sidewalk_m - (q.l_hi_m + pass) - (q.dist1_m + rules.curb_band_margin_m);
+  v.toward = curb_beside && v.toward_margin_m >= 0 && clear_at(q.l_hi_m + pass);
   return v;
 }
 

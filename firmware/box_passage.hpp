@@ -29,6 +29,10 @@ struct PassageQuery {
 struct PassageVerdict {
   bool away = false;    // beside the box on the side away from the curb
   bool toward = false;  // between the box and the curb
+  // By how much the lateral rule of each side holds (negative: fails by that much), m: a passage by a
+  // few centimetres is one that the dog's estimate of the box's extent (error median about 3 cm) cannot
+  // be expected to find.
+  double away_margin_m = 0, toward_margin_m = 0;
   bool any() const { return away || toward; }
 };
 

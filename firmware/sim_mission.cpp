@@ -302,8 +302,10 @@ std::string mission_report(const ReportOptions& o) {
       pq.half_sidewalk_m = half, pq.dist1_m = route.dist1_m, pq.free_m = route.free_m;
       pq.keep = keep;
       pq.curb_gaps_s_m = scene.curb.gaps_s_m;
-      const bool passage = box_passage(pq, rules).any();
-      boxes.push_back({{"s_m", s_lo}, {"lateral_m", {lo, hi}}, {"passage", passage}});
+      const PassageVerdict pv = box_passage(pq, rules);
+      const bool passage = pv.any();
+      boxes.push_back({{"s_m", s_lo}, {"lateral_m", {lo, hi}}, {"path_lateral_m", path_l}, {"passage", passage}, {"away", pv.away},
+                       {"toward", pv.toward}, {"away_margin_m", pv.away_margin_m}, {"toward_margin_m", pv.toward_margin_m}});
       // Waiting in front of it at the end (within 2.5 m before it).
       const bool waiting = ended_waiting && end_s < s_lo && end_s > s_lo - 2.5;
       blocked_without_passage |= waiting && !passage;

@@ -51,6 +51,9 @@ TEST(BoxPassage, TableOfCases) {
     EXPECT_EQ(v.away, c.away) << c.name;
     EXPECT_EQ(v.toward, c.toward) << c.name;
     EXPECT_EQ(v.any(), c.away || c.toward) << c.name;
+    // The margins: the lateral rules' slack, whatever the gaps and kept discs say.
+    EXPECT_NEAR(v.away_margin_m, c.l_lo - 0.34 - (0.30 - (c.free_m - 0.19)), 1e-9) << c.name;
+    EXPECT_NEAR(v.toward_margin_m, 1.0 - (c.l_hi + 0.34) - 0.68, 1e-9) << c.name;
   }
 }
 }  // namespace
