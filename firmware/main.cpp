@@ -8,6 +8,9 @@
 
 int main(int argc, char** argv) {
   (void)gd::hal::journal_priorities_for_stderr();  // under systemd: stderr lines at error priority
+  // Progress lines reach the journal (or a log being followed) as they happen, not at exit: stdout into a
+  // pipe or a file is otherwise fully buffered.
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
   CLI::App app{"guidedog: firmware of the machine guide dog (Pioneer 3 base, two-mirror omni-camera).\n"
                "The board (simulated dog or real hardware) is chosen when the binary is linked."};
   app.require_subcommand(1);

@@ -144,7 +144,19 @@ TEST(Service, SigtermStopsTheBaseAndEndsCleanly) {
     ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
     std::_Exit(127);
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(4500));  // driving by now (the first move is at 1.3 s)
+  // Driving: the first move follows the omni_start snapshot (at 1.3 s of the run); then 2.5 s of it. The
+  // start-up before the loop takes what the machine gives it, so the line is waited for, not a time.
+  bool started = false;
+  for (int k = 0; k < 600 && !started; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    started = test::slurp((dir / "log.txt").string()).find("snapshot omni_start") != std::string::npos;
+  }
+  if (!started) {
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, nullptr, 0);
+    FAIL() << "no first move within 60 s:\n" << test::slurp((dir / "log.txt").string());
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
   ASSERT_EQ(::kill(pid, SIGTERM), 0);
   int status = 0;
   ASSERT_EQ(::waitpid(pid, &status, 0), pid);
