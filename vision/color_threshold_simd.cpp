@@ -1,9 +1,10 @@
 // AVX2 row kernel of the fused colour threshold: 32 pixels per step, bit-identical to the portable row.
 //
 // Why by hand: the compiler's loop deinterleaves RGB with 36 shuffles and ors, widens with cross-lane
-// moves and spills its constants (about 150 instructions per 32 pixels). Here each 128-bit lane takes 16
-// pixels (9 in-lane shuffles for the three channels) and the bytes are widened as even and odd pixels
-// (an and, a shift: no shuffle), whose results go back into their bytes by a shift and an or.
+// moves and spills its constants (over 150 instructions per 32 pixels, read off objdump). Here each
+// 128-bit lane takes 16 pixels (9 in-lane shuffles for the three channels) and the bytes are widened as
+// even and odd pixels (an and, a shift: no shuffle), whose results go back into their bytes by a shift
+// and an or: 72 instructions per 32 pixels for a narrow wedge with S >= s_min.
 #include "color_threshold_simd.hpp"
 
 #if defined(__x86_64__)

@@ -111,7 +111,9 @@ void BM_ColourThreshold_OpenCV(benchmark::State& st) {
 
 // Masks with the structure of real ones: the fused threshold of a wide colour range on the frame's curb
 // window, raw (thousands of specks: the labeller's worst case, its cost grows with runs and OpenCV's
-// with pixels) and opened 3x3 as both detectors open their masks before labelling (what they label).
+// with pixels) and opened 3x3 as the hydrant detector and the obstacle's standing-outline cue open their
+// colour masks before labelling (what they label; the obstacle's sparse stereo difference is labelled
+// unopened since session 16).
 std::vector<std::uint8_t>& label_input(bool opened, int& w, int& h) {
   static std::vector<std::uint8_t> raw, open;
   Rig& g = rig();
