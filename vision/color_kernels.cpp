@@ -57,13 +57,14 @@ HueSatTest::HueSatTest(const HueSatRange& r) : any_hue(r.any_hue) {
       }
     }
   };
-  edge(h0, 1.0, q_r0, q_g0);   // cross(u0, p) >= 0
-  edge(h1, -1.0, q_r1, q_g1);  // cross(p, u1) >= 0
-  auto q = [](double smax_or_min) { return static_cast<std::uint16_t>(std::lround(65536.0 * 2.0 * (1.0 - std::clamp(smax_or_min, 0.0, 1.0)) / 3.0)); };
-  q_lo = q(r.s_min);
-  q_hi = q(r.s_max);
-  s_lo = r.s_min > 0;
-  s_hi = r.s_max < 1 && q_hi > 0;
+  edge(h0, 1.0, q.r0, q.g0);   // cross(u0, p) >= 0
+  edge(h1, -1.0, q.r1, q.g1);  // cross(p, u1) >= 0
+  auto q16 = [](double smax_or_min) { return static_cast<std::uint16_t>(std::lround(65536.0 * 2.0 * (1.0 - std::clamp(smax_or_min, 0.0, 1.0)) / 3.0)); };
+  q.q_lo = q16(r.s_min);
+  q.q_hi = q16(r.s_max);
+  q.s_lo = r.s_min > 0;
+  q.s_hi = r.s_max < 1 && q.q_hi > 0;
+  q.mode = any_hue ? 0 : (wide ? 2 : 1);
 }
 
 namespace {
@@ -106,14 +107,13 @@ constexpr RowFn kRows[3][2][2] = {
 void hue_sat_threshold(const RgbView& img, const PixelWindow& win, const HueSatTest& t, std::span<std::uint8_t> mask, int stride) {
   assert(win.width() <= stride && static_cast<std::size_t>(win.height()) * stride <= mask.size());
   const int w = win.width();
-  const int mode = t.any_hue ? 0 : (t.wide ? 2 : 1);
-  const RowFn row = kRows[mode][t.s_hi][t.s_lo];
-  const detail::ThresholdRowArgs args{t.q_r0, t.q_g0, t.q_r1, t.q_g1, t.q_lo, t.q_hi, mode, t.s_lo, t.s_hi};
+  const detail::ThresholdRowArgs& q = t.q;
+  const RowFn row = kRows[q.mode][q.s_hi][q.s_lo];
   for (int r = win.row0; r < win.row1; ++r) {
     const std::uint8_t* p = img.at(win.col0, r);
     std::uint8_t* out = mask.data() + static_cast<std::size_t>(r - win.row0) * stride;
-    const int done = detail::threshold_row_simd(p, out, w, args);  // by hand where the CPU has AVX2
-    row(p + 3 * done, out + done, w - done, t.q_r0, t.q_g0, t.q_r1, t.q_g1, t.q_lo, t.q_hi);
+    const int done = detail::threshold_row_simd(p, out, w, q);  // by hand where the CPU has AVX2
+    row(p + 3 * done, out + done, w - done, q.r0, q.g0, q.r1, q.g1, q.q_lo, q.q_hi);
   }
 }
 

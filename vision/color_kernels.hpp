@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <span>
 
+#include "color_threshold_simd.hpp"
 #include "ground_matching.hpp"
 #include "image_view.hpp"
 
@@ -33,9 +34,9 @@ struct HueSatTest {
   // edge by at most 0.3 deg (tests/unit: PerceptionKernels.*). Saturation: S >= s_min is
   // 128 min < hi16(64 sum x q_lo), S <= s_max is 128 min >= hi16(64 sum x q_hi), q = 65536 x 2 (1 - s) / 3;
   // the floor puts the boundary within 3 / (128 sum) of the threshold in S.
-  std::int16_t q_r0 = 0, q_g0 = 0, q_r1 = 0, q_g1 = 0;
-  std::uint16_t q_lo = 0, q_hi = 0;
-  bool s_lo = false, s_hi = false;  // s_min > 0, s_max < 1 (otherwise the test is only "not black")
+  // The row kernels' coefficients (q_r0, q_g0, q_r1, q_g1, q_lo, q_hi, the hue mode, s_lo: s_min > 0,
+  // s_hi: s_max < 1; without either the test is only "not black"), as both rows take them.
+  detail::ThresholdRowArgs q;
   explicit HueSatTest(const HueSatRange& r);
   bool hue_ok(int r, int g, int b) const {
     if (any_hue) return true;

@@ -415,7 +415,7 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
     m[0] = m[ww - 1] = 0;
   }
   // No opening before the labelling: a box's top edge, the only place where the two mirrors see its
-  // uniform face differently, is a band 1-2 px wide at 1-2.5 m that a 3x3 opening erases (session 16,
+  // uniform face differently, is a thin band that a 3x3 opening erases (session 16,
   // `eval perception --only obstacle`, seeds 1, 2, 3: 74.5 / 77.5 / 74.5 % -> 81 / 82 / 77.5 % found,
   // 0 false alarms before and after; the components' area limit alone removes the specks). The
   // standing-outline cue still opens its own mask.

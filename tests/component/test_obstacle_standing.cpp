@@ -105,7 +105,7 @@ TEST_F(ObstacleStanding, ATallBoxBeyondWhatTheStereoSeesIsFoundByItsOutline) {
 
 TEST_F(ObstacleStanding, ShortBoxesAreFoundByTheirThinTopEdges) {
   // Short green boxes: both mirrors see the same uniform face and top, and differ only along the top
-  // edges, a band 1-2 px wide. Stereo alone (no cue). With a 3x3 opening of the difference mask before the
+  // edges, a thin band. Stereo alone (no cue). With a 3x3 opening of the difference mask before the
   // labelling (before session 16) neither was found: 0 seed pixels.
   struct Case { double near_m, height_m; };
   for (const Case& c : {Case{1.2, 0.2}, Case{2.1, 0.3}}) {

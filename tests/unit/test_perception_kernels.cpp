@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <memory>
 #include <random>
@@ -74,6 +75,26 @@ TEST(PerceptionKernels, FusedThresholdEqualsFloatingPointThresholds) {
     EXPECT_EQ(disagree, near_edge) << "disagreements away from a threshold";
     EXPECT_LT(disagree, w * h / 500);
   }
+}
+
+// The wedge edges' integer weights (HueSatTest::q.r0, q.g0: the form w_r (R - B) + w_g (G - B)) put each
+// edge within 0.26 deg of the learned hue, at every hue in 0.01 deg steps, and keep every pixel's form in
+// int16 (255 x the positive weights' sum <= 32767). The figure docs/perception.md gives is this test's.
+TEST(PerceptionKernels, WedgeEdgeWeightsMoveAnEdgeUnder026DegAndFitInt16) {
+  double worst_deg = 0;
+  for (int k = 0; k < 36000; ++k) {
+    const float h = static_cast<float>(k) / 100.0f;
+    const vision::HueSatTest t(vision::HueSatRange{h, std::fmod(h + 40.0f, 360.0f), 0.2f, 1.0f, false});
+    // Zero of the form in the opponent plane (a, sqrt(3) bb) = (2 drb - dgb, sqrt(3) dgb): the edge is at
+    // the angle of the direction where w_r drb + w_g dgb = 0 and the form grows counter-clockwise.
+    const double wr = t.q.r0, wg = t.q.g0;
+    const double pos = (std::abs(wr) + std::abs(wg) + std::abs(wr + wg)) / 2;
+    ASSERT_LE(255.0 * pos, 32767.0) << h;
+    const double edge = std::atan2(-wr / 2, (wg + wr / 2) / std::sqrt(3.0)) * 180.0 / 3.14159265358979323846;
+    worst_deg = std::max(worst_deg, std::abs(std::remainder(edge - h, 360.0)));
+  }
+  EXPECT_LT(worst_deg, 0.26) << "worst edge shift " << worst_deg << " deg";
+  std::printf("worst wedge edge shift %.3f deg\n", worst_deg);
 }
 
 // The hand-written AVX2 rows (32 pixels a step, where the CPU has AVX2) decide every pixel as the portable
