@@ -82,7 +82,11 @@ static_assert(bearing_bin(18000) == kBearingBins - 1 && bearing_bin(-17999) == 0
 // The ground's chroma (R-G, B-G)/(R+G+B): the mode over the corridor, every other pixel, in bins of
 // 1/16, refined by the mean over the mode's 3x3 bins. Chroma, not intensity: a shadow or a sunlit patch
 // of the ground keeps it. ok is false when no colour holds a fifth of the corridor.
-struct Chroma { double u = 0, v = 0; bool ok = false; };
+struct Chroma {
+  double u = 0, v = 0;
+  int sum_mode = 0;  // the most common R+G+B among the ground's chroma (the sunlit ground, mostly), bins of 8
+  bool ok = false;
+};
 constexpr int kChromaBins = 32;
 // (kChromaBins / 2) * 2^16 / sum rounded up, for sum = R+G+B in 0..765, so that a bin is a multiply and
 // a shift (within 0.03 of a bin of the division: the numerator is at most 2 * 765).
@@ -133,6 +137,23 @@ Chroma ground_chroma(const RgbView& img, const PixelWindow& w, const GroundMatch
   if (ss == 0 || 5 * n < total) return g;
   g.u = static_cast<double>(su) / static_cast<double>(ss);
   g.v = static_cast<double>(sv) / static_cast<double>(ss);
+  // The ground's brightness: the mode of R+G+B over the pixels in the chroma mode's 3x3 bins (a second
+  // pass over the same quarter of the window).
+  std::array<std::uint32_t, kMaxSum / 8 + 1> by_sum{};
+  for (int r = 0; r < w.height(); r += 2) {
+    const std::uint8_t* q = img.at(w.col0, w.row0 + r);
+    const std::uint8_t* f = lut.flags_row(r);
+    for (int c = 0; c < w.width(); c += 2) {
+      if (!(f[c] & GroundMatchLut::kMatched)) continue;
+      const int R = q[3 * c], G = q[3 * c + 1], B = q[3 * c + 2], sum = R + G + B;
+      if (sum < min_sum) continue;
+      const std::uint32_t k16 = kBinScale[static_cast<std::size_t>(sum)];
+      const int bu = std::min(kChromaBins - 1, static_cast<int>((static_cast<std::uint32_t>(R - G + sum) * k16) >> 16));
+      const int bv = std::min(kChromaBins - 1, static_cast<int>((static_cast<std::uint32_t>(B - G + sum) * k16) >> 16));
+      if (std::abs(bu - mu) <= 1 && std::abs(bv - mv) <= 1) ++by_sum[static_cast<std::size_t>(sum / 8)];
+    }
+  }
+  g.sum_mode = 8 * static_cast<int>(std::max_element(by_sum.begin(), by_sum.end()) - by_sum.begin()) + 4;
   g.ok = true;
   return g;
 }
@@ -142,22 +163,24 @@ Chroma ground_chroma(const RgbView& img, const PixelWindow& w, const GroundMatch
 // (u, v, tol as x32767 multipliers of 32 s, high halves: pmulhw), so that the compiler vectorizes it
 // (see vec_clones.hpp). The sum of the two terms stays within 2 (255 + 765) 16 = 32640.
 inline std::int16_t mulhs(std::int16_t a, std::int16_t b) { return static_cast<std::int16_t>((static_cast<std::int32_t>(a) * b) >> 16); }
+// Also a candidate: R+G+B below dark32 / 32 (far darker than the ground even in shade: a black face has no
+// trustworthy chroma).
 GD_VEC_CLONES void chroma_row(const std::uint8_t* __restrict q, const std::uint8_t* __restrict flags, std::uint8_t* __restrict m, int w,
-                              std::int16_t u_q, std::int16_t v_q, std::int16_t tol_q, std::int16_t min_sum32) {
+                              std::int16_t u_q, std::int16_t v_q, std::int16_t tol_q, std::int16_t min_sum32, std::int16_t dark32) {
   for (int c = 0; c < w; ++c) {
     const std::uint16_t R = q[3 * c], G = q[3 * c + 1], B = q[3 * c + 2];
     const auto s32 = static_cast<std::int16_t>((R + G + B) << 5);
     const auto du = static_cast<std::int16_t>(static_cast<std::int16_t>((R - G) * 16) - mulhs(u_q, s32));
     const auto dv = static_cast<std::int16_t>(static_cast<std::int16_t>((B - G) * 16) - mulhs(v_q, s32));
     const std::int16_t adu = du < 0 ? static_cast<std::int16_t>(-du) : du, adv = dv < 0 ? static_cast<std::int16_t>(-dv) : dv;
-    const bool ok = (s32 >= min_sum32) & (static_cast<std::int16_t>(adu + adv) > mulhs(tol_q, s32));
+    const bool ok = ((s32 >= min_sum32) & (static_cast<std::int16_t>(adu + adv) > mulhs(tol_q, s32))) | (s32 < dark32);
     m[c] = static_cast<std::uint8_t>(ok);
   }
   // Apart: a byte operand among the 16-bit lanes keeps the loop above from vectorizing.
   for (int c = 0; c < w; ++c) m[c] &= flags[c] & GroundMatchLut::kMatched;
 }
 
-// The standing-outline cue: regions of a colour other than the ground's (opened, labelled into
+// The standing-outline cue: regions of a colour other than the ground's or far darker (opened, labelled into
 // buf.mag) that rise from a bottom inside the corridor (not at its sides) to the top of Mirror A's view,
 // whose sides keep their bearing from the bottom up to there (a vertical edge has one bearing at every
 // height; the side of a flat thing at a lateral offset y is seen at atan(y/x), turning with distance).
@@ -180,9 +203,11 @@ int standing_regions(const RgbView& img, const VehicleRayTable& rays, const Grou
   const Chroma g = ground_chroma(img, w, lut, p.chroma_min_sum);
   if (!g.ok) return 0;
   const auto q15 = [](double x) { return static_cast<std::int16_t>(std::lround(std::clamp(x, -1.0, 1.0) * 32767)); };
+  const int dark_sum = static_cast<int>(std::lround(std::clamp(p.dark_ratio * g.sum_mode, 0.0, 765.0)));
   for (int r = 0; r < wh; ++r)
     chroma_row(img.at(w.col0, w.row0 + r), lut.flags_row(r), buf.mask.data() + static_cast<std::size_t>(r) * stride, ww, q15(g.u), q15(g.v),
-               q15(p.chroma_tol), static_cast<std::int16_t>(32 * std::min(p.chroma_min_sum, 765)));
+               q15(p.chroma_tol), static_cast<std::int16_t>(32 * std::min(p.chroma_min_sum, 765)),
+               static_cast<std::int16_t>(32 * dark_sum));
   open3x3(buf.mask, buf.tmp1, buf.tmp2, ww, wh, stride);
   // Things of different colours that touch in the image (a bin against the red curb in the corridor's
   // far wedge) are separate regions: a candidate pixel whose chroma differs by more than chroma_cut
@@ -200,9 +225,15 @@ int standing_regions(const RgbView& img, const VehicleRayTable& rays, const Grou
         const int R = q[3 * c], G = q[3 * c + 1], B = q[3 * c + 2], sp = R + G + B;
         const auto differs = [&](const std::uint8_t* n) {
           const int sn = n[0] + n[1] + n[2];
+          // A pixel too dark for any chroma (a black face in shade) joins a dark neighbour, not a lit one;
+          // between dark ones (a black face in the sun, a red curb's shaded face) the chroma is noisier and
+          // the cut twice as wide.
+          const bool noise_p = sp < p.chroma_min_sum, noise_n = sn < p.chroma_min_sum;
+          if (noise_p || noise_n) return (noise_p ? sn : sp) >= dark_sum;
+          const std::int64_t scale = sp < dark_sum || sn < dark_sum ? 2 : 1;
           const std::int64_t d = std::abs(static_cast<std::int64_t>(R - G) * sn - static_cast<std::int64_t>(n[0] - n[1]) * sp) +
                                  std::abs(static_cast<std::int64_t>(B - G) * sn - static_cast<std::int64_t>(n[2] - n[1]) * sp);
-          return d * 1024 > cut_q * sp * sn;
+          return d * 1024 > scale * cut_q * sp * sn;
         };
         bool cut = c > 0 && m[c - 1] && differs(q + 3 * (c - 1));
         if (!cut && mu) {

@@ -4,8 +4,8 @@
 // detected points and grows the whole obstacle, and its bottom boundary gives its ground position.
 //
 // Beyond the stereo's reach (a uniform face is the same in both mirrors; a tall thing's top is above Mirror
-// A's view), the standing-outline cue finds coloured things that rise to the top of the view with vertical
-// sides (see ObstacleParams). Flat things (shadows, painted markings, a flush sewer cover) look the same from
+// A's view), the standing-outline cue finds coloured or black things that rise to the top of the view with
+// vertical sides (see ObstacleParams). Flat things (shadows, painted markings, a flush sewer cover) look the same from
 // both mirrors and have no such outline: they are not obstacles. A low fixed obstacle (a sewer cover's 5 cm handles) gives too small a parallax to be seen:
 // it is learned into the map by the trainer (thesis §3.6.2) and avoided from there.
 #pragma once
@@ -71,6 +71,12 @@ struct ObstacleParams {
   bool standing_cue = true;
   double chroma_tol = 0.12;        // L1 distance in (R-G, B-G)/(R+G+B) from the ground's chroma
   int chroma_min_sum = 30;         // R+G+B below this has no trustworthy chroma
+  // ... and R+G+B below this fraction of the ground's (its most common R+G+B) is a candidate by itself: a
+  // black face, in shade or in the sun. Shadowed ground is darker than the sun's by the sky's share of the
+  // light, and its dark joints darker still; 0.15 against 0.1 and 0.12: 1 frame more of 1200 found
+  // (`eval perception --only obstacle`, seeds 1-6, session 17), and a black face in the sun found
+  // (component test); none of the three gave a false alarm.
+  double dark_ratio = 0.15;
   double chroma_cut = 0.2;         // neighbours whose chroma differs by more are cut apart (0: no cut)
   int standing_min_area = 200;     // pixels of the region after opening
   double standing_side_tol_deg = 0.8;  // a side's bearing at the top of the view against its widest

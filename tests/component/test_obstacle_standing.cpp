@@ -1,7 +1,8 @@
 // The obstacle detector's standing-outline cue on rendered frames, against the scene's truth: a tall
 // box beyond about 1.5 m shows the same uniform face to both mirrors (the stereo difference of Alg 6.5
 // sees nothing) and is found because its region rises to the top of Mirror A's view with vertical
-// sides; a flat stripe of the same colour along the way, which also reaches that far, is not.
+// sides; a flat stripe of the same colour along the way, which also reaches that far, is not. A black box,
+// whose chroma is noise, by its darkness; a black stripe and a deep shadow are not obstacles.
 #include <gtest/gtest.h>
 
 #include <memory>
@@ -101,6 +102,57 @@ TEST_F(ObstacleStanding, ATallBoxBeyondWhatTheStereoSeesIsFoundByItsOutline) {
   EXPECT_NEAR(r.nearest_v.x(), 2.1, 0.1);
   EXPECT_NEAR(r.left_v.y(), 0.25, 0.08);
   EXPECT_NEAR(r.right_v.y(), -0.15, 0.08);
+}
+
+TEST_F(ObstacleStanding, ABlackTallBoxIsFoundByItsDarkness) {
+  // A black box has no trustworthy chroma (R+G+B below chroma_min_sum in shade), so the colour test
+  // does not see it; it is far darker than the ground even in the ground's shade, and that is its cue.
+  // Beyond the stereo's reach as in the first test. Without the darkness test (dark_ratio 0) it is not
+  // found (seed 1 of `eval perception --only obstacle` lost 10 black boxes so before session 17).
+  for (const double near_m : {1.6, 2.2}) {
+    sim::Scene s = street();
+    sim::Box b;
+    b.length_m = 0.4;
+    b.width_m = 0.4;
+    b.height_m = 0.75;
+    b.color = {0.08f, 0.08f, 0.09f};
+    b.pos_gcs = {near_m + 0.2, 0.05};
+    s.boxes.push_back(b);
+    sim::World world(s);
+    renderer_->render(world, {0, 0, 0}, 8.0f, 2, rgb_);
+    const vision::RgbView img{rgb_.data(), 1600, 1200, 4800};
+    vision::ObstacleParams p;
+    p.dark_ratio = 0;
+    const vision::ObstacleResult without = vision::detect_obstacle(img, *rays_, *lut_, p, *buf_);
+    EXPECT_FALSE(without.status.found) << near_m << " m: at " << without.nearest_v.transpose();
+    p = {};
+    const vision::ObstacleResult r = vision::detect_obstacle(img, *rays_, *lut_, p, *buf_);
+    ASSERT_TRUE(r.status.found) << near_m << " m: " << vision::to_string(r.status.reason);
+    EXPECT_GT(r.standing_area, 0);
+    // Its near face from 0.15 m right to 0.25 m left.
+    EXPECT_NEAR(r.nearest_v.x(), near_m, 0.1);
+    EXPECT_NEAR(r.left_v.y(), 0.25, 0.08);
+    EXPECT_NEAR(r.right_v.y(), -0.15, 0.08);
+  }
+}
+
+TEST_F(ObstacleStanding, ABlackStripeAlongTheWayAndADeepShadowAreNotObstacles) {
+  // Flat black paint along the way is as dark as the black box, and its region reaches the top of
+  // Mirror A's view, but its sides turn with distance. A wall's shadow across the way with little sky
+  // light is darker than a cloud's, but not black: not a candidate at all.
+  for (const double lat : {0.3, -0.35}) {
+    sim::Scene s = street();
+    s.markings.push_back({{1.6, lat}, {7.0, lat}, 0.2, {0.06f, 0.06f, 0.06f}});
+    const vision::ObstacleResult r = detect(s, true);
+    EXPECT_FALSE(r.status.found) << "lat " << lat << ": standing " << r.standing_area << " at " << r.nearest_v.transpose();
+  }
+  sim::Scene s = street();
+  s.light.sky_irradiance = 0.2;
+  // The sun at azimuth 150 deg, 40 deg up: an 8 m wall 2.5 m to the left throws its shadow across the
+  // way about 1.4 to 2.4 m ahead.
+  s.walls.push_back({{-3.0, 2.5}, {-2.0, 2.5}, 8.0, 0.2, {0.5f, 0.5f, 0.5f}});
+  const vision::ObstacleResult r = detect(s, true);
+  EXPECT_FALSE(r.status.found) << "standing " << r.standing_area << " at " << r.nearest_v.transpose();
 }
 
 TEST_F(ObstacleStanding, ShortBoxesAreFoundByTheirThinTopEdges) {
