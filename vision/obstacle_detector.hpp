@@ -73,9 +73,9 @@ struct ObstacleParams {
   int chroma_min_sum = 30;         // R+G+B below this has no trustworthy chroma
   // ... and R+G+B below this fraction of the ground's (its most common R+G+B) is a candidate by itself: a
   // black face, in shade or in the sun. Shadowed ground is darker than the sun's by the sky's share of the
-  // light, and its dark joints darker still; 0.15 against 0.1 and 0.12: 1 frame more of 1200 found
-  // (`eval perception --only obstacle`, seeds 1-6, session 17), and a black face in the sun found
-  // (component test); none of the three gave a false alarm.
+  // light, and its dark joints darker still. 0.15 against 0.1: 1 frame more of 1200 found
+  // (`eval perception --only obstacle`, seeds 1-6, session 17; docs/perception.md), and a black face in
+  // the sun found (component test); neither gave a false alarm.
   double dark_ratio = 0.15;
   double chroma_cut = 0.2;         // neighbours whose chroma differs by more are cut apart (0: no cut)
   int standing_min_area = 200;     // pixels of the region after opening
