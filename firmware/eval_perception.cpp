@@ -576,6 +576,8 @@ struct Evaluator {
             {"by_colour", by}};
   }
 
+  // A found obstacle whose reported point lies farther than this from its footprint is not its detection.
+  static constexpr double kMisplacedM = 0.3;
   nlohmann::json eval_obstacles() {
     // The obstacle window of thesis §6.2: 0.8-3 m ahead, 1.6 m wide; the ground matching table built
     // from the calibration once.
@@ -598,7 +600,7 @@ struct Evaluator {
     int with = 0, det = 0, without = 0, fa = 0, shadow_frames = 0, shadow_fa = 0;
     std::array<int, 4> bin_with{}, bin_det{};
     std::vector<double> err, ext_err;
-    int narrow = 0;
+    int narrow = 0, misplaced = 0, found = 0;
     const sim::Rgb palette[] = {{0.1f, 0.25f, 0.6f}, {0.6f, 0.3f, 0.1f}, {0.15f, 0.45f, 0.15f}, {0.7f, 0.7f, 0.65f}, {0.08f, 0.08f, 0.09f}, {0.55f, 0.1f, 0.4f}};
     for (int k = 0; k < 2 * opt.frames; ++k) {
       const bool has = k % 2 == 0;
@@ -676,9 +678,7 @@ struct Evaluator {
         ++with;
         const int bin = std::clamp(static_cast<int>((truth_v.x() - 0.5) / 0.5), 0, 3);  // 0.5-1, 1-1.5, 1.5-2, 2-2.5 m ahead
         ++bin_with[bin];
-        bin_det[bin] += r.status.found;
         if (r.status.found) {
-          ++det;
           const Vec2d q = r.nearest_v;
           // Distance to the footprint's outline (a point inside, on the top face, is as wrong as its depth).
           double e_fp = 0;
@@ -690,6 +690,12 @@ struct Evaluator {
             e_fp = std::abs((q - fp_c).norm() - fp_r);
           }
           err.push_back(e_fp);
+          // Found, but more than kMisplacedM from the footprint (something else, often farther than the
+          // obstacle itself: the dog would drive on toward it): counted as a miss and apart.
+          const bool placed = e_fp <= kMisplacedM;
+          det += placed;
+          bin_det[bin] += placed;
+          misplaced += !placed;
           // How far across the way it reaches: the footprint's lateral extent inside the corridor against the
           // bottom points farthest left and right. Narrower than the truth is the dangerous direction.
           const double half = 0.8;
@@ -697,6 +703,7 @@ struct Evaluator {
           const double under = std::max(r.right_v.y() - t_lo, t_hi - r.left_v.y());
           ext_err.push_back(std::max(std::abs(r.right_v.y() - t_lo), std::abs(r.left_v.y() - t_hi)));
           narrow += under > 0.05;
+          ++found;
         }
       } else {
         ++without;
@@ -713,13 +720,14 @@ struct Evaluator {
             {"frames_with", with},
             {"frames_without", without},
             {"detection_rate", with ? static_cast<double>(det) / with : NAN},
+            {"misplaced_rate", with ? static_cast<double>(misplaced) / with : NAN},
             {"false_alarm_rate", without ? static_cast<double>(fa) / without : NAN},
             {"shadow_frames_without", shadow_frames},
             {"shadow_false_alarm_rate", shadow_frames ? static_cast<double>(shadow_fa) / shadow_frames : NAN},
             {"error_median_m", num(median(err))},
             {"extent_error_median_m", num(median(ext_err))},
             {"extent_error_p95_m", num(percentile(ext_err, 0.95))},
-            {"extent_narrow_rate", det ? static_cast<double>(narrow) / det : NAN},
+            {"extent_narrow_rate", found ? static_cast<double>(narrow) / found : NAN},
             {"detection_rate_by_distance", {{"0.5-1.0_m", bin_with[0] ? static_cast<double>(bin_det[0]) / bin_with[0] : NAN},
                                             {"1.0-1.5_m", bin_with[1] ? static_cast<double>(bin_det[1]) / bin_with[1] : NAN},
                                             {"1.5-2.0_m", bin_with[2] ? static_cast<double>(bin_det[2]) / bin_with[2] : NAN},

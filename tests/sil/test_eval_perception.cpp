@@ -55,6 +55,9 @@ TEST(EvalPerception, LandmarksCurbAndExposureMeetTheirTargetsOnASmallRun) {
   // The obstacle detector's figures are reported, not yet at the targets (see the README).
   expect_rate(j["obstacle"], "detection_rate");
   expect_rate(j["obstacle"], "false_alarm_rate");
+  // Found more than 0.3 m from its footprint is not a detection: counted apart, never both.
+  expect_rate(j["obstacle"], "misplaced_rate");
+  EXPECT_LE(j["obstacle"]["detection_rate"].get<double>() + j["obstacle"]["misplaced_rate"].get<double>(), 1.0 + 1e-9);
   // Where it is found: its nearest point (the 10 cm) and how far across the way it reaches (what
   // a detour must clear), both against the footprint.
   const nlohmann::json& o = j["obstacle"];
