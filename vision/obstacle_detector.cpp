@@ -461,8 +461,8 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
     all.add(st.col0, st.row0), all.add(st.col1, st.row1);
     if (st.area >= p.min_area) box.add(st.col0, st.row0), box.add(st.col1, st.row1);
   }
-  long sr = 0, sg = 0, sb = 0;
-  int seeds = 0;
+  long sr = 0, sg = 0, sb = 0, seed_i = 0;
+  int seeds = 0, seed_psi_lo = 1 << 30, seed_psi_hi = -(1 << 30);
   for (int r = std::max(all.r0, 0); r <= all.r1; ++r) {
     std::uint16_t* l = buf.labels.data() + static_cast<std::size_t>(r) * stride;
     const std::uint8_t* q = img.at(w.col0, w.row0 + r);
@@ -473,6 +473,10 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
       sr += q[3 * c];
       sg += q[3 * c + 1];
       sb += q[3 * c + 2];
+      seed_i += buf.gray[static_cast<std::size_t>(r) * stride + c];
+      const int psi = rays.psi_q[rays.index(w.col0 + c, w.row0 + r)];
+      seed_psi_lo = std::min(seed_psi_lo, psi);
+      seed_psi_hi = std::max(seed_psi_hi, psi);
       ++seeds;
     }
   }
@@ -494,7 +498,9 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
   int area = 0;
   for (int r = std::max(box.r0, 0); r <= box.r1; ++r)
     for (int c = box.c0; c <= box.c1; ++c) area += buf.labels[static_cast<std::size_t>(r) * stride + c] != 0;
+  bool grow = false;
   if (res.sat >= p.min_growth_s) {
+    grow = true;
     HueSatRange hr;
     hr.any_hue = false;
     hr.h_min_deg = static_cast<float>(std::fmod(res.hue_deg - p.hue_tol_deg + 360, 360));
@@ -503,6 +509,28 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
     hr.s_max = 1.0f;
     const HueSatTest test(hr);
     hue_sat_threshold(img, w, test, buf.tmp1, stride);
+  } else if (seeds > 0 && p.gray_growth_tol > 0) {
+    // Gray, no hue to grow by: the stereo seeds lie on the upper part of the face (its top edge), whose
+    // rays meet the ground far behind it, so the bottom would be placed there. Grown down the face by
+    // brightness within the seeds' bearings (a face keeps its bearings from top to bottom), the bottom
+    // is the face's; where the ground is as bright the growth runs on toward the dog, which puts the
+    // obstacle nearer than it is, never farther.
+    grow = true;
+    const int i_s = static_cast<int>(seed_i / seeds);
+    const int tol_i = std::max(p.diff_min, static_cast<int>(std::lround(p.gray_growth_tol * i_s)));
+    const int margin = static_cast<int>(100 * p.gray_growth_margin_deg);
+    for (int r = 0; r < wh; ++r) {
+      const std::uint8_t* g = buf.gray.data() + static_cast<std::size_t>(r) * stride;
+      const std::uint8_t* f = lut.flags_row(r);
+      std::uint8_t* m = buf.tmp1.data() + static_cast<std::size_t>(r) * stride;
+      for (int c = 0; c < ww; ++c) {
+        const int psi = rays.psi_q[rays.index(w.col0 + c, w.row0 + r)];
+        m[c] = static_cast<std::uint8_t>((f[c] & GroundMatchLut::kMatched) && std::abs(g[c] - i_s) <= tol_i && psi >= seed_psi_lo - margin &&
+                                         psi <= seed_psi_hi + margin);
+      }
+    }
+  }
+  if (grow) {
     std::size_t top = 0;
     for (int r = std::max(box.r0, 0); r <= box.r1; ++r)
       for (int c = box.c0; c <= box.c1; ++c)

@@ -62,6 +62,8 @@ struct ObstacleParams {
   int min_area = 30;         // pixels of a seed component of the (unopened) difference mask
   double hue_tol_deg = 25;    // hue growth around the learned obstacle hue
   double min_growth_s = 0.10; // below this mean saturation the obstacle's hue is not used (gray)
+  double gray_growth_tol = 0.12;       // ... and a gray one grows by brightness within this fraction of its seeds'
+  double gray_growth_margin_deg = 0.5; // ... within its seeds' bearings and this much beyond (0 tol: no growth)
   double min_range_m = 0.3;
   double max_depth_m = 0.6;   // the deepest thing assumed: its extent's points lie no farther behind the nearest
   // The standing-outline cue (for what the stereo difference cannot see: a uniform face is the same in

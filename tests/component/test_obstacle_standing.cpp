@@ -155,6 +155,40 @@ TEST_F(ObstacleStanding, ABlackStripeAlongTheWayAndADeepShadowAreNotObstacles) {
   EXPECT_FALSE(r.status.found) << "standing " << r.standing_area << " at " << r.nearest_v.transpose();
 }
 
+TEST_F(ObstacleStanding, AGrayBoxIsNotPlacedWhereItsTopEdgesRaysMeetTheGround) {
+  // A light gray box has the ground's chroma and too little saturation for the hue growth: its stereo
+  // seeds lie on the top of its face, whose rays meet the ground far behind it. Without the growth by
+  // brightness (gray_growth_tol 0) it is placed there, more than 0.3 m behind its face. Here its sunlit
+  // face is about as bright as the ground, so the growth runs on over the ground toward the dog: placed
+  // nearer than the face, never behind it. (With the face in shade and its shadow toward the dog, the
+  // growth did not help at 1.0 and 1.3 m: placed 0.6 and 1.5 m behind; session 17, not analysed.)
+  for (const double near_m : {1.0, 1.3}) {
+    sim::Scene s = street();
+    sim::Box b;
+    b.length_m = 0.4;
+    b.width_m = 0.4;
+    b.height_m = 0.55;
+    b.color = {0.7f, 0.7f, 0.65f};
+    b.pos_gcs = {near_m + 0.2, 0.05};
+    s.boxes.push_back(b);
+    sim::World world(s);
+    renderer_->render(world, {0, 0, 0}, 8.0f, 2, rgb_);
+    const vision::RgbView img{rgb_.data(), 1600, 1200, 4800};
+    vision::ObstacleParams p;
+    p.gray_growth_tol = 0;
+    const vision::ObstacleResult without = vision::detect_obstacle(img, *rays_, *lut_, p, *buf_);
+    ASSERT_TRUE(without.status.found) << near_m << " m";
+    EXPECT_GT(without.nearest_v.x(), near_m + 0.4 + 0.3) << near_m << " m";
+    p = {};
+    const vision::ObstacleResult r = vision::detect_obstacle(img, *rays_, *lut_, p, *buf_);
+    ASSERT_TRUE(r.status.found) << near_m << " m: " << vision::to_string(r.status.reason);
+    EXPECT_GT(r.seed_area, 0);
+    EXPECT_LT(r.nearest_v.x(), near_m + 0.1) << near_m << " m";
+    EXPECT_GT(r.left_v.y(), 0.25 - 0.08) << near_m << " m";
+    EXPECT_LT(r.right_v.y(), -0.15 + 0.08) << near_m << " m";
+  }
+}
+
 TEST_F(ObstacleStanding, ShortBoxesAreFoundByTheirThinTopEdges) {
   // Short green boxes: both mirrors see the same uniform face and top, and differ only along the top
   // edges, a thin band. Stereo alone (no cue). With a 3x3 opening of the difference mask before the
