@@ -98,10 +98,10 @@ constexpr std::array<std::uint32_t, kMaxSum + 1> kBinScale = [] {
 }();
 static_assert((384 * kBinScale[384] >> 16) == kChromaBins / 2 && (765 * kBinScale[765] >> 16) == kChromaBins / 2,
               "a gray pixel (R = G) falls in the middle bin");
-Chroma ground_chroma(const RgbView& img, const PixelWindow& w, const GroundMatchLut& lut, int min_sum) {
-  std::array<std::uint32_t, kChromaBins * kChromaBins> count{};
-  std::array<std::int64_t, kChromaBins * kChromaBins> sum_u{}, sum_v{}, sum_s{};
-  std::uint32_t total = 0;
+// Calls fn(R, G, B, sum, bu, bv) for every other matched pixel of every other row with R+G+B >= min_sum,
+// (bu, bv) its chroma bin.
+template <class Fn>
+void for_each_chroma_sample(const RgbView& img, const PixelWindow& w, const GroundMatchLut& lut, int min_sum, Fn&& fn) {
   for (int r = 0; r < w.height(); r += 2) {
     const std::uint8_t* q = img.at(w.col0, w.row0 + r);
     const std::uint8_t* f = lut.flags_row(r);
@@ -112,14 +112,22 @@ Chroma ground_chroma(const RgbView& img, const PixelWindow& w, const GroundMatch
       const std::uint32_t k16 = kBinScale[static_cast<std::size_t>(sum)];
       const int bu = std::min(kChromaBins - 1, static_cast<int>((static_cast<std::uint32_t>(R - G + sum) * k16) >> 16));
       const int bv = std::min(kChromaBins - 1, static_cast<int>((static_cast<std::uint32_t>(B - G + sum) * k16) >> 16));
-      const std::size_t k = static_cast<std::size_t>(bu) * kChromaBins + bv;
-      ++count[k];
-      sum_u[k] += R - G;
-      sum_v[k] += B - G;
-      sum_s[k] += sum;
-      ++total;
+      fn(R, G, B, sum, bu, bv);
     }
   }
+}
+Chroma ground_chroma(const RgbView& img, const PixelWindow& w, const GroundMatchLut& lut, int min_sum) {
+  std::array<std::uint32_t, kChromaBins * kChromaBins> count{};
+  std::array<std::int64_t, kChromaBins * kChromaBins> sum_u{}, sum_v{}, sum_s{};
+  std::uint32_t total = 0;
+  for_each_chroma_sample(img, w, lut, min_sum, [&](int R, int G, int B, int sum, int bu, int bv) {
+    const std::size_t k = static_cast<std::size_t>(bu) * kChromaBins + bv;
+    ++count[k];
+    sum_u[k] += R - G;
+    sum_v[k] += B - G;
+    sum_s[k] += sum;
+    ++total;
+  });
   const std::size_t mode = static_cast<std::size_t>(std::max_element(count.begin(), count.end()) - count.begin());
   const int mu = static_cast<int>(mode) / kChromaBins, mv = static_cast<int>(mode) % kChromaBins;
   std::int64_t n = 0, su = 0, sv = 0, ss = 0;
@@ -140,19 +148,9 @@ Chroma ground_chroma(const RgbView& img, const PixelWindow& w, const GroundMatch
   // The ground's brightness: the mode of R+G+B over the pixels in the chroma mode's 3x3 bins (a second
   // pass over the same quarter of the window).
   std::array<std::uint32_t, kMaxSum / 8 + 1> by_sum{};
-  for (int r = 0; r < w.height(); r += 2) {
-    const std::uint8_t* q = img.at(w.col0, w.row0 + r);
-    const std::uint8_t* f = lut.flags_row(r);
-    for (int c = 0; c < w.width(); c += 2) {
-      if (!(f[c] & GroundMatchLut::kMatched)) continue;
-      const int R = q[3 * c], G = q[3 * c + 1], B = q[3 * c + 2], sum = R + G + B;
-      if (sum < min_sum) continue;
-      const std::uint32_t k16 = kBinScale[static_cast<std::size_t>(sum)];
-      const int bu = std::min(kChromaBins - 1, static_cast<int>((static_cast<std::uint32_t>(R - G + sum) * k16) >> 16));
-      const int bv = std::min(kChromaBins - 1, static_cast<int>((static_cast<std::uint32_t>(B - G + sum) * k16) >> 16));
-      if (std::abs(bu - mu) <= 1 && std::abs(bv - mv) <= 1) ++by_sum[static_cast<std::size_t>(sum / 8)];
-    }
-  }
+  for_each_chroma_sample(img, w, lut, min_sum, [&](int, int, int, int sum, int bu, int bv) {
+    if (std::abs(bu - mu) <= 1 && std::abs(bv - mv) <= 1) ++by_sum[static_cast<std::size_t>(sum / 8)];
+  });
   g.sum_mode = 8 * static_cast<int>(std::max_element(by_sum.begin(), by_sum.end()) - by_sum.begin()) + 4;
   g.ok = true;
   return g;

@@ -74,6 +74,21 @@ class ObstacleStanding : public ::testing::Test {
     if (allocations) *allocations = g_allocations.load();
     return r;
   }
+  // Renders the street with one 0.4 x 0.4 m box whose near face is near_m ahead, from 0.15 m right to
+  // 0.25 m left; the view is of the shared frame buffer.
+  static vision::RgbView render_box(double near_m, double height_m, sim::Rgb colour) {
+    sim::Scene s = street();
+    sim::Box b;
+    b.length_m = 0.4;
+    b.width_m = 0.4;
+    b.height_m = height_m;
+    b.color = colour;
+    b.pos_gcs = {near_m + 0.2, 0.05};
+    s.boxes.push_back(b);
+    sim::World world(s);
+    renderer_->render(world, {0, 0, 0}, 8.0f, 2, rgb_);
+    return {rgb_.data(), 1600, 1200, 4800};
+  }
   static inline std::unique_ptr<sim::OmniOptics> optics_;
   static inline std::unique_ptr<sim::Renderer> renderer_;
   static inline std::vector<std::uint8_t> rgb_;
@@ -110,17 +125,7 @@ TEST_F(ObstacleStanding, ABlackTallBoxIsFoundByItsDarkness) {
   // Beyond the stereo's reach as in the first test. Without the darkness test (dark_ratio 0) it is not
   // found (seed 1 of `eval perception --only obstacle` lost 10 black boxes so before session 17).
   for (const double near_m : {1.6, 2.2}) {
-    sim::Scene s = street();
-    sim::Box b;
-    b.length_m = 0.4;
-    b.width_m = 0.4;
-    b.height_m = 0.75;
-    b.color = {0.08f, 0.08f, 0.09f};
-    b.pos_gcs = {near_m + 0.2, 0.05};
-    s.boxes.push_back(b);
-    sim::World world(s);
-    renderer_->render(world, {0, 0, 0}, 8.0f, 2, rgb_);
-    const vision::RgbView img{rgb_.data(), 1600, 1200, 4800};
+    const vision::RgbView img = render_box(near_m, 0.75, {0.08f, 0.08f, 0.09f});
     vision::ObstacleParams p;
     p.dark_ratio = 0;
     const vision::ObstacleResult without = vision::detect_obstacle(img, *rays_, *lut_, p, *buf_);
@@ -163,17 +168,7 @@ TEST_F(ObstacleStanding, AGrayBoxIsNotPlacedWhereItsTopEdgesRaysMeetTheGround) {
   // nearer than the face, never behind it. (With the face in shade and its shadow toward the dog, the
   // growth did not help at 1.0 and 1.3 m: placed 0.6 and 1.5 m behind; session 17, not analysed.)
   for (const double near_m : {1.0, 1.3}) {
-    sim::Scene s = street();
-    sim::Box b;
-    b.length_m = 0.4;
-    b.width_m = 0.4;
-    b.height_m = 0.55;
-    b.color = {0.7f, 0.7f, 0.65f};
-    b.pos_gcs = {near_m + 0.2, 0.05};
-    s.boxes.push_back(b);
-    sim::World world(s);
-    renderer_->render(world, {0, 0, 0}, 8.0f, 2, rgb_);
-    const vision::RgbView img{rgb_.data(), 1600, 1200, 4800};
+    const vision::RgbView img = render_box(near_m, 0.55, {0.7f, 0.7f, 0.65f});
     vision::ObstacleParams p;
     p.gray_growth_tol = 0;
     const vision::ObstacleResult without = vision::detect_obstacle(img, *rays_, *lut_, p, *buf_);
