@@ -511,8 +511,8 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
     // Gray, no hue to grow by: the stereo seeds lie on the upper part of the face (its top edge), whose
     // rays meet the ground far behind it, so the bottom would be placed there. Grown down the face by
     // brightness within the seeds' bearings (a face keeps its bearings from top to bottom), the bottom
-    // is the face's; where the ground is as bright the growth runs on toward the dog, which puts the
-    // obstacle nearer than it is, never farther.
+    // is the face's; where the ground is as bright the growth runs on toward the dog and puts the
+    // obstacle nearer than it is. Growth only adds pixels, so the nearest point never moves farther.
     grow = true;
     const int i_s = static_cast<int>(seed_i / seeds);
     const int tol_i = std::max(p.diff_min, static_cast<int>(std::lround(p.gray_growth_tol * i_s)));
