@@ -749,7 +749,8 @@ MissionTick Repeat::update(std::int64_t now_ms, const Pose2& odometry, const Per
   const bool moving = phase_ == RepeatPhase::drive || phase_ == RepeatPhase::avoid;
   refused_away_ = refused_curb_ = DetourRefusal::none;  // what this tick's plan (if any) refuses
   MissionTick t = step(now_ms, odometry, fresh);
-  t.brake = moving && phase_ == RepeatPhase::blocked;
+  t.brake = moving && (phase_ == RepeatPhase::blocked || (phase_ == RepeatPhase::localize && look_early_));
+  look_early_ = false;
   return t;
 }
 
@@ -875,7 +876,18 @@ MissionTick Repeat::step(std::int64_t now_ms, const Pose2& odometry, const Perce
       // In the way: what the camera sees, or a place touched earlier that it did not see (the nearer).
       InWay ow{}, tw{};
       bool in_way = false, moving = false;
-      if (fresh && obstacle_in_way(e, *fresh, cfg_.obstacle_react_m)) {
+      const bool seen_in_way = fresh && obstacle_in_way(e, *fresh, cfg_.obstacle_react_m);
+      // Stopping for it just before a landmark's look-from point: look from here first. A detour around it
+      // rejoins the path beyond the point, the node counts as reached there (Fig 4.1 b), and from there
+      // the landmark is beside or behind the dog (stress variant 1018 stepped around a person 0.57 m
+      // before its hydrant's look-from point, reached the node 1.3 m past it and missed the hydrant).
+      if (seen_in_way && w.type == NodeType::localization && w.landmark_node >= 0 && cfg_.use_landmarks &&
+          norm(sub(w.pos, pos_of(e))) < cfg_.look_early_m) {
+        look_early_ = true;
+        next_waypoint(now_ms, t);
+        break;
+      }
+      if (seen_in_way) {
         // First sighting: stand and look once more. Then it is the same thing if it is near where it
         // was, and moving if it got there faster than a box's sightings wander.
         const Vec2 g = to_parent(e, fresh->obstacle_v);

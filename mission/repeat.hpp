@@ -49,6 +49,10 @@ struct RepeatConfig {
   double landmark_agree_m = 0.05;    // ... within this of their median (a stray sighting is left out)
   int landmark_retries = 3;          // new poses to look from (§2.4.2) before going on blind
   int landmark_frames = 10;          // frames per look, exposure included
+  // Something in the way with a localization node's look-from point this close ahead: look from here
+  // first, before a detour takes the dog past the point (from beyond it the landmark is out of the
+  // learned view).
+  double look_early_m = 0.75;
   int blocked_wait_ms = 3000;        // blocked: wait, then look again
   // A sighting in the way is confirmed by a second frame (standing meanwhile) before a detour is planned:
   // what moved between the two faster than this is a person or a vehicle, and the dog waits for it to
@@ -216,6 +220,7 @@ class Repeat {
   Vec2 first_sight_;                 // the unconfirmed sighting in the way (route frame) and when
   std::int64_t first_sight_ms_ = -1;
   bool awaiting_second_ = false;
+  bool look_early_ = false;  // this tick went from driving to a landmark's look for something in the way (brakes)
   std::size_t k_ = 0, detour_i_ = 0;
   RepeatPhase phase_ = RepeatPhase::confirm_start;
   PoseEstimate pe_;

@@ -106,6 +106,9 @@ struct Truth {
   double scale_err = 0.005;        // odometry distance reads 0.5 % long (the wheel error)
   double drift_rad_per_m = 0.002;  // and turns 0.11 deg per metre it should not
   bool landmark_visible = true;
+  // The landmark's view (0: seen from anywhere): only this far (centre) and within this of straight ahead,
+  // as the landmark window that the teaching placed where the look-from pose sees it.
+  double landmark_range_m = 0, landmark_half_view_rad = 0;
   int landmark_stray_every = 0;         // every k-th landmark sighting is a stray one, this far off (vehicle frame)
   Vec2 landmark_stray_v{0.25, 0.13};
   mutable int landmark_sightings = 0;  // counted by the (const) detector model
@@ -188,9 +191,12 @@ struct Truth {
         r.curb_distance_m = curb_dist(2);
       }
     }
-    if (req.landmark != LandmarkKind::none && landmark_visible) {
+    const Vec2 lm_v = to_vehicle(pose, {11.7, 0.72});
+    const bool in_view = landmark_range_m <= 0 || (std::hypot(lm_v.x, lm_v.y) < landmark_range_m && lm_v.x > 0.6 &&
+                                                   std::abs(std::atan2(lm_v.y, lm_v.x)) < landmark_half_view_rad);
+    if (req.landmark != LandmarkKind::none && landmark_visible && in_view) {
       r.landmark_found = true;
-      r.landmark_v = to_vehicle(pose, {11.7, 0.72});
+      r.landmark_v = lm_v;
       if (landmark_stray_every > 0 && ++landmark_sightings % landmark_stray_every == 0) r.landmark_v = {r.landmark_v.x + landmark_stray_v.x, r.landmark_v.y + landmark_stray_v.y};
     }
     if (req.obstacle && box && camera_sees_box) {
@@ -376,6 +382,32 @@ TEST(Repeat, AMissedLandmarkIsLookedForAgainThenTheUserIsToldAndTheDogGoesOn) {
   int missed_events = 0;
   for (const MissionEvent& e : rep.log().events) missed_events += e.kind == EventKind::landmark_missed;
   EXPECT_EQ(missed_events, 1);
+}
+
+// A box on the path 1 m beyond the look-from point of the route's hydrant (at x = 10, the hydrant 1.8 m
+// ahead-left of it), and the hydrant seen only from near there (within 2.8 m, 30 deg of straight ahead):
+// a detour around the box rejoins the path past the point, from where the hydrant is behind the dog.
+// It looks first from where it stops for the box; with look_early_m = 0 it misses the hydrant.
+TEST(Repeat, SomethingInTheWayJustBeforeALandmarksLookFromPointIsLookedPastFirst) {
+  for (const double early_m : {RepeatConfig{}.look_early_m, 0.0}) {
+    SCOPED_TRACE(early_m);
+    RepeatConfig cfg;
+    cfg.look_early_m = early_m;
+    const Route route = straight_route();
+    Repeat rep(cfg);
+    start(rep, route);
+    Truth t;
+    t.landmark_range_m = 2.8;
+    t.landmark_half_view_rad = 30 * kPi / 180;
+    t.box = true;
+    t.box_c = {11.25, 0.0};
+    const RunResult r = drive(rep, t);
+    ASSERT_TRUE(r.arrived);
+    EXPECT_EQ(rep.stats().obstacles_avoided, 1);
+    EXPECT_GT(t.min_box_clear, 0.19 + 0.05);
+    EXPECT_EQ(rep.stats().landmark_fixes, early_m > 0 ? 1 : 0);
+    EXPECT_EQ(rep.stats().landmarks_missed, early_m > 0 ? 0 : 1);
+  }
 }
 
 TEST(Repeat, ABoxOnThePathIsPassedOnTheSideAwayFromTheCurb) {
