@@ -8,6 +8,7 @@
 
 #include "binary_ops.hpp"
 #include "color_kernels.hpp"
+#include "obstacle_parallax.hpp"
 #include "vec_clones.hpp"
 
 namespace gd::vision {
@@ -67,6 +68,7 @@ void GroundMatchLut::build(const GroundMatchTable& t, const VehicleRayTable& ray
     b_off_[k] = e.b_offset;
     flags_[k] = static_cast<std::uint8_t>(kMatched | (e.top_edge ? kTopEdge : 0));
   }
+  build_parallax(rays);
 }
 
 namespace {
@@ -459,8 +461,7 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
     all.add(st.col0, st.row0), all.add(st.col1, st.row1);
     if (st.area >= p.min_area) box.add(st.col0, st.row0), box.add(st.col1, st.row1);
   }
-  long sr = 0, sg = 0, sb = 0, seed_i = 0;
-  int seeds = 0, seed_psi_lo = 1 << 30, seed_psi_hi = -(1 << 30);
+  SeedSums seed;
   for (int r = std::max(all.r0, 0); r <= all.r1; ++r) {
     std::uint16_t* l = buf.labels.data() + static_cast<std::size_t>(r) * stride;
     const std::uint8_t* q = img.at(w.col0, w.row0 + r);
@@ -468,17 +469,14 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
       if (!l[c]) continue;
       if (buf.labeler.stats(l[c]).area < p.min_area) { l[c] = 0; continue; }
       l[c] = 1;
-      sr += q[3 * c];
-      sg += q[3 * c + 1];
-      sb += q[3 * c + 2];
-      seed_i += buf.gray[static_cast<std::size_t>(r) * stride + c];
-      const int psi = rays.psi_q[rays.index(w.col0 + c, w.row0 + r)];
-      seed_psi_lo = std::min(seed_psi_lo, psi);
-      seed_psi_hi = std::max(seed_psi_hi, psi);
-      ++seeds;
+      seed.add(q + 3 * c, buf.gray[static_cast<std::size_t>(r) * stride + c], rays.psi_q[rays.index(w.col0 + c, w.row0 + r)], c, r);
     }
   }
+  // The parallax cue's seeds join the stereo difference's (a low thing's top edge).
+  if (p.parallax_cue && parallax_seeds(img, rays, lut, p, buf, seed) > 0) box.add(seed.c0, seed.r0), box.add(seed.c1, seed.r1);
+  const int seeds = seed.n;
   res.seed_area = seeds;
+  long sr = seed.r, sg = seed.g, sb = seed.b;
   const long seed_r = sr, seed_g = sg, seed_b = sb;
   if (p.standing_cue) res.standing_area = standing_regions(img, rays, lut, p, buf, sr, sg, sb, box);
   if (seeds == 0 && res.standing_area == 0) { res.status = DetectionStatus::fail(Reason::too_few_points); return res; }
@@ -514,7 +512,7 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
     // is the face's; where the ground is as bright the growth runs on toward the dog and puts the
     // obstacle nearer than it is. Growth only adds pixels, so the nearest point never moves farther.
     grow = true;
-    const int i_s = static_cast<int>(seed_i / seeds);
+    const int i_s = static_cast<int>(seed.intensity / seeds);
     const int tol_i = std::max(p.diff_min, static_cast<int>(std::lround(p.gray_growth_tol * i_s)));
     const int margin = static_cast<int>(100 * p.gray_growth_margin_deg);
     for (int r = 0; r < wh; ++r) {
@@ -523,8 +521,8 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
       std::uint8_t* m = buf.tmp1.data() + static_cast<std::size_t>(r) * stride;
       for (int c = 0; c < ww; ++c) {
         const int psi = rays.psi_q[rays.index(w.col0 + c, w.row0 + r)];
-        m[c] = static_cast<std::uint8_t>((f[c] & GroundMatchLut::kMatched) && std::abs(g[c] - i_s) <= tol_i && psi >= seed_psi_lo - margin &&
-                                         psi <= seed_psi_hi + margin);
+        m[c] = static_cast<std::uint8_t>((f[c] & GroundMatchLut::kMatched) && std::abs(g[c] - i_s) <= tol_i && psi >= seed.psi_lo - margin &&
+                                         psi <= seed.psi_hi + margin);
       }
     }
   }

@@ -43,6 +43,18 @@ class GroundMatchLut {
   static constexpr std::uint8_t kMatched = 1, kTopEdge = 2;
   const std::uint8_t* flags_row(int r) const { return flags_.data() + static_cast<std::size_t>(r) * kWinMaxWidth; }
   const std::int32_t* b_offset_row(int r) const { return b_off_.data() + static_cast<std::size_t>(r) * kWinMaxWidth; }
+  // The parallax cue's geometry per window pixel (stride kWinMaxWidth): the unit image direction (nx,
+  // ny) in which the ground range from Mirror A's foot grows (the radial, epipolar, direction), how far
+  // along it Mirror B's view of a point kParallaxRefM up on Mirror A's ray lands nearer in A's grid
+  // through the match (ref_px, px; 0: no geometry here), the ray's ground point (vehicle frame, m), and
+  // whether the pixel lies within kParallaxBorderPx of the matched region's edge.
+  static constexpr double kParallaxRefM = 0.10;
+  static constexpr int kParallaxBorderPx = 6;
+  struct Parallax {
+    float nx = 0, ny = 0, ref_px = 0, gx_m = 0, gy_m = 0;
+    bool border = true;
+  };
+  const Parallax& parallax(int c, int r) const { return par_[static_cast<std::size_t>(r) * kWinMaxWidth + c]; }
   const GroundRect& rect() const { return rect_; }
   const PixelWindow& window_b() const { return win_b_; }
   int entries() const { return n_; }
@@ -54,6 +66,8 @@ class GroundMatchLut {
   std::array<Entry, kWinMaxPixels> e_{};
   std::array<std::uint8_t, kWinMaxPixels> flags_{};
   std::array<std::int32_t, kWinMaxPixels> b_off_{};
+  std::array<Parallax, kWinMaxPixels> par_{};
+  void build_parallax(const VehicleRayTable& rays);  // obstacle_parallax.cpp
 };
 
 struct ObstacleParams {
@@ -66,6 +80,26 @@ struct ObstacleParams {
   double gray_growth_margin_deg = 0.5; // ... within its seeds' bearings and this much beyond (0 tol: no growth)
   double min_range_m = 0.3;
   double max_depth_m = 0.6;   // the deepest thing assumed: its extent's points lie no farther behind the nearest
+  // The parallax cue (obstacle_parallax.hpp: a low thing's top edge, a band of parallax too thin for the
+  // range test above). At a pixel where the ground hypothesis fails (the intensity difference), points
+  // 4 to 32 cm up on Mirror A's ray are tried against Mirror B's view; a height of at least
+  // parallax_min_h_m whose 3x3 absolute difference is below parallax_gain of the ground's is a candidate,
+  // at an edge across the radial direction only (along it a shift changes nothing) and a step between
+  // two plateaus (a thin joint, which B's coarser pixels alias, is not). Candidates are opened and
+  // labelled; a component counts with parallax_min_area pixels standing in the corridor, not touching the
+  // matched region's edge, and at most parallax_max_lateral_share of it beside the corridor (a curb that
+  // crosses the corridor runs on beside it). Off: over `eval perception --only obstacle` seeds 1-6 it
+  // found 1.5 % more of the obstacles (0 false alarms) but took the obstacle detector from 1.0 to 3.9 ms a
+  // frame (bench_perception, session 18), past the cycle's 3 ms; it waits for a faster form
+  // (docs/perception.md).
+  bool parallax_cue = false;
+  double parallax_gain = 0.5;
+  double parallax_min_h_m = 0.07;
+  int parallax_min_grad = 6;            // mean |gradient along the radial direction| over the 3x3, levels/px
+  double parallax_dir_ratio = 2.0;      // ... at least this times the gradient across it
+  int parallax_min_step = 12;           // levels between the plateaus 3 px either side along it
+  int parallax_min_area = 100;
+  double parallax_max_lateral_share = 0.2;
   // The standing-outline cue (for what the stereo difference cannot see: a uniform face is the same in
   // both mirrors, so only its top edge differs, and a tall thing's top lies above Mirror A's view):
   // a region of a colour other than the ground's that rises from a bottom inside the corridor to the top

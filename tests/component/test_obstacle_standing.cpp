@@ -258,5 +258,74 @@ TEST_F(ObstacleStanding, ABoxAgainstAStripeOfAnotherColourIsCutFromIt) {
   EXPECT_EQ(merged.standing_area, 0);
 }
 
+// The parallax cue (obstacle_parallax.hpp) on the same rendered street: a box 10-12 cm tall shifts its top
+// edge by a few of Mirror A's pixels between the mirrors, too thin a band for the stereo difference's
+// range test; a flat mat of the same colour and footprint does not; nor does the curb where the corridor
+// crosses it (the dog turned toward the road).
+using ObstacleParallax = ObstacleStanding;
+
+vision::ObstacleResult detect_in(const vision::RgbView& img, const vision::VehicleRayTable& rays, const vision::GroundMatchLut& lut,
+                                 vision::PerceptionBuffers& buf, bool parallax, long* allocations = nullptr) {
+  vision::ObstacleParams p;
+  p.parallax_cue = parallax;
+  g_allocations = 0;
+  g_counting = true;
+  const vision::ObstacleResult r = vision::detect_obstacle(img, rays, lut, p, buf);
+  g_counting = false;
+  if (allocations) *allocations = g_allocations.load();
+  return r;
+}
+
+
+TEST_F(ObstacleParallax, ALowBoxIsFoundByTheParallaxOfItsTopEdge) {
+  // Green boxes 0.12 and 0.15 m tall, near face from 0.15 m right to 0.25 m left, which the other cues do
+  // not find. Of a grid of ten (1.05-2.2 m, 0.10-0.15 m tall) the cue finds these three: at the others
+  // the band of its top edge falls apart into pieces below parallax_min_area (where the slab seams cross
+  // it) or the step test fails; the evaluation's figures are in docs/perception.md.
+  struct Case { double near_m, height_m; };
+  for (const Case k : {Case{1.6, 0.12}, Case{1.6, 0.15}, Case{2.2, 0.15}}) {
+    SCOPED_TRACE(k.near_m);
+    const vision::RgbView img = render_box(k.near_m, k.height_m, {0.15f, 0.45f, 0.15f});
+    const vision::ObstacleResult without = detect_in(img, *rays_, *lut_, *buf_, false);
+    EXPECT_FALSE(without.status.found) << "seeds " << without.seed_area << " standing " << without.standing_area;
+    long allocations = -1;
+    const vision::ObstacleResult r = detect_in(img, *rays_, *lut_, *buf_, true, &allocations);
+    EXPECT_TRUE(r.status.found) << vision::to_string(r.status.reason);
+    if (!r.status.found) continue;
+    EXPECT_EQ(allocations, 0);
+    EXPECT_NEAR(r.nearest_v.x(), k.near_m, 0.1);
+    EXPECT_NEAR(r.left_v.y(), 0.25, 0.08);
+    EXPECT_NEAR(r.right_v.y(), -0.15, 0.08);
+  }
+}
+
+TEST_F(ObstacleParallax, AFlatMatOfTheSameColourAndTheCurbAcrossTheWayAreNot) {
+  // The same footprint 1 cm tall: flat to both mirrors.
+  for (const double near_m : {1.05, 1.6, 2.2}) {
+    SCOPED_TRACE(near_m);
+    const vision::RgbView img = render_box(near_m, 0.01, {0.15f, 0.45f, 0.15f});
+    const vision::ObstacleResult r = detect_in(img, *rays_, *lut_, *buf_, true);
+    EXPECT_FALSE(r.status.found) << "seeds " << r.seed_area << " at " << r.nearest_v.transpose();
+  }
+  // The dog turned 20 and 30 deg toward the road: the curb (1 m to the left, 14 cm high) crosses the
+  // corridor 2.9 and 2.0 m ahead, raised along its whole length. The parallax cue adds nothing (it runs
+  // on beside the corridor and to its edge). At 30 deg the stereo difference already reports the curb's
+  // near end at the corridor's corner (0.8 m ahead, 0.69 m left), with or without this cue.
+  for (const double turn_deg : {20.0, 30.0}) {
+    SCOPED_TRACE(turn_deg);
+    sim::Scene s = street();
+    sim::World world(s);
+    renderer_->render(world, {0, 0, turn_deg * 3.14159265358979323846 / 180}, 8.0f, 2, rgb_);
+    const vision::RgbView img{rgb_.data(), 1600, 1200, 4800};
+    const vision::ObstacleResult without = detect_in(img, *rays_, *lut_, *buf_, false);
+    const vision::ObstacleResult r = detect_in(img, *rays_, *lut_, *buf_, true);
+    EXPECT_EQ(r.seed_area, without.seed_area);
+    EXPECT_EQ(r.status.found, without.status.found);
+    if (turn_deg < 25) {
+      EXPECT_FALSE(r.status.found) << "seeds " << r.seed_area << " at " << r.nearest_v.transpose();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace gd

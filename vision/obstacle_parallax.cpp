@@ -1,0 +1,233 @@
+// The obstacle detector's parallax cue: geometry at start-up, seeds per frame (see obstacle_parallax.hpp).
+#include "obstacle_parallax.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
+#include "binary_ops.hpp"
+
+namespace gd::vision {
+
+void SeedSums::add(const std::uint8_t* rgb, int intensity_px, int psi_q, int col, int row) {
+  r += rgb[0];
+  g += rgb[1];
+  b += rgb[2];
+  intensity += intensity_px;
+  ++n;
+  psi_lo = std::min(psi_lo, psi_q);
+  psi_hi = std::max(psi_hi, psi_q);
+  c0 = std::min(c0, col), c1 = std::max(c1, col), r0 = std::min(r0, row), r1 = std::max(r1, row);
+}
+
+void GroundMatchLut::build_parallax(const VehicleRayTable& rays) {
+  const int w = rays.width_px, h = rays.height_px;
+  const Eigen::Vector3d fa = rays.focus_v[static_cast<int>(Mirror::a)], fb = rays.focus_v[static_cast<int>(Mirror::b)];
+  // The ground range from Mirror A's foot of an image pixel seen by Mirror A on the ground.
+  const auto rho = [&](int c, int r, double& out) {
+    if (c < 0 || r < 0 || c >= w || r >= h) return false;
+    const int i = rays.index(c, r);
+    Eigen::Vector2d g;
+    if (rays.mirror[i] != static_cast<std::uint8_t>(Mirror::a) || !rays.ground_point(i, g)) return false;
+    out = std::hypot(g.x() - fa.x(), g.y() - fa.y());
+    return true;
+  };
+  const double hr = kParallaxRefM;
+  for (int r = 0; r < kWinMaxHeight; ++r)
+    for (int c = 0; c < kWinMaxWidth; ++c) par_[static_cast<std::size_t>(r) * kWinMaxWidth + c] = {};
+  for (int r = 0; r < win_.height(); ++r)
+    for (int c = 0; c < win_.width(); ++c) {
+      Parallax& pq = par_[static_cast<std::size_t>(r) * kWinMaxWidth + c];
+      if (flags_[static_cast<std::size_t>(r) * kWinMaxWidth + c] == 0) continue;
+      const int ca = win_.col0 + c, ra = win_.row0 + r;
+      double r0 = 0, rl = 0, rr = 0, ru = 0, rd = 0;
+      if (!rho(ca, ra, r0) || !rho(ca - 1, ra, rl) || !rho(ca + 1, ra, rr) || !rho(ca, ra - 1, ru) || !rho(ca, ra + 1, rd)) continue;
+      const double gx = 0.5 * (rr - rl), gy = 0.5 * (rd - ru), m = std::hypot(gx, gy);  // m per px
+      if (m < 1e-6) continue;
+      Eigen::Vector2d g;
+      (void)rays.ground_point(rays.index(ca, ra), g);
+      // The point hr up on A's ray to g, and where B's ray through it meets the ground: B's view of it
+      // is the match of the A pixel whose ground point that is, d_rho nearer along the radial direction.
+      const Eigen::Vector3d G{g.x(), g.y(), 0};
+      const Eigen::Vector3d P = fa + (G - fa) * ((fa.z() - hr) / fa.z());
+      const Eigen::Vector3d GB = fb + (P - fb) * (fb.z() / (fb.z() - hr));
+      const double d_rho = r0 - std::hypot(GB.x() - fa.x(), GB.y() - fa.y());
+      pq.nx = static_cast<float>(gx / m);
+      pq.ny = static_cast<float>(gy / m);
+      pq.ref_px = static_cast<float>(d_rho / m);
+      pq.gx_m = static_cast<float>(g.x());
+      pq.gy_m = static_cast<float>(g.y());
+      // Near the corridor's side (the ray's ground point within 5 cm of it) counts as the border: what
+      // stands there runs on beside the corridor (a curb crossing it).
+      const GroundRect& gr = rect_;
+      const double half = g.x() <= gr.far_m ? gr.half_width_m : gr.half_width_m * g.x() / gr.far_m;
+      bool border = std::abs(g.y()) > half - 0.05;
+      for (int dr = -kParallaxBorderPx; dr <= kParallaxBorderPx && !border; ++dr)
+        for (int dc = -kParallaxBorderPx; dc <= kParallaxBorderPx && !border; ++dc) {
+          const int qr = r + dr, qc = c + dc;
+          border = qr < 0 || qc < 0 || qr >= win_.height() || qc >= win_.width() || flags_[static_cast<std::size_t>(qr) * kWinMaxWidth + qc] == 0;
+        }
+      pq.border = border;
+    }
+}
+
+namespace {
+// The heights tried (m); index 0 is the ground. The shift for height h is ref_px scaled by
+// (h / (z_a - h)) / (h_ref / (z_a - h_ref)), the ground projection's growth along A's ray (B's own
+// height changes it by a few per cent, well inside the grid's steps).
+constexpr std::array<double, 8> kHeightsM = {0.0, 0.04, 0.07, 0.10, 0.14, 0.19, 0.25, 0.32};
+constexpr std::uint8_t kCand = 1, kInCorridor = 2, kBeside = 4, kBorder = 8;
+constexpr int kUnmatched = -1;
+}  // namespace
+
+int parallax_seeds(const RgbView& img, const VehicleRayTable& rays, const GroundMatchLut& lut, const ObstacleParams& p,
+                   PerceptionBuffers& buf, SeedSums& sums) {
+  const PixelWindow& w = lut.window();
+  const int ww = w.width(), wh = w.height(), S = PerceptionBuffers::kStride;
+  if (ww < 16 || wh < 16) return 0;
+  std::int16_t* as9 = buf.gx.data();  // Mirror A's 3x3 sum (9x its mean)
+  std::int16_t* bm9 = buf.gy.data();  // Mirror B's bilinear intensity at the match, x9; kUnmatched if none
+  // A's 3x3 sums, separably (3-row column sums, then three of those).
+  for (int r = 0; r < wh; ++r) {
+    std::int16_t* o = as9 + static_cast<std::size_t>(r) * S;
+    if (r == 0 || r + 1 == wh) {
+      std::fill(o, o + ww, std::int16_t{0});
+      continue;
+    }
+    std::array<std::int16_t, kWinMaxWidth> col;
+    const std::uint8_t* g0 = buf.gray.data() + static_cast<std::size_t>(r - 1) * S;
+    for (int c = 0; c < ww; ++c) col[static_cast<std::size_t>(c)] = static_cast<std::int16_t>(g0[c] + g0[c + S] + g0[c + 2 * S]);
+    o[0] = o[ww - 1] = 0;
+    for (int c = 1; c + 1 < ww; ++c)
+      o[c] = static_cast<std::int16_t>(col[static_cast<std::size_t>(c - 1)] + col[static_cast<std::size_t>(c)] + col[static_cast<std::size_t>(c + 1)]);
+  }
+  // B at the match: the bilinear support is the 4x4 neighbourhood's middle 2x2; weights x255.
+  for (int r = 0; r < wh; ++r) {
+    std::int16_t* o = bm9 + static_cast<std::size_t>(r) * S;
+    const std::uint8_t* f = lut.flags_row(r);
+    for (int c = 0; c < ww; ++c) {
+      if (!(f[c] & GroundMatchLut::kMatched)) { o[c] = kUnmatched; continue; }
+      const GroundMatchLut::Entry& e = lut.at(c, r);
+      const std::uint8_t* q = buf.sat.data() + e.b_offset + S + 1;
+      const int fx = e.fx, fy = e.fy;
+      const int v = (255 - fy) * ((255 - fx) * q[0] + fx * q[1]) + fy * ((255 - fx) * q[S] + fx * q[S + 1]);
+      o[c] = static_cast<std::int16_t>((9 * v + 32512) / 65025);
+    }
+  }
+  const Eigen::Vector3d& fa = rays.focus_v[static_cast<int>(Mirror::a)];
+  const double za = fa.z(), k_ref = GroundMatchLut::kParallaxRefM / (za - GroundMatchLut::kParallaxRefM);
+  std::array<double, kHeightsM.size()> scale{};
+  for (std::size_t k = 0; k < kHeightsM.size(); ++k) scale[k] = kHeightsM[k] / (za - kHeightsM[k]) / k_ref;
+  // B's view on A's grid at a fractional position, x9; false off the matched region.
+  const auto bm_at = [&](double x, double y, int& out) {
+    const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
+    if (x0 < 0 || y0 < 0 || x0 + 1 >= ww || y0 + 1 >= wh) return false;
+    const std::int16_t* q = bm9 + static_cast<std::size_t>(y0) * S + x0;
+    if (q[0] < 0 || q[1] < 0 || q[S] < 0 || q[S + 1] < 0) return false;
+    const double fx = x - x0, fy = y - y0;
+    out = static_cast<int>(std::lround((1 - fy) * ((1 - fx) * q[0] + fx * q[1]) + fy * ((1 - fx) * q[S] + fx * q[S + 1])));
+    return true;
+  };
+  const GroundRect& gr = lut.rect();
+  const int min_gn18 = 162 * p.parallax_min_grad;  // sum over 9 px of |central difference of as9| = 18 x |gradient|
+  const int margin = 4;                             // room for the 3x3 gradients and the step samples
+  std::uint8_t* fl = buf.mask.data();
+  for (int r = 0; r < wh; ++r) std::fill(fl + static_cast<std::size_t>(r) * S, fl + static_cast<std::size_t>(r) * S + ww, std::uint8_t{0});
+  int candidates = 0;
+  for (int r = margin; r + margin < wh; ++r)
+    for (int c = margin; c + margin < ww; ++c) {
+      const std::size_t j = static_cast<std::size_t>(r) * S + c;
+      const int a = as9[j], b = bm9[j];
+      if (b < 0) continue;
+      // The ground hypothesis fails here (the stereo difference's thresholds, on the means).
+      const int d0 = std::abs(a - b);
+      const int brighter = std::max(a, b) / 9;
+      if (d0 < 9 * std::max(p.diff_min, static_cast<int>(p.diff_rel * static_cast<float>(brighter)))) continue;
+      const GroundMatchLut::Parallax& pq = lut.parallax(c, r);
+      if (pq.ref_px <= 0) continue;
+      // An edge across the radial direction: gradient along it over the 3x3, against across it.
+      double gn = 0, gt = 0;
+      for (int dr = -1; dr <= 1; ++dr)
+        for (int dc = -1; dc <= 1; ++dc) {
+          const std::size_t k = j + static_cast<std::size_t>(dr * S + dc);
+          const double gx = as9[k + 1] - as9[k - 1], gy = as9[k + S] - as9[k - S];
+          gn += std::abs(gx * pq.nx + gy * pq.ny);
+          gt += std::abs(-gx * pq.ny + gy * pq.nx);
+        }
+      if (gn < min_gn18 || gn < p.parallax_dir_ratio * gt) continue;
+      // ... between two plateaus, not a thin line.
+      const auto as_near = [&](double x, double y) {
+        return as9[static_cast<std::size_t>(std::clamp(static_cast<int>(std::lround(y)), 0, wh - 1)) * S +
+                   static_cast<std::size_t>(std::clamp(static_cast<int>(std::lround(x)), 0, ww - 1))];
+      };
+      if (std::abs(as_near(c + 3 * pq.nx, r + 3 * pq.ny) - as_near(c - 3 * pq.nx, r - 3 * pq.ny)) < 9 * p.parallax_min_step) continue;
+      // The heights: B's view of the point h up is s_h px nearer along the radial direction.
+      std::array<int, kHeightsM.size()> cost{};
+      for (std::size_t k = 0; k < kHeightsM.size(); ++k) {
+        const double sh = pq.ref_px * scale[k];
+        int sum = 0;
+        for (int dr = -1; dr <= 1; ++dr)
+          for (int dc = -1; dc <= 1; ++dc) {
+            int v = 0;
+            sum += bm_at(c + dc - sh * pq.nx, r + dr - sh * pq.ny, v) ? std::abs(as9[j + static_cast<std::size_t>(dr * S + dc)] - v) : 9 * 255;
+          }
+        cost[k] = sum;
+      }
+      std::size_t kb = 1;
+      for (std::size_t k = 2; k < kHeightsM.size(); ++k)
+        if (cost[k] < cost[kb]) kb = k;
+      if (kHeightsM[kb] < p.parallax_min_h_m || cost[kb] >= p.parallax_gain * cost[0]) continue;
+      // Where it stands: the foot of the point kHeightsM[kb] up on A's ray.
+      const double t = (za - kHeightsM[kb]) / za;
+      const double px = fa.x() + (pq.gx_m - fa.x()) * t, py = fa.y() + (pq.gy_m - fa.y()) * t;
+      std::uint8_t f = kCand;
+      if (px >= gr.near_m && px <= gr.far_m && std::abs(py) <= gr.half_width_m) f |= kInCorridor;
+      if (std::abs(py) > gr.half_width_m) f |= kBeside;
+      if (pq.border) f |= kBorder;
+      fl[j] = f;
+      ++candidates;
+    }
+  if (candidates < p.parallax_min_area) return 0;
+  // Opened (a speck or a one-pixel line is not an edge's band), labelled.
+  for (int r = 0; r < wh; ++r)
+    for (int c = 0; c < ww; ++c) buf.tmp2[static_cast<std::size_t>(r) * S + c] = fl[static_cast<std::size_t>(r) * S + c] & kCand;
+  open3x3(buf.tmp2, buf.row_min, buf.row_max, ww, wh, S);
+  ComponentLabeler& lab = buf.labeler;
+  if (lab.label(buf.tmp2, ww, wh, S, buf.mag) != ComponentLabeler::Status::ok) return 0;
+  // Per component: pixels, in the corridor, beside it, at the border. The opening keeps only candidates.
+  struct Count { int all = 0, in = 0, beside = 0; bool border = false; };
+  std::array<Count, ComponentLabeler::kMaxComponents + 1> count{};
+  int c0 = ww, r0 = wh, c1 = -1, r1 = -1;
+  for (int l = 1; l <= lab.count(); ++l) {
+    const ComponentStats& st = lab.stats(l);
+    c0 = std::min(c0, st.col0), c1 = std::max(c1, st.col1), r0 = std::min(r0, st.row0), r1 = std::max(r1, st.row1);
+  }
+  for (int r = r0; r <= r1; ++r)
+    for (int c = c0; c <= c1; ++c) {
+      const std::size_t j = static_cast<std::size_t>(r) * S + c;
+      const int l = buf.mag[j];
+      if (!l) continue;
+      Count& n = count[static_cast<std::size_t>(l)];
+      ++n.all;
+      n.in += (fl[j] & kInCorridor) != 0;
+      n.beside += (fl[j] & kBeside) != 0;
+      n.border |= (fl[j] & kBorder) != 0;
+    }
+  int added = 0;
+  for (int r = r0; r <= r1; ++r) {
+    const std::uint8_t* q = img.at(w.col0, w.row0 + r);
+    for (int c = c0; c <= c1; ++c) {
+      const std::size_t j = static_cast<std::size_t>(r) * S + c;
+      const int l = buf.mag[j];
+      if (!l || !(fl[j] & kInCorridor) || buf.labels[j]) continue;
+      const Count& n = count[static_cast<std::size_t>(l)];
+      if (n.border || n.in < p.parallax_min_area || n.beside > p.parallax_max_lateral_share * n.all) continue;
+      buf.labels[j] = 1;
+      sums.add(q + 3 * c, buf.gray[j], rays.psi_q[rays.index(w.col0 + c, w.row0 + r)], c, r);
+      ++added;
+    }
+  }
+  return added;
+}
+
+}  // namespace gd::vision
