@@ -145,7 +145,13 @@ int parallax_seeds(const RgbView& img, const VehicleRayTable& rays, const Ground
       if (d0 < 9 * std::max(p.diff_min, static_cast<int>(p.diff_rel * static_cast<float>(brighter)))) continue;
       const GroundMatchLut::Parallax& pq = lut.parallax(c, r);
       if (pq.ref_px <= 0) continue;
-      // An edge across the radial direction: gradient along it over the 3x3, against across it.
+      // An edge between two plateaus, not a thin line (the cheaper test first).
+      const auto as_near = [&](double x, double y) {
+        // x, y >= 0 (the margin): truncation after + 0.5 rounds as lround does.
+        return as9[static_cast<std::size_t>(std::min(static_cast<int>(y + 0.5), wh - 1)) * S + static_cast<std::size_t>(std::min(static_cast<int>(x + 0.5), ww - 1))];
+      };
+      if (std::abs(as_near(c + 3 * pq.nx, r + 3 * pq.ny) - as_near(c - 3 * pq.nx, r - 3 * pq.ny)) < 9 * p.parallax_min_step) continue;
+      // ... across the radial direction: gradient along it over the 3x3, against across it.
       double gn = 0, gt = 0;
       for (int dr = -1; dr <= 1; ++dr)
         for (int dc = -1; dc <= 1; ++dc) {
@@ -155,17 +161,33 @@ int parallax_seeds(const RgbView& img, const VehicleRayTable& rays, const Ground
           gt += std::abs(-gx * pq.ny + gy * pq.nx);
         }
       if (gn < min_gn18 || gn < p.parallax_dir_ratio * gt) continue;
-      // ... between two plateaus, not a thin line.
-      const auto as_near = [&](double x, double y) {
-        return as9[static_cast<std::size_t>(std::clamp(static_cast<int>(std::lround(y)), 0, wh - 1)) * S +
-                   static_cast<std::size_t>(std::clamp(static_cast<int>(std::lround(x)), 0, ww - 1))];
-      };
-      if (std::abs(as_near(c + 3 * pq.nx, r + 3 * pq.ny) - as_near(c - 3 * pq.nx, r - 3 * pq.ny)) < 9 * p.parallax_min_step) continue;
       // The heights: B's view of the point h up is s_h px nearer along the radial direction.
       std::array<int, kHeightsM.size()> cost{};
       for (std::size_t k = 0; k < kHeightsM.size(); ++k) {
         const double sh = pq.ref_px * scale[k];
+        const double x = c - sh * pq.nx, y = r - sh * pq.ny;
+        // Truncation is the floor here (x, y >= 1); libm's floor and lround are calls on baseline x86-64.
+        const int x0 = x >= 1 ? static_cast<int>(x) : 0, y0 = y >= 1 ? static_cast<int>(y) : 0;
         int sum = 0;
+        if (x0 >= 1 && y0 >= 1 && x0 + 2 < ww && y0 + 2 < wh) {
+          // The 3x3's samples share their weights: one 4x4 block of B's plane.
+          const std::int16_t* q = bm9 + static_cast<std::size_t>(y0 - 1) * S + (x0 - 1);
+          bool valid = true;
+          for (int br = 0; br < 4; ++br)
+            for (int bc = 0; bc < 4; ++bc) valid &= q[br * S + bc] >= 0;
+          if (valid) {
+            const double fx = x - x0, fy = y - y0;
+            const double w00 = (1 - fy) * (1 - fx), w01 = (1 - fy) * fx, w10 = fy * (1 - fx), w11 = fy * fx;
+            for (int dr = 0; dr < 3; ++dr)
+              for (int dc = 0; dc < 3; ++dc) {
+                const std::int16_t* t = q + dr * S + dc;
+                const int v = static_cast<int>(w00 * t[0] + w01 * t[1] + w10 * t[S] + w11 * t[S + 1] + 0.5);  // >= 0
+                sum += std::abs(as9[j + static_cast<std::size_t>((dr - 1) * S + dc - 1)] - v);
+              }
+            cost[k] = sum;
+            continue;
+          }
+        }
         for (int dr = -1; dr <= 1; ++dr)
           for (int dc = -1; dc <= 1; ++dc) {
             int v = 0;

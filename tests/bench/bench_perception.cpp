@@ -213,6 +213,13 @@ void BM_Cycle_Obstacle(benchmark::State& st) {
   Rig& g = rig();
   for (auto _ : st) benchmark::DoNotOptimize(vision::detect_obstacle(g.view(), *g.rays, *g.lut, vision::ObstacleParams{}, *g.buf).status.found);
 }
+// The obstacle detector with its parallax cue on (off by default for this cost; docs/perception.md).
+void BM_Cycle_ObstacleParallax(benchmark::State& st) {
+  Rig& g = rig();
+  vision::ObstacleParams p;
+  p.parallax_cue = true;
+  for (auto _ : st) benchmark::DoNotOptimize(vision::detect_obstacle(g.view(), *g.rays, *g.lut, p, *g.buf).status.found);
+}
 void BM_Cycle_Pole(benchmark::State& st) {
   Rig& g = rig();
   const vision::PoleParams pp{0.2, 0.03, 1.0, 3.0};
@@ -239,6 +246,7 @@ BENCHMARK(BM_VerticalVote_HoughLines)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PerceptionCycle)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Cycle_Curb)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Cycle_Obstacle)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Cycle_ObstacleParallax)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Cycle_Pole)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_MemoryBandwidth)->Unit(benchmark::kMicrosecond);
 
