@@ -133,6 +133,10 @@ int parallax_seeds(const RgbView& img, const VehicleRayTable& rays, const Ground
   const int margin = 4;                             // room for the 3x3 gradients and the step samples
   std::uint8_t* fl = buf.mask.data();
   for (int r = 0; r < wh; ++r) std::fill(fl + static_cast<std::size_t>(r) * S, fl + static_cast<std::size_t>(r) * S + ww, std::uint8_t{0});
+  // The ground test's threshold by the brighter 3x3 sum (0..9 x 255), once per frame.
+  std::array<std::int16_t, 9 * 255 + 1> thr9;
+  for (int v = 0; v <= 9 * 255; ++v)
+    thr9[static_cast<std::size_t>(v)] = static_cast<std::int16_t>(9 * std::max(p.diff_min, static_cast<int>(p.diff_rel * static_cast<float>(v / 9))));
   int candidates = 0;
   for (int r = margin; r + margin < wh; ++r)
     for (int c = margin; c + margin < ww; ++c) {
@@ -140,9 +144,7 @@ int parallax_seeds(const RgbView& img, const VehicleRayTable& rays, const Ground
       const int a = as9[j], b = bm9[j];
       if (b < 0) continue;
       // The ground hypothesis fails here (the stereo difference's thresholds, on the means).
-      const int d0 = std::abs(a - b);
-      const int brighter = std::max(a, b) / 9;
-      if (d0 < 9 * std::max(p.diff_min, static_cast<int>(p.diff_rel * static_cast<float>(brighter)))) continue;
+      if (std::abs(a - b) < thr9[static_cast<std::size_t>(std::max(a, b))]) continue;
       const GroundMatchLut::Parallax& pq = lut.parallax(c, r);
       if (pq.ref_px <= 0) continue;
       // An edge between two plateaus, not a thin line (the cheaper test first).
@@ -163,7 +165,13 @@ int parallax_seeds(const RgbView& img, const VehicleRayTable& rays, const Ground
       if (gn < min_gn18 || gn < p.parallax_dir_ratio * gt) continue;
       // The heights: B's view of the point h up is s_h px nearer along the radial direction.
       std::array<int, kHeightsM.size()> cost{};
-      for (std::size_t k = 0; k < kHeightsM.size(); ++k) {
+      // The ground's (no shift, the weights 1, 0, 0, 0): the plain sum.
+      for (int dr = -1; dr <= 1; ++dr)
+        for (int dc = -1; dc <= 1; ++dc) {
+          const std::size_t q = j + static_cast<std::size_t>(dr * S + dc);
+          cost[0] += bm9[q] >= 0 ? std::abs(as9[q] - bm9[q]) : 9 * 255;
+        }
+      for (std::size_t k = 1; k < kHeightsM.size(); ++k) {
         const double sh = pq.ref_px * scale[k];
         const double x = c - sh * pq.nx, y = r - sh * pq.ny;
         // Truncation is the floor here (x, y >= 1); libm's floor and lround are calls on baseline x86-64.
