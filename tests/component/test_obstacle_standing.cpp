@@ -299,6 +299,51 @@ TEST_F(ObstacleParallax, ALowBoxIsFoundByTheParallaxOfItsTopEdge) {
   }
 }
 
+// The cue's geometry against the renderer: the far top edge of a box 0.10 m tall, 1.8 m ahead, lies in
+// Mirror B's view (through the ground match, on Mirror A's grid) ref_px nearer along the radial
+// direction than in Mirror A's, as the table derived from the two foci says (session 18: 3.93 px measured
+// against 3.49 in the table, the edges found as halfway crossings of the 3x3 sums; the heights' grid is
+// 30-40 % apart, so 20 % is the tolerance that matters).
+TEST_F(ObstacleParallax, ARaisedEdgeIsShiftedBetweenTheMirrorsAsTheTableSays) {
+  const vision::RgbView img = render_box(1.4, vision::GroundMatchLut::kParallaxRefM, {0.15f, 0.45f, 0.15f});
+  (void)detect_in(img, *rays_, *lut_, *buf_, true);  // fills buf.gx (A's 3x3 sums) and buf.gy (B at the match, x9)
+  // The window pixel whose ray meets the ground where Mirror A's ray over the far top edge does.
+  const Eigen::Vector3d fa = rays_->focus_v[static_cast<int>(vision::Mirror::a)];
+  const double h = vision::GroundMatchLut::kParallaxRefM;
+  const Eigen::Vector3d edge{1.8, 0.05, h};
+  const Eigen::Vector3d g = fa + (edge - fa) * (fa.z() / (fa.z() - h));
+  const vision::PixelWindow& w = lut_->window();
+  int bc = -1, br = -1;
+  double best = 1e9;
+  for (int r = 0; r < w.height(); ++r)
+    for (int c = 0; c < w.width(); ++c) {
+      const auto& pq = lut_->parallax(c, r);
+      if (pq.ref_px <= 0) continue;
+      const double d = std::hypot(pq.gx_m - g.x(), pq.gy_m - g.y());
+      if (d < best) { best = d; bc = c; br = r; }
+    }
+  ASSERT_GE(bc, 0);
+  ASSERT_LT(best, 0.03);
+  const auto& pq = lut_->parallax(bc, br);
+  // Each profile along n through it: where it crosses halfway between its two plateaus.
+  constexpr int kS = vision::PerceptionBuffers::kStride;
+  const auto crossing = [&](const std::int16_t* plane) {
+    std::vector<double> v;
+    for (double t = -12; t <= 12.001; t += 0.25) {
+      const int c = static_cast<int>(std::lround(bc + t * pq.nx)), r = static_cast<int>(std::lround(br + t * pq.ny));
+      v.push_back(plane[static_cast<std::size_t>(r) * kS + c]);
+    }
+    const double lo = (v[0] + v[1] + v[2] + v[3]) / 4, hi = (v[v.size() - 1] + v[v.size() - 2] + v[v.size() - 3] + v[v.size() - 4]) / 4;
+    const double mid = 0.5 * (lo + hi);
+    for (std::size_t k = 1; k < v.size(); ++k)
+      if ((v[k - 1] - mid) * (v[k] - mid) <= 0 && v[k] != v[k - 1]) return -12 + 0.25 * (static_cast<double>(k - 1) + (mid - v[k - 1]) / (v[k] - v[k - 1]));
+    return 1e9;
+  };
+  const double t_a = crossing(buf_->gx.data()), t_b = crossing(buf_->gy.data());
+  ASSERT_LT(std::abs(t_a), 2.0) << "A's edge " << t_a << " px from the pixel the geometry puts it at";
+  EXPECT_NEAR(t_a - t_b, pq.ref_px, 0.2 * pq.ref_px) << "A " << t_a << " B " << t_b << " ref " << pq.ref_px;
+}
+
 TEST_F(ObstacleParallax, AFlatMatOfTheSameColourAndTheCurbAcrossTheWayAreNot) {
   // The same footprint 1 cm tall: flat to both mirrors.
   for (const double near_m : {1.05, 1.6, 2.2}) {
