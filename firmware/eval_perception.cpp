@@ -674,6 +674,7 @@ struct Evaluator {
       if (opt.verbose && k == 0)
         std::fprintf(stderr, "obstacle window A %d,%d-%d,%d B %d,%d-%d,%d lut %d entries\n", ow.col0, ow.row0, ow.col1, ow.row1, bw.col0, bw.row0, bw.col1,
                      bw.row1, vs.lut->entries());
+      double e_fp = 0;  // the found point's distance from the footprint (the verbose line's err)
       if (has) {
         ++with;
         const int bin = std::clamp(static_cast<int>((truth_v.x() - 0.5) / 0.5), 0, 3);  // 0.5-1, 1-1.5, 1.5-2, 2-2.5 m ahead
@@ -681,7 +682,6 @@ struct Evaluator {
         if (r.status.found) {
           const Vec2d q = r.nearest_v;
           // Distance to the footprint's outline (a point inside, on the top face, is as wrong as its depth).
-          double e_fp = 0;
           if (is_box) {
             const bool inside = q.x() > fp_lo.x() && q.x() < fp_hi.x() && q.y() > fp_lo.y() && q.y() < fp_hi.y();
             e_fp = inside ? std::min({q.x() - fp_lo.x(), fp_hi.x() - q.x(), q.y() - fp_lo.y(), fp_hi.y() - q.y()})
@@ -712,7 +712,7 @@ struct Evaluator {
       }
       if (opt.verbose)
         std::fprintf(stderr, "obstacle %d has=%d found=%d reason=%s err=%.3f seeds=%d standing=%d area=%d near=(%.2f %.2f) truth=(%.2f %.2f) y %.2f..%.2f truth %.2f..%.2f h=%.2f %s colour=%d\n", k,
-                     has, r.status.found, vision::to_string(r.status.reason), has ? (r.nearest_v - truth_v).norm() : 0.0, r.seed_area, r.standing_area, r.area,
+                     has, r.status.found, vision::to_string(r.status.reason), e_fp, r.seed_area, r.standing_area, r.area,
                      r.nearest_v.x(), r.nearest_v.y(), truth_v.x(), truth_v.y(), r.right_v.y(), r.left_v.y(),
                      is_box ? fp_lo.y() : fp_c.y() - fp_r, is_box ? fp_hi.y() : fp_c.y() + fp_r, height_m, is_box ? "box" : "bin", colour_index);
     }
