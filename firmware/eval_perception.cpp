@@ -163,13 +163,21 @@ ExposureRun settle_exposure(SimSide& ss, sim::World& world, const sim::Pose2& po
 }
 
 struct Stats {
-  int frames_with = 0, detected = 0, frames_without = 0, false_pos = 0;
-  std::vector<double> err_m;
+  // A landmark found farther than this from the truth is not its detection (the mission's fix gate is
+  // 0.08 m + 1 % of the distance driven, at most 0.6 m): counted as missed and apart, as for obstacles.
+  static constexpr double kMisplacedM = 0.3;
+  int frames_with = 0, detected = 0, misplaced = 0, frames_without = 0, false_pos = 0;
+  std::vector<double> err_m;  // every found one's
+  void found(double err) {
+    err_m.push_back(err);
+    (err <= kMisplacedM ? detected : misplaced) += 1;
+  }
   nlohmann::json json_landmark() const {
     return {{"frames", frames_with + frames_without},
             {"frames_with", frames_with},
             {"frames_without", frames_without},
             {"detection_rate", frames_with ? static_cast<double>(detected) / frames_with : NAN},
+            {"misplaced_rate", frames_with ? static_cast<double>(misplaced) / frames_with : NAN},
             {"false_positive_rate", frames_without ? static_cast<double>(false_pos) / frames_without : NAN},
             {"error_median_m", num(median(err_m))},
             {"error_p95_m", num(percentile(err_m, 0.95))}};
@@ -310,10 +318,7 @@ struct Evaluator {
       dump("pole", k, roi);
       if (with) {
         ++st.frames_with;
-        if (r.status.found) {
-          ++st.detected;
-          st.err_m.push_back((r.center_v - lm_v).norm());
-        }
+        if (r.status.found) st.found((r.center_v - lm_v).norm());
       } else {
         ++st.frames_without;
         st.false_pos += r.status.found;
@@ -442,10 +447,7 @@ struct Evaluator {
       const vision::HydrantResult r = vision::detect_hydrant(view(), *vs.rays, win, hp, *vs.buf);
       if (with) {
         ++st.frames_with;
-        if (r.status.found) {
-          ++st.detected;
-          st.err_m.push_back((r.center_v - lm_v).norm());
-        }
+        if (r.status.found) st.found((r.center_v - lm_v).norm());
       } else {
         ++st.frames_without;
         st.false_pos += r.status.found;
