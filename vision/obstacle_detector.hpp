@@ -89,9 +89,9 @@ struct ObstacleParams {
   // labelled; a component counts with parallax_min_area pixels standing in the corridor, not touching the
   // matched region's edge, and at most parallax_max_lateral_share of it beside the corridor (a curb that
   // crosses the corridor runs on beside it). Off: over `eval perception --only obstacle` seeds 1-6 it
-  // found 1.5 % more of the obstacles (0 false alarms) but takes the obstacle detector from 1.0 to 2.2 ms
-  // a frame (bench_perception, session 18), the cycle past its 3 ms; it waits for a faster form
-  // (docs/perception.md).
+  // found 1.5 % more of the obstacles (0 false alarms) but takes the obstacle detector from 1.0 to 2.0 ms
+  // a frame and the cycle to 3.1 ms (bench_perception, session 18), past its 3 ms; it waits for a faster
+  // form and for the mission evaluations (docs/perception.md).
   bool parallax_cue = false;
   double parallax_gain = 0.5;
   double parallax_min_h_m = 0.07;

@@ -192,18 +192,22 @@ void BM_VerticalVote_HoughLines(benchmark::State& st) {
   st.counters["edges"] = n;
 }
 
-// One frame's perception: curb, obstacle and one landmark (the pole) window.
-void BM_PerceptionCycle(benchmark::State& st) {
+// One frame's perception: curb, obstacle and one landmark (the pole) window; with or without the
+// obstacle detector's parallax cue (off by default).
+void perception_cycle(benchmark::State& st, bool parallax) {
   Rig& g = rig();
   const vision::PoleParams pp{0.2, 0.03, 1.0, 3.0};
   const vision::CurbParams cp;
-  const vision::ObstacleParams op;
+  vision::ObstacleParams op;
+  op.parallax_cue = parallax;
   for (auto _ : st) {
     benchmark::DoNotOptimize(vision::detect_curb(g.view(), *g.grid, cp, *g.scratch).status.found);
     benchmark::DoNotOptimize(vision::detect_obstacle(g.view(), *g.rays, *g.lut, op, *g.buf).status.found);
     benchmark::DoNotOptimize(vision::detect_pole(g.view(), *g.rays, g.pole_win, pp, *g.buf).status.found);
   }
 }
+void BM_PerceptionCycle(benchmark::State& st) { perception_cycle(st, false); }
+void BM_PerceptionCycle_Parallax(benchmark::State& st) { perception_cycle(st, true); }
 // Its parts, to see where the time goes.
 void BM_Cycle_Curb(benchmark::State& st) {
   Rig& g = rig();
@@ -244,6 +248,7 @@ BENCHMARK(BM_LabelSpeckled_OpenCV)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_VerticalVote_Ours)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_VerticalVote_HoughLines)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PerceptionCycle)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PerceptionCycle_Parallax)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Cycle_Curb)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Cycle_Obstacle)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Cycle_ObstacleParallax)->Unit(benchmark::kMicrosecond);
@@ -283,5 +288,7 @@ int main(int argc, char** argv) {
     std::printf("perception cycle (curb + obstacle + pole window, 1600x1200): %.2f ms (aim 3 ms); touches %.1f MB, bandwidth floor %.3f ms: %.1f x the floor\n",
                 cycle_us / 1000, cycle_bytes() / 1e6, floor_us / 1000, cycle_us / floor_us);
   }
+  if (const double par_us = rep.time("BM_PerceptionCycle_Parallax"); par_us > 0)
+    std::printf("  with the obstacle detector's parallax cue (off by default): %.2f ms (aim 3 ms)\n", par_us / 1000);
   return 0;
 }
