@@ -41,6 +41,8 @@ struct PerceptionBuffers {
   std::array<std::int16_t, kWinMaxPixels> gx{}, gy{};
   std::array<std::uint16_t, kWinMaxPixels> mag{}, labels{};
   std::array<std::uint32_t, kWinMaxPixels> stack{};
+  // Four counters per labelled component, for a detector's own tallies (the obstacle's parallax cue).
+  std::array<std::int32_t, 4 * (ComponentLabeler::kMaxComponents + 1)> component_counts{};
   ComponentLabeler labeler;
   BearingHistogram hist;
   EdgeBuffers edge_buffers() { return {gx, gy, mag, mask, stack}; }

@@ -224,9 +224,11 @@ int parallax_seeds(const RgbView& img, const VehicleRayTable& rays, const Ground
   open3x3(buf.tmp2, buf.row_min, buf.row_max, ww, wh, S);
   ComponentLabeler& lab = buf.labeler;
   if (lab.label(buf.tmp2, ww, wh, S, buf.mag) != ComponentLabeler::Status::ok) return 0;
-  // Per component: pixels, in the corridor, beside it, at the border. The opening keeps only candidates.
-  struct Count { int all = 0, in = 0, beside = 0; bool border = false; };
-  std::array<Count, ComponentLabeler::kMaxComponents + 1> count{};
+  // Per component (4 counters in buf.component_counts): pixels, in the corridor, beside it, at the border.
+  // The opening keeps only candidates.
+  constexpr std::size_t kAll = 0, kIn = 1, kBesideN = 2, kAtBorder = 3;
+  std::int32_t* count = buf.component_counts.data();
+  std::fill(count, count + 4 * static_cast<std::size_t>(lab.count() + 1), 0);
   int c0 = ww, r0 = wh, c1 = -1, r1 = -1;
   for (int l = 1; l <= lab.count(); ++l) {
     const ComponentStats& st = lab.stats(l);
@@ -237,11 +239,11 @@ int parallax_seeds(const RgbView& img, const VehicleRayTable& rays, const Ground
       const std::size_t j = static_cast<std::size_t>(r) * S + c;
       const int l = buf.mag[j];
       if (!l) continue;
-      Count& n = count[static_cast<std::size_t>(l)];
-      ++n.all;
-      n.in += (fl[j] & kInCorridor) != 0;
-      n.beside += (fl[j] & kBeside) != 0;
-      n.border |= (fl[j] & kBorder) != 0;
+      std::int32_t* n = count + 4 * static_cast<std::size_t>(l);
+      ++n[kAll];
+      n[kIn] += (fl[j] & kInCorridor) != 0;
+      n[kBesideN] += (fl[j] & kBeside) != 0;
+      n[kAtBorder] |= (fl[j] & kBorder) != 0;
     }
   int added = 0;
   for (int r = r0; r <= r1; ++r) {
@@ -250,8 +252,8 @@ int parallax_seeds(const RgbView& img, const VehicleRayTable& rays, const Ground
       const std::size_t j = static_cast<std::size_t>(r) * S + c;
       const int l = buf.mag[j];
       if (!l || !(fl[j] & kInCorridor) || buf.labels[j]) continue;
-      const Count& n = count[static_cast<std::size_t>(l)];
-      if (n.border || n.in < p.parallax_min_area || n.beside > p.parallax_max_lateral_share * n.all) continue;
+      const std::int32_t* n = count + 4 * static_cast<std::size_t>(l);
+      if (n[kAtBorder] || n[kIn] < p.parallax_min_area || n[kBesideN] > p.parallax_max_lateral_share * n[kAll]) continue;
       buf.labels[j] = 1;
       sums.add(q + 3 * c, buf.gray[j], rays.psi_q[rays.index(w.col0 + c, w.row0 + r)], c, r);
       ++added;
