@@ -599,6 +599,7 @@ struct Evaluator {
       }
     const sim::Roi roi = roi_of({ow, bw});
     vision::ObstacleParams op;
+    op.parallax_cue = opt.obstacle_parallax;
     int with = 0, det = 0, without = 0, fa = 0, shadow_frames = 0, shadow_fa = 0;
     std::array<int, 4> bin_with{}, bin_det{};
     std::vector<double> err, ext_err;
@@ -760,6 +761,7 @@ int eval_perception(const EvalPerceptionOptions& o) {
                    {"obstacle", out.contains("obstacle") ? out["obstacle"]["frames"] : nlohmann::json(0)}};
   out["scene"] = o.scene;
   out["seed"] = o.seed;
+  out["obstacle_parallax"] = o.obstacle_parallax;
   std::printf("%s\n", out.dump(2).c_str());
   return 0;
 }

@@ -12,6 +12,7 @@ struct EvalPerceptionOptions {
   std::string calibration;        // pano calibration file; default: calibrate from the calibration site first
   std::string only;               // one detector: light_pole, hydrant, curb, obstacle
   bool verbose = false;           // one line per frame on stderr
+  bool obstacle_parallax = false; // the obstacle detector's parallax cue on (off by default in the firmware)
 };
 
 // Prints one JSON object on stdout; returns the exit code.

@@ -134,6 +134,7 @@ void add_board_tools(CLI::App& app, std::vector<std::pair<CLI::App*, CommandFn>>
     sub->add_option("--calibration", opt->calibration, "pano calibration file (default: calibrate from the calibration site first)");
     sub->add_option("--only", opt->only, "one detector")->check(CLI::IsMember({"light_pole", "hydrant", "curb", "obstacle"}));
     sub->add_flag("--verbose", opt->verbose, "one line per frame on stderr");
+    sub->add_flag("--obstacle-parallax", opt->obstacle_parallax, "the obstacle detector's parallax cue on (off in the firmware)");
     out.emplace_back(sub, [opt]() { return eval_perception(*opt); });
     add_mission_tools(app, ev, out);
   }
