@@ -61,18 +61,27 @@ class ObstacleStanding : public ::testing::Test {
     s.light.sun_azimuth_deg = 150;
     return s;
   }
-  // Renders the street, then detects; the detector's own heap allocations land in `allocations`.
+  // Detects on img with p; the detector's own heap allocations land in `allocations`.
+  static vision::ObstacleResult run(const vision::RgbView& img, const vision::ObstacleParams& p, long* allocations = nullptr) {
+    g_allocations = 0;
+    g_counting = true;
+    const vision::ObstacleResult r = vision::detect_obstacle(img, *rays_, *lut_, p, *buf_);
+    g_counting = false;
+    if (allocations) *allocations = g_allocations.load();
+    return r;
+  }
+  // Renders the street, then detects with the standing-outline cue on or off.
   static vision::ObstacleResult detect(const sim::Scene& s, bool cue, long* allocations = nullptr) {
     sim::World world(s);
     renderer_->render(world, {0, 0, 0}, 8.0f, 2, rgb_);
     vision::ObstacleParams p;
     p.standing_cue = cue;
-    g_allocations = 0;
-    g_counting = true;
-    const vision::ObstacleResult r = vision::detect_obstacle({rgb_.data(), 1600, 1200, 4800}, *rays_, *lut_, p, *buf_);
-    g_counting = false;
-    if (allocations) *allocations = g_allocations.load();
-    return r;
+    return run({rgb_.data(), 1600, 1200, 4800}, p, allocations);
+  }
+  static vision::ObstacleParams with_parallax(bool on) {
+    vision::ObstacleParams p;
+    p.parallax_cue = on;
+    return p;
   }
   // Renders the street with one 0.4 x 0.4 m box whose near face is near_m ahead, from 0.15 m right to
   // 0.25 m left; the view is of the shared frame buffer.
@@ -128,10 +137,10 @@ TEST_F(ObstacleStanding, ABlackTallBoxIsFoundByItsDarkness) {
     const vision::RgbView img = render_box(near_m, 0.75, {0.08f, 0.08f, 0.09f});
     vision::ObstacleParams p;
     p.dark_ratio = 0;
-    const vision::ObstacleResult without = vision::detect_obstacle(img, *rays_, *lut_, p, *buf_);
+    const vision::ObstacleResult without = run(img, p);
     EXPECT_FALSE(without.status.found) << near_m << " m: at " << without.nearest_v.transpose();
     p = {};
-    const vision::ObstacleResult r = vision::detect_obstacle(img, *rays_, *lut_, p, *buf_);
+    const vision::ObstacleResult r = run(img, p);
     ASSERT_TRUE(r.status.found) << near_m << " m: " << vision::to_string(r.status.reason);
     EXPECT_GT(r.standing_area, 0);
     // Its near face from 0.15 m right to 0.25 m left.
@@ -171,11 +180,11 @@ TEST_F(ObstacleStanding, AGrayBoxIsNotPlacedWhereItsTopEdgesRaysMeetTheGround) {
     const vision::RgbView img = render_box(near_m, 0.55, {0.7f, 0.7f, 0.65f});
     vision::ObstacleParams p;
     p.gray_growth_tol = 0;
-    const vision::ObstacleResult without = vision::detect_obstacle(img, *rays_, *lut_, p, *buf_);
+    const vision::ObstacleResult without = run(img, p);
     ASSERT_TRUE(without.status.found) << near_m << " m";
     EXPECT_GT(without.nearest_v.x(), near_m + 0.4 + 0.3) << near_m << " m";
     p = {};
-    const vision::ObstacleResult r = vision::detect_obstacle(img, *rays_, *lut_, p, *buf_);
+    const vision::ObstacleResult r = run(img, p);
     ASSERT_TRUE(r.status.found) << near_m << " m: " << vision::to_string(r.status.reason);
     EXPECT_GT(r.seed_area, 0);
     EXPECT_LT(r.nearest_v.x(), near_m + 0.1) << near_m << " m";
@@ -227,7 +236,7 @@ TEST_F(ObstacleStanding, WithoutTheSideTestTheStripeWouldBeTakenForAnObstacle) {
   renderer_->render(world, {0, 0, 0}, 8.0f, 2, rgb_);
   vision::ObstacleParams p;
   p.standing_side_tol_deg = 90;
-  const vision::ObstacleResult r = vision::detect_obstacle({rgb_.data(), 1600, 1200, 4800}, *rays_, *lut_, p, *buf_);
+  const vision::ObstacleResult r = run({rgb_.data(), 1600, 1200, 4800}, p);
   EXPECT_TRUE(r.status.found);
   EXPECT_GT(r.standing_area, 0);
 }
@@ -249,12 +258,12 @@ TEST_F(ObstacleStanding, ABoxAgainstAStripeOfAnotherColourIsCutFromIt) {
   vision::ObstacleParams p;
   p.standing_cue = true;
   const vision::RgbView img{rgb_.data(), 1600, 1200, 4800};
-  const vision::ObstacleResult cut = vision::detect_obstacle(img, *rays_, *lut_, p, *buf_);
+  const vision::ObstacleResult cut = run(img, p);
   ASSERT_TRUE(cut.status.found) << vision::to_string(cut.status.reason);
   EXPECT_GT(cut.standing_area, 0);
   EXPECT_NEAR(cut.nearest_v.x(), 2.0, 0.1);
   p.chroma_cut = 0;
-  const vision::ObstacleResult merged = vision::detect_obstacle(img, *rays_, *lut_, p, *buf_);
+  const vision::ObstacleResult merged = run(img, p);
   EXPECT_EQ(merged.standing_area, 0);
 }
 
@@ -263,19 +272,6 @@ TEST_F(ObstacleStanding, ABoxAgainstAStripeOfAnotherColourIsCutFromIt) {
 // range test; a flat mat of the same colour and footprint does not; nor does the curb where the corridor
 // crosses it (the dog turned toward the road).
 using ObstacleParallax = ObstacleStanding;
-
-vision::ObstacleResult detect_in(const vision::RgbView& img, const vision::VehicleRayTable& rays, const vision::GroundMatchLut& lut,
-                                 vision::PerceptionBuffers& buf, bool parallax, long* allocations = nullptr) {
-  vision::ObstacleParams p;
-  p.parallax_cue = parallax;
-  g_allocations = 0;
-  g_counting = true;
-  const vision::ObstacleResult r = vision::detect_obstacle(img, rays, lut, p, buf);
-  g_counting = false;
-  if (allocations) *allocations = g_allocations.load();
-  return r;
-}
-
 
 TEST_F(ObstacleParallax, ALowBoxIsFoundByTheParallaxOfItsTopEdge) {
   // Green boxes 0.12 and 0.15 m tall, near face from 0.15 m right to 0.25 m left, which the other cues do
@@ -286,10 +282,10 @@ TEST_F(ObstacleParallax, ALowBoxIsFoundByTheParallaxOfItsTopEdge) {
   for (const Case k : {Case{1.6, 0.12}, Case{1.6, 0.15}, Case{2.2, 0.15}}) {
     SCOPED_TRACE(k.near_m);
     const vision::RgbView img = render_box(k.near_m, k.height_m, {0.15f, 0.45f, 0.15f});
-    const vision::ObstacleResult without = detect_in(img, *rays_, *lut_, *buf_, false);
+    const vision::ObstacleResult without = run(img, with_parallax(false));
     EXPECT_FALSE(without.status.found) << "seeds " << without.seed_area << " standing " << without.standing_area;
     long allocations = -1;
-    const vision::ObstacleResult r = detect_in(img, *rays_, *lut_, *buf_, true, &allocations);
+    const vision::ObstacleResult r = run(img, with_parallax(true), &allocations);
     EXPECT_TRUE(r.status.found) << vision::to_string(r.status.reason);
     if (!r.status.found) continue;
     EXPECT_EQ(allocations, 0);
@@ -306,7 +302,7 @@ TEST_F(ObstacleParallax, ALowBoxIsFoundByTheParallaxOfItsTopEdge) {
 // 30-40 % apart, so 20 % is the tolerance that matters).
 TEST_F(ObstacleParallax, ARaisedEdgeIsShiftedBetweenTheMirrorsAsTheTableSays) {
   const vision::RgbView img = render_box(1.4, vision::GroundMatchLut::kParallaxRefM, {0.15f, 0.45f, 0.15f});
-  (void)detect_in(img, *rays_, *lut_, *buf_, true);  // fills buf.gx (A's 3x3 sums) and buf.gy (B at the match, x9)
+  (void)run(img, with_parallax(true));  // fills buf.gx (A's 3x3 sums) and buf.gy (B at the match, x9)
   // The window pixel whose ray meets the ground where Mirror A's ray over the far top edge does.
   const Eigen::Vector3d fa = rays_->focus_v[static_cast<int>(vision::Mirror::a)];
   const double h = vision::GroundMatchLut::kParallaxRefM;
@@ -349,7 +345,7 @@ TEST_F(ObstacleParallax, AFlatMatOfTheSameColourAndTheCurbAcrossTheWayAreNot) {
   for (const double near_m : {1.05, 1.6, 2.2}) {
     SCOPED_TRACE(near_m);
     const vision::RgbView img = render_box(near_m, 0.01, {0.15f, 0.45f, 0.15f});
-    const vision::ObstacleResult r = detect_in(img, *rays_, *lut_, *buf_, true);
+    const vision::ObstacleResult r = run(img, with_parallax(true));
     EXPECT_FALSE(r.status.found) << "seeds " << r.seed_area << " at " << r.nearest_v.transpose();
   }
   // The dog turned 20 and 30 deg toward the road: the curb (1 m to the left, 14 cm high) crosses the
@@ -362,8 +358,8 @@ TEST_F(ObstacleParallax, AFlatMatOfTheSameColourAndTheCurbAcrossTheWayAreNot) {
     sim::World world(s);
     renderer_->render(world, {0, 0, turn_deg * 3.14159265358979323846 / 180}, 8.0f, 2, rgb_);
     const vision::RgbView img{rgb_.data(), 1600, 1200, 4800};
-    const vision::ObstacleResult without = detect_in(img, *rays_, *lut_, *buf_, false);
-    const vision::ObstacleResult r = detect_in(img, *rays_, *lut_, *buf_, true);
+    const vision::ObstacleResult without = run(img, with_parallax(false));
+    const vision::ObstacleResult r = run(img, with_parallax(true));
     EXPECT_EQ(r.seed_area, without.seed_area);
     EXPECT_EQ(r.status.found, without.status.found);
     if (turn_deg < 25) {
