@@ -600,6 +600,7 @@ struct Evaluator {
     const sim::Roi roi = roi_of({ow, bw});
     vision::ObstacleParams op;
     op.parallax_cue = opt.obstacle_parallax;
+    op.edge_cue = !opt.obstacle_no_edges;
     int with = 0, det = 0, without = 0, fa = 0, shadow_frames = 0, shadow_fa = 0;
     std::array<int, 4> bin_with{}, bin_det{};
     std::vector<double> err, ext_err;
@@ -714,8 +715,8 @@ struct Evaluator {
         if (shadows) { ++shadow_frames; shadow_fa += r.status.found; }
       }
       if (opt.verbose)
-        std::fprintf(stderr, "obstacle %d has=%d found=%d reason=%s err=%.3f seeds=%d standing=%d area=%d near=(%.2f %.2f) truth=(%.2f %.2f) y %.2f..%.2f truth %.2f..%.2f h=%.2f %s colour=%d\n", k,
-                     has, r.status.found, vision::to_string(r.status.reason), e_fp, r.seed_area, r.standing_area, r.area,
+        std::fprintf(stderr, "obstacle %d has=%d found=%d reason=%s err=%.3f seeds=%d standing=%d edge=%d area=%d near=(%.2f %.2f) truth=(%.2f %.2f) y %.2f..%.2f truth %.2f..%.2f h=%.2f %s colour=%d\n", k,
+                     has, r.status.found, vision::to_string(r.status.reason), e_fp, r.seed_area, r.standing_area, r.edge_area, r.area,
                      r.nearest_v.x(), r.nearest_v.y(), truth_v.x(), truth_v.y(), r.right_v.y(), r.left_v.y(),
                      is_box ? fp_lo.y() : fp_c.y() - fp_r, is_box ? fp_hi.y() : fp_c.y() + fp_r, height_m, is_box ? "box" : "bin", colour_index);
     }
@@ -762,6 +763,7 @@ int eval_perception(const EvalPerceptionOptions& o) {
   out["scene"] = o.scene;
   out["seed"] = o.seed;
   out["obstacle_parallax"] = o.obstacle_parallax;
+  out["obstacle_edges"] = !o.obstacle_no_edges;
   std::printf("%s\n", out.dump(2).c_str());
   return 0;
 }

@@ -13,6 +13,7 @@ struct EvalPerceptionOptions {
   std::string only;               // one detector: light_pole, hydrant, curb, obstacle
   bool verbose = false;           // one line per frame on stderr
   bool obstacle_parallax = false; // the obstacle detector's parallax cue on (off by default in the firmware)
+  bool obstacle_no_edges = false;  // the obstacle detector's vertical-edge cue off (on in the firmware)
 };
 
 // Prints one JSON object on stdout; returns the exit code.

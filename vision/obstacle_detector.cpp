@@ -8,6 +8,7 @@
 
 #include "binary_ops.hpp"
 #include "color_kernels.hpp"
+#include "obstacle_edges.hpp"
 #include "obstacle_parallax.hpp"
 #include "vec_clones.hpp"
 
@@ -69,6 +70,7 @@ void GroundMatchLut::build(const GroundMatchTable& t, const VehicleRayTable& ray
     flags_[k] = static_cast<std::uint8_t>(kMatched | (e.top_edge ? kTopEdge : 0));
   }
   build_parallax(rays);
+  build_edge_cells(rays);
 }
 
 namespace {
@@ -479,11 +481,16 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
   long sr = seed.r, sg = seed.g, sb = seed.b;
   const long seed_r = sr, seed_g = sg, seed_b = sb;
   if (p.standing_cue) res.standing_area = standing_regions(img, rays, lut, p, buf, sr, sg, sb, box);
-  if (seeds == 0 && res.standing_area == 0) { res.status = DetectionStatus::fail(Reason::too_few_points); return res; }
+  if (p.edge_cue) {
+    SeedSums face;
+    res.edge_area = vertical_edge_regions(img, rays, lut, p, buf, face);
+    if (res.edge_area > 0) sr += face.r, sg += face.g, sb += face.b, box.add(face.c0, face.r0), box.add(face.c1, face.r1);
+  }
+  if (seeds == 0 && res.standing_area == 0 && res.edge_area == 0) { res.status = DetectionStatus::fail(Reason::too_few_points); return res; }
   {
     // The obstacle's colour from the stereo seeds where there are any (they are on the obstacle by
-    // geometry), else from the standing regions.
-    const long n = seeds ? seeds : res.standing_area;
+    // geometry), else from the standing regions and faces.
+    const long n = seeds ? seeds : res.standing_area + res.edge_area;
     const long r0 = seeds ? seed_r : sr, g0 = seeds ? seed_g : sg, b0 = seeds ? seed_b : sb;
     double h = 0, sat = 0, in = 0;
     rgb_to_hsi(static_cast<int>(r0 / n), static_cast<int>(g0 / n), static_cast<int>(b0 / n), h, sat, in);
@@ -603,7 +610,7 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
   res.range_m = res.nearest_v.norm();
   if (res.range_m < p.min_range_m) { res.status = DetectionStatus::fail(Reason::geometry); return res; }
   res.status = DetectionStatus::success(static_cast<float>(
-      std::clamp(std::max(seeds / (4.0 * p.min_area), res.standing_area / (4.0 * p.standing_min_area)), 0.2, 1.0)));
+      std::clamp(std::max(seeds / (4.0 * p.min_area), (res.standing_area + res.edge_area) / (4.0 * p.standing_min_area)), 0.2, 1.0)));
   return res;
 }
 

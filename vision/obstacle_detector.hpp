@@ -55,6 +55,16 @@ class GroundMatchLut {
     bool border = true;
   };
   const Parallax& parallax(int c, int r) const { return par_[static_cast<std::size_t>(r) * kWinMaxWidth + c]; }
+  // The vertical-edge cue's geometry (obstacle_edges.cpp): each window pixel's cell of 0.5 x 0.5 deg in
+  // bearing and elevation of Mirror A's ray, as (elevation cell << 8) | bearing cell counted from
+  // edge_bearing0() (kNoCell: not Mirror A, not down, or outside the 256 bearing cells); per bearing cell
+  // the highest and lowest elevation cell of those pixels (-1 / kEdgeCells: none).
+  static constexpr int kEdgeCells = 256;
+  static constexpr std::uint16_t kNoCell = 0xFFFF;
+  const std::uint16_t* edge_cell_row(int r) const { return edge_cell_.data() + static_cast<std::size_t>(r) * kWinMaxWidth; }
+  int edge_bearing0() const { return edge_b0_; }
+  const std::array<std::int16_t, kEdgeCells>& edge_top() const { return edge_top_; }
+  const std::array<std::int16_t, kEdgeCells>& edge_bottom() const { return edge_bot_; }
   const GroundRect& rect() const { return rect_; }
   const PixelWindow& window_b() const { return win_b_; }
   int entries() const { return n_; }
@@ -67,7 +77,11 @@ class GroundMatchLut {
   std::array<std::uint8_t, kWinMaxPixels> flags_{};
   std::array<std::int32_t, kWinMaxPixels> b_off_{};
   std::array<Parallax, kWinMaxPixels> par_{};
+  std::array<std::uint16_t, kWinMaxPixels> edge_cell_{};
+  std::array<std::int16_t, kEdgeCells> edge_top_{}, edge_bot_{};
+  int edge_b0_ = 0;
   void build_parallax(const VehicleRayTable& rays);  // obstacle_parallax.cpp
+  void build_edge_cells(const VehicleRayTable& rays);  // obstacle_edges.cpp
 };
 
 struct ObstacleParams {
@@ -117,6 +131,21 @@ struct ObstacleParams {
   int standing_min_area = 200;     // pixels of the region after opening
   double standing_side_tol_deg = 0.8;  // a side's bearing at the top of the view against its widest
   double standing_min_width_deg = 1.5;
+  // The vertical-edge cue (obstacle_edges.hpp: a tall face of the ground's colour, by its two sides):
+  // a step across the radial direction of at least edge_min_rel of the intensity (not below
+  // edge_min_intensity) and edge_dir_ratio times the step along it, in runs from the top of Mirror A's
+  // view of at least edge_min_len_deg that fill edge_fill of their cells and end in the corridor, two of
+  // them at least edge_min_width_deg apart.
+  bool edge_cue = true;
+  double edge_min_rel = 0.08;
+  int edge_min_intensity = 24;
+  double edge_dir_ratio = 2.0;
+  double edge_min_len_deg = 4.0;
+  double edge_fill = 0.75;
+  double edge_min_width_deg = 1.5;
+  double edge_max_busy = 0.3;  // share of the cells between two sides with a step in any direction
+  double edge_max_drift = 0.03;  // slope of a side's vertical part, bearing cells per elevation cell
+  double edge_min_turn = 0.15;   // ... and of what goes on below its foot, at least
 };
 
 struct ObstacleResult {
@@ -129,6 +158,7 @@ struct ObstacleResult {
   double hue_deg = 0, sat = 0;      // learned from the detected points
   int seed_area = 0, area = 0;      // pixels from the intensity difference, and after the hue growth
   int standing_area = 0;            // pixels of regions taken by the standing-outline cue
+  int edge_area = 0;                // ... and by the vertical-edge cue
 };
 
 ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, const GroundMatchLut& lut, const ObstacleParams& p,

@@ -132,11 +132,13 @@ TEST_F(ObstacleStanding, ABlackTallBoxIsFoundByItsDarkness) {
   // A black box has no trustworthy chroma (R+G+B below chroma_min_sum in shade), so the colour test
   // does not see it; it is far darker than the ground even in the ground's shade, and that is its cue.
   // Beyond the stereo's reach as in the first test. Without the darkness test (dark_ratio 0) it is not
-  // found (seed 1 of `eval perception --only obstacle` lost 10 black boxes so before session 17).
+  // found (seed 1 of `eval perception --only obstacle` lost 10 black boxes so before session 17), unless
+  // by the vertical-edge cue, which is off here.
   for (const double near_m : {1.6, 2.2}) {
     const vision::RgbView img = render_box(near_m, 0.75, {0.08f, 0.08f, 0.09f});
     vision::ObstacleParams p;
     p.dark_ratio = 0;
+    p.edge_cue = false;  // it finds the box by its sides
     const vision::ObstacleResult without = run(img, p);
     EXPECT_FALSE(without.status.found) << near_m << " m: at " << without.nearest_v.transpose();
     p = {};
@@ -366,6 +368,73 @@ TEST_F(ObstacleParallax, AFlatMatOfTheSameColourAndTheCurbAcrossTheWayAreNot) {
       EXPECT_FALSE(r.status.found) << "seeds " << r.seed_area << " at " << r.nearest_v.transpose();
     }
   }
+}
+
+// The vertical-edge cue (obstacle_edges.hpp) on the same street: a light gray box 0.75 m tall with the sun
+// ahead of the dog shows it a face in its own shade, of the ground's chroma and about the shaded ground's
+// brightness, its top above Mirror A's view: neither the stereo difference nor the standing-outline cue
+// sees it (seed 1 of `eval perception --only obstacle` missed 14 such frames in session 18). Its two
+// sides keep their bearing from its foot to the top of the view. A painted stripe along the way through
+// the dog's foot point also has near-radial sides that end in the corridor (its near end), but they turn
+// with distance.
+using ObstacleEdges = ObstacleStanding;
+
+TEST_F(ObstacleEdges, ALightGrayTallBoxInItsOwnShadeIsFoundByItsSides) {
+  for (const double near_m : {1.7, 2.2})
+    for (const double sun_az_deg : {0.0, 330.0}) {
+      SCOPED_TRACE(testing::Message() << near_m << " m, sun at " << sun_az_deg << " deg");
+      sim::Scene s = street();
+      s.light.sun_azimuth_deg = sun_az_deg;
+      sim::Box b;
+      b.length_m = 0.4;
+      b.width_m = 0.4;
+      b.height_m = 0.75;
+      b.color = {0.7f, 0.7f, 0.65f};
+      b.pos_gcs = {near_m + 0.2, 0.05};
+      s.boxes.push_back(b);
+      sim::World world(s);
+      renderer_->render(world, {0, 0, 0}, 8.0f, 2, rgb_);
+      const vision::RgbView img{rgb_.data(), 1600, 1200, 4800};
+      vision::ObstacleParams p;
+      p.edge_cue = false;
+      const vision::ObstacleResult without = run(img, p);
+      EXPECT_FALSE(without.status.found) << "seeds " << without.seed_area << " standing " << without.standing_area;
+      p.edge_cue = true;
+      long allocations = -1;
+      const vision::ObstacleResult r = run(img, p, &allocations);
+      ASSERT_TRUE(r.status.found) << vision::to_string(r.status.reason);
+      EXPECT_GT(r.edge_area, 0);
+      EXPECT_EQ(allocations, 0);
+      // Its near face from 0.15 m right to 0.25 m left; the foot is taken from the nearer side, so it may
+      // be placed a little nearer, never farther.
+      EXPECT_GT(r.nearest_v.x(), near_m - 0.15);
+      EXPECT_LT(r.nearest_v.x(), near_m + 0.05);
+      EXPECT_NEAR(r.left_v.y(), 0.25, 0.06);
+      EXPECT_NEAR(r.right_v.y(), -0.15, 0.06);
+    }
+}
+
+TEST_F(ObstacleEdges, AStripeAlongTheWayThroughTheDogsFootPointIsNotAFace) {
+  // Dark paint from 1.6 to 7 m ahead, 6 to 25 cm wide, centred on the dog's line or 10 cm beside it.
+  // Without the tests that a side keeps its bearing down to its foot (edge_max_drift) and that what goes
+  // on below turns away (edge_min_turn), the stripes on the dog's line are taken for faces.
+  for (const double width_m : {0.06, 0.1, 0.15, 0.25})
+    for (const double lat_m : {0.0, 0.1}) {
+      SCOPED_TRACE(testing::Message() << width_m << " m wide at " << lat_m << " m");
+      sim::Scene s = street();
+      s.markings.push_back({{1.6, lat_m}, {7.0, lat_m}, width_m, {0.3f, 0.3f, 0.3f}});
+      sim::World world(s);
+      renderer_->render(world, {0, 0, 0}, 8.0f, 2, rgb_);
+      const vision::RgbView img{rgb_.data(), 1600, 1200, 4800};
+      vision::ObstacleParams p;
+      const vision::ObstacleResult r = run(img, p);
+      EXPECT_FALSE(r.status.found) << "edge " << r.edge_area << " at " << r.nearest_v.transpose();
+      if (lat_m == 0.0 && width_m >= 0.1) {
+        p.edge_max_drift = 1;
+        p.edge_min_turn = 0;
+        EXPECT_TRUE(run(img, p).status.found);
+      }
+    }
 }
 
 }  // namespace

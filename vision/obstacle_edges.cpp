@@ -1,0 +1,262 @@
+// The obstacle detector's vertical-edge cue: radial steps tallied by bearing and elevation, runs down
+// from the top of Mirror A's view, pairs of them standing in the corridor (see obstacle_edges.hpp).
+#include "obstacle_edges.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+
+#include "vec_clones.hpp"
+
+namespace gd::vision {
+namespace {
+constexpr int kN = GroundMatchLut::kEdgeCells;
+constexpr int kCellQ = 50;  // a cell's side in the ray table's units (1/100 deg)
+constexpr int bearing_cell(int psi_q) { return std::clamp((psi_q + 18000) / kCellQ, 0, 719); }
+constexpr int elevation_cell(int eps_q) { return std::clamp((eps_q + 9000) / kCellQ, 0, 179); }
+static_assert(bearing_cell(18000) == 719 && elevation_cell(0) == 179 && elevation_cell(-9000) == 0);
+static_assert(PerceptionBuffers::kCells == kN * kN, "the tallies hold the table's cells");
+constexpr int kMaxSides = 64;
+struct Side {
+  double pos = 0;  // bearing, in cells from edge_bearing0() (cell c spans [c, c + 1))
+  int foot_e = 0;  // the lowest elevation cell of its vertical part
+  int sign = 0;
+  double foot_range_m = 0;
+};
+struct Tally {
+  const std::uint8_t* mine;   // the counts of steps of the side's sign per cell
+  const std::uint8_t* other;  // ... of the other sign
+};
+// Least-squares slope of y over x (cells per cell), 0 with fewer than two points.
+struct Fit {
+  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+  void add(double x, double y) { n += 1, sx += x, sy += y, sxx += x * x, sxy += x * y; }
+  double slope() const {
+    const double d = n * sxx - sx * sx;
+    return n < 2 || d <= 0 ? 0 : (n * sxy - sx * sy) / d;
+  }
+};
+// A side from the pair of bearing cells b, b + 1: the step held there within two cells of the top t,
+// followed down cell by cell by its centroid within a cell of where it was (missing at most one cell
+// at a time) to where it ends or drifts away. Its vertical part: from the top while within 0.75 cell of
+// its bearing there; at least edge_min_len_deg long, edge_fill of it held, ending three cells above the
+// view's bottom, of slope at most edge_max_drift. A flat line through near the dog's foot point looks so,
+// but goes on below with the same slight slope; what goes on below a vertical edge's foot (its shadow's
+// edge) turns away at least edge_min_turn.
+bool track_side(const Tally& t_, int b, int t, int bottom, const ObstacleParams& p, Side& out) {
+  const auto k_of = [](int e, int c) { return static_cast<std::size_t>(e) * kN + static_cast<std::size_t>(c); };
+  const auto pair_holds = [&](int e) {
+    const int a = t_.mine[k_of(e, b)] + t_.mine[k_of(e, b + 1)], o = t_.other[k_of(e, b)] + t_.other[k_of(e, b + 1)];
+    return a >= 2 && a >= 2 * o;
+  };
+  int start = -1;
+  for (int e = t; e >= std::max(t - 2, bottom) && start < 0; --e)
+    if (pair_holds(e)) start = e;
+  if (start < 0) return false;
+  std::array<float, kN> pos_at;  // by cells below start; NaN where missed
+  double pos = b + 1.0;          // the pair's middle
+  int n = 0, n_last = -1, miss = 0;
+  for (int e = start; e >= bottom; --e, ++n) {
+    const int c_mid = static_cast<int>(std::floor(pos));
+    int m = 0, o = 0;
+    long mc = 0;
+    for (int c = std::max(c_mid - 1, 0); c <= std::min(c_mid + 1, kN - 1); ++c) {
+      m += t_.mine[k_of(e, c)], o += t_.other[k_of(e, c)];
+      mc += static_cast<long>(t_.mine[k_of(e, c)]) * c;
+    }
+    if (m >= 2 && m >= 2 * o) {
+      pos = static_cast<double>(mc) / m + 0.5;
+      pos_at[static_cast<std::size_t>(n)] = static_cast<float>(pos);
+      n_last = n, miss = 0;
+    } else {
+      pos_at[static_cast<std::size_t>(n)] = std::numeric_limits<float>::quiet_NaN();
+      if (++miss > 1) { ++n; break; }
+    }
+  }
+  // Its bearing at the top: the mean of the first (up to) six held cells.
+  double ref = 0;
+  int m_ref = 0;
+  for (int k = 0; k <= n_last && m_ref < 6; ++k)
+    if (!std::isnan(pos_at[static_cast<std::size_t>(k)])) ref += pos_at[static_cast<std::size_t>(k)], ++m_ref;
+  ref /= m_ref;
+  int foot_k = 0, hits = 0;
+  Fit up;
+  for (int k = 0; k <= n_last; ++k) {
+    const float v = pos_at[static_cast<std::size_t>(k)];
+    if (std::isnan(v)) continue;
+    if (std::abs(v - ref) > 0.75) break;
+    foot_k = k, ++hits;
+    up.add(k, v);
+  }
+  const int len = foot_k + 1, foot_e = start - foot_k;
+  const int min_len = static_cast<int>(std::lround(p.edge_min_len_deg * 100 / kCellQ));
+  if (foot_e - bottom < 3 || len < min_len || hits < p.edge_fill * len || std::abs(up.slope()) > p.edge_max_drift) return false;
+  Fit below;
+  below.add(foot_k, pos_at[static_cast<std::size_t>(foot_k)]);
+  for (int k = foot_k + 1; k <= n_last; ++k)
+    if (!std::isnan(pos_at[static_cast<std::size_t>(k)])) below.add(k, pos_at[static_cast<std::size_t>(k)]);
+  if (below.n >= 4 && std::abs(below.slope()) < p.edge_min_turn) return false;
+  out.pos = ref;
+  out.foot_e = foot_e;
+  return true;
+}
+constexpr std::uint8_t kAny = 1, kAcross = 2, kPositive = 4;
+
+// One row's steps: kAny where the Sobel gradient is at least 4 rel of the intensity (not below min_i),
+// kAcross where its part across the radial direction (image offset dx, dy from the axis's image) is, and
+// at least `ratio` times its part along it, kPositive for the sign of that part. Both parts are scaled by
+// the offset's length, so the threshold is too (squares: no root). In float lanes, so that it vectorizes.
+GD_VEC_CLONES void step_row(const std::uint8_t* __restrict g0, const std::uint8_t* __restrict g1, const std::uint8_t* __restrict g2,
+                            const std::uint16_t* __restrict cell, std::uint8_t* __restrict code, int w, float dy, float cx, float rel4_sq,
+                            float ratio_sq, float min_i) {
+  for (int c = 1; c + 1 < w; ++c) {
+    const float gx = static_cast<float>((g0[c + 1] + 2 * g1[c + 1] + g2[c + 1]) - (g0[c - 1] + 2 * g1[c - 1] + g2[c - 1]));
+    const float gy = static_cast<float>((g2[c - 1] + 2 * g2[c] + g2[c + 1]) - (g0[c - 1] + 2 * g0[c] + g0[c + 1]));
+    const float dx = static_cast<float>(c) - cx;
+    const float gt = gy * dx - gx * dy, gr = gx * dx + gy * dy;
+    const float in = std::max(static_cast<float>(g1[c]), min_i);
+    const float t2 = rel4_sq * in * in * (dx * dx + dy * dy), gt2 = gt * gt, gr2 = gr * gr;
+    const bool any = gt2 + gr2 >= t2, across = (gt2 >= t2) & (gt2 >= ratio_sq * gr2);
+    code[c] = static_cast<std::uint8_t>((cell[c] != GroundMatchLut::kNoCell) * (any * kAny + across * kAcross + (across & (gt > 0)) * kPositive));
+  }
+}
+}  // namespace
+
+void GroundMatchLut::build_edge_cells(const VehicleRayTable& rays) {
+  const auto down_a = [&](int i) { return rays.mirror[i] == static_cast<std::uint8_t>(Mirror::a) && rays.eps_q[i] < 0; };
+  int b_min = 720;
+  for (int r = 0; r < win_.height(); ++r)
+    for (int c = 0; c < win_.width(); ++c) {
+      const int i = rays.index(win_.col0 + c, win_.row0 + r);
+      if (down_a(i)) b_min = std::min(b_min, bearing_cell(rays.psi_q[i]));
+    }
+  edge_b0_ = b_min;
+  edge_top_.fill(-1);
+  edge_bot_.fill(kEdgeCells);
+  std::fill(edge_cell_.begin(), edge_cell_.end(), kNoCell);
+  for (int r = 0; r < win_.height(); ++r)
+    for (int c = 0; c < win_.width(); ++c) {
+      const int i = rays.index(win_.col0 + c, win_.row0 + r);
+      if (!down_a(i)) continue;
+      const int b = bearing_cell(rays.psi_q[i]) - edge_b0_, e = elevation_cell(rays.eps_q[i]);
+      if (b >= kEdgeCells) continue;
+      edge_cell_[static_cast<std::size_t>(r) * kWinMaxWidth + c] = static_cast<std::uint16_t>((e << 8) | b);
+      edge_top_[static_cast<std::size_t>(b)] = static_cast<std::int16_t>(std::max<int>(edge_top_[static_cast<std::size_t>(b)], e));
+      edge_bot_[static_cast<std::size_t>(b)] = static_cast<std::int16_t>(std::min<int>(edge_bot_[static_cast<std::size_t>(b)], e));
+    }
+}
+
+int vertical_edge_regions(const RgbView& img, const VehicleRayTable& rays, const GroundMatchLut& lut, const ObstacleParams& p,
+                          PerceptionBuffers& buf, SeedSums& sums) {
+  const PixelWindow& w = lut.window();
+  const int ww = w.width(), wh = w.height(), S = PerceptionBuffers::kStride;
+  if (ww < 8 || wh < 8) return 0;
+  const auto& top = lut.edge_top();
+  const auto& bot = lut.edge_bottom();
+  // The steps per pixel (buf.mask as scratch), then tallied into their cells (a sparse pass).
+  const float rel4 = static_cast<float>(4 * p.edge_min_rel), ratio = static_cast<float>(p.edge_dir_ratio);
+  const float cx = static_cast<float>(rays.center_col_px - w.col0), cy = static_cast<float>(rays.center_row_px - w.row0);
+  for (int r = 1; r + 1 < wh; ++r) {
+    const std::uint8_t* g0 = buf.gray.data() + static_cast<std::size_t>(r - 1) * S;
+    std::uint8_t* code = buf.mask.data() + static_cast<std::size_t>(r) * S;
+    const std::uint16_t* cell = lut.edge_cell_row(r);
+    step_row(g0, g0 + S, g0 + 2 * S, cell, code, ww, static_cast<float>(r) - cy, cx, rel4 * rel4, ratio * ratio,
+             static_cast<float>(p.edge_min_intensity));
+    // Steps in any direction only at every other pixel of every other row: the busy test below needs
+    // texture's presence, not its count.
+    if (r % 2 == 0)
+      for (int c = 2; c + 1 < ww; c += 2) {
+        const std::size_t j = cell[c];
+        buf.cell_any[j] = static_cast<std::uint8_t>(buf.cell_any[j] + (code[c] & kAny));
+      }
+    for (int c = 1; c + 1 < ww; ++c) {
+      const std::uint8_t k = code[c];
+      if (!(k & kAcross)) continue;
+      std::uint8_t& n = (k & kPositive ? buf.cell_pos : buf.cell_neg)[cell[c]];
+      if (n < 255) ++n;
+    }
+  }
+  // Sides: for each pair of neighbouring bearing cells and each sign, a step held there within two cells
+  // of the top of the view (only bearings whose view in the window reaches beyond the corridor's far end:
+  // a face's side is seen far above its foot), followed down (track_side).
+  const double f_z = rays.focus_v[static_cast<int>(Mirror::a)].z();
+  const GroundRect& gr = lut.rect();
+  const int far_cell = elevation_cell(static_cast<int>(std::lround(-std::atan(f_z / gr.far_m) / kRayUnitRad)));
+  std::array<Side, kMaxSides> sides{};
+  int ns = 0;
+  for (int b = 0; b + 1 < kN && ns < kMaxSides; ++b) {
+    const std::size_t sb = static_cast<std::size_t>(b);
+    if (top[sb] < far_cell || top[sb + 1] < far_cell) continue;
+    const int t = std::min(top[sb], top[sb + 1]), bottom = std::max(bot[sb], bot[sb + 1]);
+    for (int sign = 0; sign < 2 && ns < kMaxSides; ++sign) {
+      const Tally tally{sign ? buf.cell_neg.data() : buf.cell_pos.data(), sign ? buf.cell_pos.data() : buf.cell_neg.data()};
+      Side side;
+      if (!track_side(tally, b, t, bottom, p, side)) continue;
+      // The same edge from the neighbouring pair of cells is one side.
+      bool seen = false;
+      for (int k = 0; k < ns && !seen; ++k) seen = sides[static_cast<std::size_t>(k)].sign == sign && std::abs(sides[static_cast<std::size_t>(k)].pos - side.pos) < 1;
+      if (seen) continue;
+      side.sign = sign;
+      const double eps_rad = ((side.foot_e - 180) * kCellQ + kCellQ / 2) * kRayUnitRad;  // the foot cell's middle
+      side.foot_range_m = f_z / std::tan(-eps_rad);
+      sides[static_cast<std::size_t>(ns++)] = side;
+    }
+  }
+  // Pairs of sides at least edge_min_width_deg apart whose feet lie within max_depth_m of each other
+  // and in the corridor: the cells between them from the nearer foot up are the face.
+  std::array<std::int16_t, kN> face_from;  // per bearing cell: the lowest elevation cell of a face, kN none
+  face_from.fill(kN);
+  bool any = false;
+  const double min_w = p.edge_min_width_deg * 100 / kCellQ;
+  for (int i = 0; i < ns; ++i)
+    for (int j = 0; j < ns; ++j) {
+      const Side& a = sides[static_cast<std::size_t>(i)];
+      const Side& s = sides[static_cast<std::size_t>(j)];
+      if (s.pos - a.pos < min_w || std::abs(a.foot_range_m - s.foot_range_m) > p.max_depth_m) continue;
+      const Side& nearer = a.foot_e <= s.foot_e ? a : s;
+      const double psi_mid = ((0.5 * (a.pos + s.pos) + lut.edge_bearing0()) * kCellQ - 18000) * kRayUnitRad;
+      const double x = nearer.foot_range_m * std::cos(psi_mid), y = nearer.foot_range_m * std::sin(psi_mid);
+      if (x < gr.near_m || x > gr.far_m || std::abs(y) > gr.half_width_m - 0.05) continue;
+      // Between the sides (two cells clear of each) and above the farther foot, a uniform face: few cells
+      // with a step in any direction (the ground between two lines, a shadow's inside, has its grain and
+      // seams).
+      const int b0 = static_cast<int>(std::floor(a.pos)), b1 = static_cast<int>(std::floor(s.pos));
+      const int e0 = std::max(a.foot_e, s.foot_e) + 1;
+      int cells = 0, busy = 0;
+      for (int b = b0 + 2; b <= b1 - 2; ++b)
+        for (int e = e0; e <= top[static_cast<std::size_t>(b)]; ++e) {
+          ++cells;
+          busy += buf.cell_any[static_cast<std::size_t>(e) * kN + static_cast<std::size_t>(b)] >= 1;
+        }
+      if (busy > p.edge_max_busy * cells) continue;
+      for (int b = b0; b <= b1; ++b)
+        face_from[static_cast<std::size_t>(b)] = static_cast<std::int16_t>(std::min<int>(face_from[static_cast<std::size_t>(b)], nearer.foot_e));
+      any = true;
+    }
+  // The tallies go back to zero for the next frame (the elevation rows this window can touch).
+  const int e_lo = *std::min_element(bot.begin(), bot.end()), e_hi = *std::max_element(top.begin(), top.end());
+  if (e_hi >= 0) {
+    const auto n = static_cast<std::size_t>(e_hi - e_lo + 1) * kN;
+    std::fill_n(buf.cell_pos.begin() + e_lo * kN, n, std::uint8_t{0});
+    std::fill_n(buf.cell_neg.begin() + e_lo * kN, n, std::uint8_t{0});
+    std::fill_n(buf.cell_any.begin() + e_lo * kN, n, std::uint8_t{0});
+  }
+  if (!any) return 0;
+  int area = 0;
+  for (int r = 0; r < wh; ++r) {
+    const std::uint8_t* q = img.at(w.col0, w.row0 + r);
+    const std::uint16_t* cell = lut.edge_cell_row(r);
+    for (int c = 0; c < ww; ++c) {
+      if (cell[c] == GroundMatchLut::kNoCell || (cell[c] >> 8) < face_from[cell[c] & 0xFF]) continue;
+      const std::size_t j = static_cast<std::size_t>(r) * S + c;
+      if (buf.labels[j]) continue;
+      buf.labels[j] = 1;
+      sums.add(q + 3 * c, buf.gray[j], rays.psi_q[rays.index(w.col0 + c, w.row0 + r)], c, r);
+      ++area;
+    }
+  }
+  return area;
+}
+
+}  // namespace gd::vision

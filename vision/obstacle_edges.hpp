@@ -1,0 +1,23 @@
+// The obstacle detector's vertical-edge cue (internal to it): a tall face whose colour and brightness
+// are the ground's, found by its two sides, which keep their bearing from its foot to the top of
+// Mirror A's view.
+//
+// Why: a uniform face is the same in both mirrors, so the stereo difference sees only its top edge, and
+// a thing taller than Mirror A's view (a light gray box in shade, beside its own shadow) has its top out
+// of that view; the standing-outline cue needs a colour other than the ground's. Its sides still show:
+// every point of a vertical edge has one bearing from a focus (eq 5.9), so in the omni-image it is a
+// radial line, with the same step across it from top to bottom. Flat things give radial lines only
+// through the dog's own foot point, and those run on to the bottom of the view instead of ending in the
+// corridor; the parallel edges of a shadow or a seam change their bearing with distance.
+#pragma once
+#include "obstacle_parallax.hpp"
+
+namespace gd::vision {
+
+// Marks (1 in buf.labels) the pixels between pairs of such sides, from the nearer foot up, that are not
+// marked yet, and adds them to `sums`. Needs buf.gray (Mirror A's intensity over the window); uses
+// buf.cell_pos and cell_neg (left zeroed). Returns the pixels added.
+int vertical_edge_regions(const RgbView& img, const VehicleRayTable& rays, const GroundMatchLut& lut, const ObstacleParams& p,
+                          PerceptionBuffers& buf, SeedSums& sums);
+
+}  // namespace gd::vision
