@@ -20,7 +20,7 @@ static_assert(PerceptionBuffers::kCells == kN * kN, "the tallies hold the table'
 constexpr int kMaxSides = 64;
 struct Side {
   double pos = 0;  // bearing, in cells from edge_bearing0() (cell c spans [c, c + 1))
-  int foot_e = 0;  // the lowest elevation cell of its vertical part
+  int start_e = 0, foot_e = 0;  // the highest and lowest elevation cells of its vertical part
   int sign = 0;
   double foot_range_m = 0;
 };
@@ -98,6 +98,7 @@ bool track_side(const Tally& t_, int b, int t, int bottom, const ObstacleParams&
     if (!std::isnan(pos_at[static_cast<std::size_t>(k)])) below.add(k, pos_at[static_cast<std::size_t>(k)]);
   if (below.n >= 4 && std::abs(below.slope()) < p.edge_min_turn) return false;
   out.pos = ref;
+  out.start_e = start;
   out.foot_e = foot_e;
   return true;
 }
@@ -148,7 +149,7 @@ void GroundMatchLut::build_edge_cells(const VehicleRayTable& rays) {
 }
 
 int vertical_edge_regions(const RgbView& img, const VehicleRayTable& rays, const GroundMatchLut& lut, const ObstacleParams& p,
-                          PerceptionBuffers& buf, SeedSums& sums) {
+                          PerceptionBuffers& buf, const PixelWindow& marked, SeedSums& sums) {
   const PixelWindow& w = lut.window();
   const int ww = w.width(), wh = w.height(), S = PerceptionBuffers::kStride;
   if (ww < 8 || wh < 8) return 0;
@@ -177,9 +178,23 @@ int vertical_edge_regions(const RgbView& img, const VehicleRayTable& rays, const
       if (n < 255) ++n;
     }
   }
+  // Per bearing cell, the lowest elevation cell of what the other cues marked (buf.labels within
+  // `marked`): a gray face's stereo seeds lie along its top edge, and its sides run down from there.
+  std::array<std::int16_t, kN> anchor;
+  anchor.fill(kN);
+  for (int r = std::max(marked.row0, 0); r < std::min(marked.row1, wh); ++r) {
+    const std::uint16_t* cell = lut.edge_cell_row(r);
+    const std::uint16_t* l = buf.labels.data() + static_cast<std::size_t>(r) * S;
+    for (int c = std::max(marked.col0, 0); c < std::min(marked.col1, ww); ++c) {
+      if (!l[c] || cell[c] == GroundMatchLut::kNoCell) continue;
+      std::int16_t& a = anchor[cell[c] & 0xFF];
+      a = static_cast<std::int16_t>(std::min<int>(a, cell[c] >> 8));
+    }
+  }
   // Sides: for each pair of neighbouring bearing cells and each sign, a step held there within two cells
   // of the top of the view (only bearings whose view in the window reaches beyond the corridor's far end:
-  // a face's side is seen far above its foot), followed down (track_side).
+  // a face's side is seen far above its foot) or of the bottom of what is marked, followed down
+  // (track_side).
   const double f_z = rays.focus_v[static_cast<int>(Mirror::a)].z();
   const GroundRect& gr = lut.rect();
   const int far_cell = elevation_cell(static_cast<int>(std::lround(-std::atan(f_z / gr.far_m) / kRayUnitRad)));
@@ -187,20 +202,25 @@ int vertical_edge_regions(const RgbView& img, const VehicleRayTable& rays, const
   int ns = 0;
   for (int b = 0; b + 1 < kN && ns < kMaxSides; ++b) {
     const std::size_t sb = static_cast<std::size_t>(b);
-    if (top[sb] < far_cell || top[sb + 1] < far_cell) continue;
-    const int t = std::min(top[sb], top[sb + 1]), bottom = std::max(bot[sb], bot[sb + 1]);
-    for (int sign = 0; sign < 2 && ns < kMaxSides; ++sign) {
-      const Tally tally{sign ? buf.cell_neg.data() : buf.cell_pos.data(), sign ? buf.cell_pos.data() : buf.cell_neg.data()};
-      Side side;
-      if (!track_side(tally, b, t, bottom, p, side)) continue;
-      // The same edge from the neighbouring pair of cells is one side.
-      bool seen = false;
-      for (int k = 0; k < ns && !seen; ++k) seen = sides[static_cast<std::size_t>(k)].sign == sign && std::abs(sides[static_cast<std::size_t>(k)].pos - side.pos) < 1;
-      if (seen) continue;
-      side.sign = sign;
-      const double eps_rad = ((side.foot_e - 180) * kCellQ + kCellQ / 2) * kRayUnitRad;  // the foot cell's middle
-      side.foot_range_m = f_z / std::tan(-eps_rad);
-      sides[static_cast<std::size_t>(ns++)] = side;
+    const int bottom = std::max(bot[sb], bot[sb + 1]);
+    const int t_view = top[sb] >= far_cell && top[sb + 1] >= far_cell ? std::min(top[sb], top[sb + 1]) : -1;
+    const int t_marked = std::min(anchor[sb], anchor[sb + 1]) - 1;
+    for (int from = 0; from < 2; ++from) {
+      const int t = from == 0 ? t_view : (t_marked < std::min(top[sb], top[sb + 1]) - 2 ? t_marked : -1);
+      if (t < 0) continue;
+      for (int sign = 0; sign < 2 && ns < kMaxSides; ++sign) {
+        const Tally tally{sign ? buf.cell_neg.data() : buf.cell_pos.data(), sign ? buf.cell_pos.data() : buf.cell_neg.data()};
+        Side side;
+        if (!track_side(tally, b, t, bottom, p, side)) continue;
+        // The same edge from the neighbouring pair of cells is one side.
+        bool seen = false;
+        for (int k = 0; k < ns && !seen; ++k) seen = sides[static_cast<std::size_t>(k)].sign == sign && std::abs(sides[static_cast<std::size_t>(k)].pos - side.pos) < 1;
+        if (seen) continue;
+        side.sign = sign;
+        const double eps_rad = ((side.foot_e - 180) * kCellQ + kCellQ / 2) * kRayUnitRad;  // the foot cell's middle
+        side.foot_range_m = f_z / std::tan(-eps_rad);
+        sides[static_cast<std::size_t>(ns++)] = side;
+      }
     }
   }
   // Pairs of sides at least edge_min_width_deg apart whose feet lie within max_depth_m of each other
@@ -224,8 +244,9 @@ int vertical_edge_regions(const RgbView& img, const VehicleRayTable& rays, const
       const int b0 = static_cast<int>(std::floor(a.pos)), b1 = static_cast<int>(std::floor(s.pos));
       const int e0 = std::max(a.foot_e, s.foot_e) + 1;
       int cells = 0, busy = 0;
+      const int e1 = std::min(a.start_e, s.start_e);
       for (int b = b0 + 2; b <= b1 - 2; ++b)
-        for (int e = e0; e <= top[static_cast<std::size_t>(b)]; ++e) {
+        for (int e = e0; e <= std::min<int>(e1, top[static_cast<std::size_t>(b)]); ++e) {
           ++cells;
           busy += buf.cell_any[static_cast<std::size_t>(e) * kN + static_cast<std::size_t>(b)] >= 1;
         }

@@ -15,9 +15,11 @@
 namespace gd::vision {
 
 // Marks (1 in buf.labels) the pixels between pairs of such sides, from the nearer foot up, that are not
-// marked yet, and adds them to `sums`. Needs buf.gray (Mirror A's intensity over the window); uses
-// buf.cell_pos and cell_neg (left zeroed). Returns the pixels added.
+// marked yet, and adds them to `sums`. A side also starts below what is already marked in buf.labels
+// within `marked` (window coordinates, end exclusive): a gray face's stereo seeds lie along its top edge.
+// Needs buf.gray (Mirror A's intensity over the window); uses buf.mask, cell_pos, cell_neg and cell_any
+// (the cells left zeroed). Returns the pixels added.
 int vertical_edge_regions(const RgbView& img, const VehicleRayTable& rays, const GroundMatchLut& lut, const ObstacleParams& p,
-                          PerceptionBuffers& buf, SeedSums& sums);
+                          PerceptionBuffers& buf, const PixelWindow& marked, SeedSums& sums);
 
 }  // namespace gd::vision

@@ -182,6 +182,7 @@ TEST_F(ObstacleStanding, AGrayBoxIsNotPlacedWhereItsTopEdgesRaysMeetTheGround) {
     const vision::RgbView img = render_box(near_m, 0.55, {0.7f, 0.7f, 0.65f});
     vision::ObstacleParams p;
     p.gray_growth_tol = 0;
+    p.edge_cue = false;  // it places the box by its sides (component.ObstacleEdges.AGrayBoxWhoseTop...)
     const vision::ObstacleResult without = run(img, p);
     ASSERT_TRUE(without.status.found) << near_m << " m";
     EXPECT_GT(without.nearest_v.x(), near_m + 0.4 + 0.3) << near_m << " m";
@@ -370,16 +371,15 @@ TEST_F(ObstacleParallax, AFlatMatOfTheSameColourAndTheCurbAcrossTheWayAreNot) {
   }
 }
 
-// The vertical-edge cue (obstacle_edges.hpp) on the same street: a light gray box 0.75 m tall with the sun
-// ahead of the dog shows it a face in its own shade, of the ground's chroma and about the shaded ground's
-// brightness, its top above Mirror A's view: neither the stereo difference nor the standing-outline cue
-// sees it (seed 1 of `eval perception --only obstacle` missed 14 such frames in session 18). Its two
-// sides keep their bearing from its foot to the top of the view. A painted stripe along the way through
-// the dog's foot point also has near-radial sides that end in the corridor (its near end), but they turn
-// with distance.
+// The vertical-edge cue (obstacle_edges.hpp) on the same street: a light gray box 0.75 m tall, of the
+// ground's chroma and about its brightness, its top above Mirror A's view: with the sun at azimuth 0 or
+// 330 deg neither the stereo difference nor the standing-outline cue sees it (seed 1 of `eval perception
+// --only obstacle` missed 14 light gray ones in session 18). Its two sides keep their bearing from its
+// foot to the top of the view. A painted stripe along the way through the dog's foot point also has
+// near-radial sides that end in the corridor (its near end), but they turn with distance.
 using ObstacleEdges = ObstacleStanding;
 
-TEST_F(ObstacleEdges, ALightGrayTallBoxInItsOwnShadeIsFoundByItsSides) {
+TEST_F(ObstacleEdges, ALightGrayTallBoxIsFoundByItsSides) {
   for (const double near_m : {1.7, 2.2})
     for (const double sun_az_deg : {0.0, 330.0}) {
       SCOPED_TRACE(testing::Message() << near_m << " m, sun at " << sun_az_deg << " deg");
@@ -434,6 +434,44 @@ TEST_F(ObstacleEdges, AStripeAlongTheWayThroughTheDogsFootPointIsNotAFace) {
         p.edge_min_turn = 0;
         EXPECT_TRUE(run(img, p).status.found);
       }
+    }
+}
+
+TEST_F(ObstacleEdges, AGrayBoxWhoseTopEdgeIsInViewIsPlacedAtItsFootBySides) {
+  // A light gray box 0.55 m tall, its face in its own shade (the sun at azimuth 0 or 330 deg): the stereo
+  // seeds lie along its top edge, whose rays meet the ground far behind it, and the growth by brightness
+  // does not reach down its face. Without the cue it is placed 0.6 m (1.0 m away) and 1.5 m (1.3 m away)
+  // behind its face, or not found (2.0 m away); with it, its sides run down from the seeds to its foot.
+  for (const double near_m : {1.0, 1.3, 2.0})
+    for (const double sun_az_deg : {0.0, 330.0}) {
+      SCOPED_TRACE(testing::Message() << near_m << " m, sun at " << sun_az_deg << " deg");
+      sim::Scene s = street();
+      s.light.sun_azimuth_deg = sun_az_deg;
+      sim::Box b;
+      b.length_m = 0.4;
+      b.width_m = 0.4;
+      b.height_m = 0.55;
+      b.color = {0.7f, 0.7f, 0.65f};
+      b.pos_gcs = {near_m + 0.2, 0.05};
+      s.boxes.push_back(b);
+      sim::World world(s);
+      renderer_->render(world, {0, 0, 0}, 8.0f, 2, rgb_);
+      const vision::RgbView img{rgb_.data(), 1600, 1200, 4800};
+      vision::ObstacleParams p;
+      p.edge_cue = false;
+      const vision::ObstacleResult without = run(img, p);
+      EXPECT_TRUE(!without.status.found || without.nearest_v.x() > near_m + 0.3) << without.nearest_v.transpose();
+      p.edge_cue = true;
+      const vision::ObstacleResult r = run(img, p);
+      ASSERT_TRUE(r.status.found) << vision::to_string(r.status.reason);
+      EXPECT_GT(r.edge_area, 0);
+      EXPECT_GT(r.nearest_v.x(), near_m - 0.25);
+      EXPECT_LT(r.nearest_v.x(), near_m + 0.05);
+      // From 0.15 m right to 0.25 m left: not narrower by more than 5 cm on a side, nor much wider.
+      EXPECT_GT(r.left_v.y(), 0.25 - 0.05);
+      EXPECT_LT(r.left_v.y(), 0.25 + 0.15);
+      EXPECT_LT(r.right_v.y(), -0.15 + 0.05);
+      EXPECT_GT(r.right_v.y(), -0.15 - 0.15);
     }
 }
 
