@@ -2,7 +2,8 @@
 // box beyond about 1.5 m shows the same uniform face to both mirrors (the stereo difference of Alg 6.5
 // sees nothing) and is found because its region rises to the top of Mirror A's view with vertical
 // sides; a flat stripe of the same colour along the way, which also reaches that far, is not. A black box,
-// whose chroma is noise, by its darkness; a black stripe and a deep shadow are not obstacles.
+// whose chroma is noise, by its darkness; a black stripe and a deep shadow are not obstacles. Then the
+// parallax cue (low boxes) and the vertical-edge cue (tall faces of the ground's colour) on the same street.
 #include <gtest/gtest.h>
 
 #include <memory>
