@@ -86,8 +86,9 @@ class ObstacleStanding : public ::testing::Test {
   }
   // Renders the street with one 0.4 x 0.4 m box whose near face is near_m ahead, from 0.15 m right to
   // 0.25 m left; the view is of the shared frame buffer.
-  static vision::RgbView render_box(double near_m, double height_m, sim::Rgb colour) {
+  static vision::RgbView render_box(double near_m, double height_m, sim::Rgb colour, double sun_azimuth_deg = 150) {
     sim::Scene s = street();
+    s.light.sun_azimuth_deg = sun_azimuth_deg;
     sim::Box b;
     b.length_m = 0.4;
     b.width_m = 0.4;
@@ -384,18 +385,7 @@ TEST_F(ObstacleEdges, ALightGrayTallBoxIsFoundByItsSides) {
   for (const double near_m : {1.7, 2.2})
     for (const double sun_az_deg : {0.0, 330.0}) {
       SCOPED_TRACE(testing::Message() << near_m << " m, sun at " << sun_az_deg << " deg");
-      sim::Scene s = street();
-      s.light.sun_azimuth_deg = sun_az_deg;
-      sim::Box b;
-      b.length_m = 0.4;
-      b.width_m = 0.4;
-      b.height_m = 0.75;
-      b.color = {0.7f, 0.7f, 0.65f};
-      b.pos_gcs = {near_m + 0.2, 0.05};
-      s.boxes.push_back(b);
-      sim::World world(s);
-      renderer_->render(world, {0, 0, 0}, 8.0f, 2, rgb_);
-      const vision::RgbView img{rgb_.data(), 1600, 1200, 4800};
+      const vision::RgbView img = render_box(near_m, 0.75, {0.7f, 0.7f, 0.65f}, sun_az_deg);
       vision::ObstacleParams p;
       p.edge_cue = false;
       const vision::ObstacleResult without = run(img, p);
@@ -446,18 +436,7 @@ TEST_F(ObstacleEdges, AGrayBoxWhoseTopEdgeIsInViewIsPlacedAtItsFootBySides) {
   for (const double near_m : {1.0, 1.3, 2.0})
     for (const double sun_az_deg : {0.0, 330.0}) {
       SCOPED_TRACE(testing::Message() << near_m << " m, sun at " << sun_az_deg << " deg");
-      sim::Scene s = street();
-      s.light.sun_azimuth_deg = sun_az_deg;
-      sim::Box b;
-      b.length_m = 0.4;
-      b.width_m = 0.4;
-      b.height_m = 0.55;
-      b.color = {0.7f, 0.7f, 0.65f};
-      b.pos_gcs = {near_m + 0.2, 0.05};
-      s.boxes.push_back(b);
-      sim::World world(s);
-      renderer_->render(world, {0, 0, 0}, 8.0f, 2, rgb_);
-      const vision::RgbView img{rgb_.data(), 1600, 1200, 4800};
+      const vision::RgbView img = render_box(near_m, 0.55, {0.7f, 0.7f, 0.65f}, sun_az_deg);
       vision::ObstacleParams p;
       p.edge_cue = false;
       const vision::ObstacleResult without = run(img, p);
