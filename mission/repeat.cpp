@@ -667,7 +667,8 @@ bool Repeat::plan_detour_around(const Pose2& est, const InWay* obs, std::size_t 
       for (const Vec2& p : {pre, post}) {
         if (const Node* cn = curb_node_near(p)) {
           const double room = curb_room_m(*cn, p);
-          on_sidewalk = on_sidewalk && room >= room_min && (path_room || room <= sidewalk_width_m_ - cfg_.half_width_m);
+          const double far_room = dir == away ? far_room_m(est, *cn, p) : room;
+          on_sidewalk = on_sidewalk && room >= room_min && (path_room || far_room <= sidewalk_width_m_ - cfg_.half_width_m);
         } else {
           // No curb taught near (a blind crossing): the band does not bind; the sidewalk's width from the path.
           on_sidewalk = on_sidewalk && dir * off <= (dir == away ? route_->free_m - cfg_.half_width_m : route_->dist2_m - room_min);
@@ -1266,13 +1267,44 @@ bool Repeat::backing_keeps_band(const Pose2& est) const {
   return room_behind >= route_->dist1_m && (room_behind <= far_m || room_behind <= curb_room_m(*cn, pos_of(est)));
 }
 
-double Repeat::sighted_room_m(const Pose2& est, const Vec2& p) const {
-  if (!sighted_curb_valid_ || std::hypot(odo_.x_m - sighted_at_odo_.x_m, odo_.y_m - sighted_at_odo_.y_m) > cfg_.curb_seen_within_m) return 1e9;
+double Repeat::sighted_room_m(const Pose2& est, const Vec2& p) const { return sighted_room_m(est, p, cfg_.curb_seen_within_m); }
+
+double Repeat::sighted_room_m(const Pose2& est, const Vec2& p, double within_m) const {
+  if (!sighted_curb_valid_ || std::hypot(odo_.x_m - sighted_at_odo_.x_m, odo_.y_m - sighted_at_odo_.y_m) > within_m) return 1e9;
   // p relative to the dog now, then into the odometry frame where the sighting's line lies.
   const Vec2 q = to_parent(odo_, to_vehicle(est, p));
   double th = 0, d = 0;
   measure_line(sighted_curb_odo_, Pose2{q.x, q.y, 0}, route_->curb_side, th, d);
   return d;
+}
+
+double Repeat::far_room_m(const Pose2& est, const Node& cn, const Vec2& p) const {
+  // The room from the curb as sighted (the sidewalk's far edge is a width from it), where the sighting
+  // may be carried to p; else from the taught curb line, through the pose estimate.
+  const double fresh = sighted_room_m(est, p);
+  if (fresh < 1e8) return fresh;
+  const double older = sighted_room_m(est, p, cfg_.curb_far_seen_within_m);
+  double dir_at = 0, dir_p = 0;
+  if (older < 1e8 && path_dir_near(pos_of(pe_.estimate(sighted_at_odo_)), dir_at) && path_dir_near(p, dir_p) &&
+      std::abs(wrap_angle(dir_p - dir_at)) <= cfg_.curb_far_straight_rad)
+    return older;
+  return curb_room_m(cn, p);
+}
+
+bool Repeat::path_dir_near(const Vec2& q, double& dir_rad) const {
+  double best = 1e9;
+  for (const Waypoint& w : wps_) {
+    const Vec2 d = sub(w.path_b, w.path_a);
+    const double len2 = dot(d, d);
+    if (len2 < 1e-12) continue;
+    const double f = std::clamp(dot(sub(q, w.path_a), d) / len2, 0.0, 1.0);
+    const double dist = norm(sub(q, add_scaled(w.path_a, d, f)));
+    if (dist < best) {
+      best = dist;
+      dir_rad = std::atan2(d.y, d.x);
+    }
+  }
+  return best < 1e8;
 }
 
 bool Repeat::agreeing_sightings(Vec2& mean_odo) const {

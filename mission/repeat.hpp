@@ -79,6 +79,14 @@ struct RepeatConfig {
   double toward_curb_m_s = 0.25;     // the speed on a detour toward the curb (see the avoid phase)
   double base_decel_m_s2 = 0.3;      // the base's deceleration (ARCOS default; the firmware does not change it)
   double curb_seen_within_m = 1.0;   // a detour toward the curb only if a curb sighting was taken this recently (travelled)
+  // The sidewalk's far edge (away from the curb) judged from the curb as last sighted, when that is at
+  // most this far back (travelled): a straight curb's line carries on across a driveway gap, where the
+  // taught curb line is poor (stress variant 1018 refused its passable box in the gap so: the line its
+  // node in the gap holds turned 6.6 deg from the curb's, the sighting 2.7 m back right). Farther back
+  // than curb_seen_within_m, only where the taught path runs straight from the sighting to there (its
+  // segments nearest both within this angle; the trainer's wobble is 1-2 deg, a corner 15 or more).
+  double curb_far_seen_within_m = 3.5;
+  double curb_far_straight_rad = 0.09;
   double curb_node_reach_m = 4.0;    // a taught curb line describes the curb this far from its node
   int start_frames = 12;             // frames to confirm the start pose before telling the user
   bool use_landmarks = true;         // false: the same run without position fixes (for comparison)
@@ -244,6 +252,9 @@ class Repeat {
   Pose2 sighted_at_odo_;
   bool sighted_curb_valid_ = false;
   double sighted_room_m(const Pose2& est, const Vec2& p) const;
+  double sighted_room_m(const Pose2& est, const Vec2& p, double within_m) const;
+  double far_room_m(const Pose2& est, const Node& cn, const Vec2& p) const;
+  bool path_dir_near(const Vec2& q, double& dir_rad) const;  // the taught segment nearest q: its direction
   bool curb_seen_lately() const;
   MissionTick step(std::int64_t now_ms, const Pose2& odometry, const PerceptionResult* fresh);  // update() without the brake
   bool map_object_in_curb_window(const Pose2& est) const;  // a hydrant, pole or fixed obstacle where the curb window looks

@@ -1225,5 +1225,83 @@ TEST(Repeat, AnUnseenBoxBesideTheCurbIsPassedAfterATouchOrTwo) {
   EXPECT_LT(std::hypot(t.pose.x_m - 22, t.pose.y_m), 0.25);
 }
 
+// A driveway gap (no curb in the window from 1.7 m before x = 5.8 on: the last sighting is 1.2 m back
+// where the dog plans) and the trainer's curb line at the node beyond it 0.2 m too far (the truth's curb
+// is y = 1 throughout): a box in the gap leaves room away from the curb only by the curb as sighted
+// before the gap (the pass line 0.165 m inside the trainer's width from it, 0.025 m beyond the free
+// space from the path). By the taught line it is off the sidewalk (stress variant 1018 waited so at its
+// passable box in the driveway: the taught line in the gap turned 6.6 deg, the sighting 2.7 m back
+// right). Without the sighted far edge, or with fresh sightings only, the dog waits.
+struct GapRun {
+  static Route route() {
+    Route r;
+    EXPECT_TRUE(r.set_name("gap"));
+    r.curb_side = +1;
+    r.dist1_m = 0.7f;
+    r.dist2_m = 1.3f;
+    r.free_m = 0.9f;
+    auto node = [&](NodeType ty, double x, double d) {
+      Node n;
+      n.type = ty;
+      n.pose = {x, 0, 0};
+      n.curb_heading_rad = 0;
+      n.curb_distance_m = static_cast<float>(d);
+      n.params.env_intensity = 100;
+      EXPECT_TRUE(r.nodes.push_back(n));
+    };
+    node(NodeType::terminal, 0, kCurbY);
+    node(NodeType::curb_following, 5, kCurbY);
+    node(NodeType::curb_following, 9, kCurbY + 0.2);  // taught beyond the gap: 0.2 m too far
+    node(NodeType::terminal, 12, kCurbY);
+    return r;
+  }
+  double min_y = 0;
+  RunResult run(const RepeatConfig& cfg, Truth& t) {
+    const Route r = route();
+    Repeat rep(cfg);
+    start(rep, r);
+    t.gap_from_x = 5.8;
+    t.gap_to_x = 10.7;
+    t.rect = true;
+    t.rect_lo = {7.2, -0.395};
+    t.rect_hi = {7.6, 0.2};
+    return drive(rep, t, 120, true, [&](Truth& w) { min_y = std::min(min_y, w.pose.y_m); });
+  }
+};
+
+TEST(Repeat, InADrivewayGapTheFarEdgeIsFromTheCurbAsSightedBeforeIt) {
+  const RepeatConfig cfg;
+  // The trainer's width from the curb: the free space beyond the mean taught distance (1.05 m).
+  const double far_edge_y = kCurbY - (0.9 + (4 * kCurbY + 0.2) / 4);
+  {
+    GapRun g;
+    Truth t;
+    const RunResult r = g.run(cfg, t);
+    EXPECT_TRUE(r.arrived);
+    EXPECT_GT(t.min_box_clear, cfg.half_width_m + 0.1);
+    // On the sidewalk but for the step's overshoot (the 3 cm the test of the far edge allows above).
+    EXPECT_GT(g.min_y - cfg.half_width_m, far_edge_y - 0.03) << "the body left the sidewalk";
+  }
+  {
+    RepeatConfig off = cfg;
+    off.curb_far_seen_within_m = 0;  // the far edge from the taught curb line alone
+    off.curb_seen_within_m = 0;
+    off.blocked_wait_ms = 3000;
+    GapRun g;
+    Truth t;
+    const RunResult r = g.run(off, t);
+    EXPECT_FALSE(r.arrived) << "passed by the taught line: the test no longer tests the sighted far edge";
+    EXPECT_GE(r.blocked_cues, 2);
+  }
+  {
+    RepeatConfig fresh_only = cfg;
+    fresh_only.curb_far_straight_rad = -1;  // a sighting older than curb_seen_within_m is never carried
+    fresh_only.blocked_wait_ms = 3000;
+    GapRun g;
+    Truth t;
+    EXPECT_FALSE(g.run(fresh_only, t).arrived) << "the sighting was fresh: the test no longer tests carrying an older one";
+  }
+}
+
 }  // namespace
 }  // namespace gd::mission
