@@ -4,8 +4,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
+#include <limits>
 
 #include "binary_ops.hpp"
+#include "vec_clones.hpp"
 
 namespace gd::vision {
 
@@ -72,6 +75,18 @@ void GroundMatchLut::build_parallax(const VehicleRayTable& rays) {
 }
 
 namespace {
+// 1 where the ground hypothesis fails on a row (B matched there and |A - B| of the 3x3 means at least
+// the stereo difference's threshold by the brighter), else 0: thr_min9 = 9 diff_min, the threshold
+// 9 max(diff_min, int(diff_rel (m / 9))) for the brighter 3x3 sum m. Branch-free for the vectorizer.
+GD_VEC_CLONES void ground_fails_row(const std::int16_t* __restrict a9, const std::int16_t* __restrict b9, std::uint8_t* __restrict out,
+                                    int n, int thr_min9, float rel) {
+  for (int c = 0; c < n; ++c) {
+    const int a = a9[c], b = b9[c], m = std::max(a, b);  // m >= 0: A's sums are
+    const int t = std::max(thr_min9, 9 * static_cast<int>(rel * static_cast<float>(m / 9)));
+    out[c] = static_cast<std::uint8_t>((b >= 0) & (std::abs(a - b) >= t));
+  }
+}
+
 // The heights tried (m); index 0 is the ground. The shift for height h is ref_px scaled by
 // (h / (z_a - h)) / (h_ref / (z_a - h_ref)), the ground projection's growth along A's ray (B's own
 // height changes it by a few per cent, well inside the grid's steps).
@@ -133,18 +148,24 @@ int parallax_seeds(const RgbView& img, const VehicleRayTable& rays, const Ground
   const int margin = 4;                             // room for the 3x3 gradients and the step samples
   std::uint8_t* fl = buf.mask.data();
   for (int r = 0; r < wh; ++r) std::fill(fl + static_cast<std::size_t>(r) * S, fl + static_cast<std::size_t>(r) * S + ww, std::uint8_t{0});
-  // The ground test's threshold by the brighter 3x3 sum (0..9 x 255), once per frame.
-  std::array<std::int16_t, 9 * 255 + 1> thr9;
-  for (int v = 0; v <= 9 * 255; ++v)
-    thr9[static_cast<std::size_t>(v)] = static_cast<std::int16_t>(9 * std::max(p.diff_min, static_cast<int>(p.diff_rel * static_cast<float>(v / 9))));
   int candidates = 0;
-  for (int r = margin; r + margin < wh; ++r)
-    for (int c = margin; c + margin < ww; ++c) {
-      const std::size_t j = static_cast<std::size_t>(r) * S + c;
-      const int a = as9[j], b = bm9[j];
-      if (b < 0) continue;
-      // The ground hypothesis fails here (the stereo difference's thresholds, on the means).
-      if (std::abs(a - b) < thr9[static_cast<std::size_t>(std::max(a, b))]) continue;
+  std::array<std::uint8_t, kWinMaxWidth + 8> fails{};  // + 8: the word-wise scan reads past the row's end
+  for (int r = margin; r + margin < wh; ++r) {
+    // Where the ground hypothesis fails (the stereo difference's thresholds, on the means): the few
+    // pixels the tests below look at, found a word at a time.
+    const std::size_t row = static_cast<std::size_t>(r) * S;
+    const int c_end = ww - margin;
+    ground_fails_row(as9 + row + margin, bm9 + row + margin, fails.data(), c_end - margin, 9 * p.diff_min, p.diff_rel);
+    std::fill(fails.begin() + (c_end - margin), fails.begin() + (c_end - margin) + 8, std::uint8_t{0});
+    for (int c = margin; c < c_end; ++c) {
+      std::uint64_t word;
+      std::memcpy(&word, fails.data() + (c - margin), sizeof word);
+      if (word == 0) {
+        c += 7;
+        continue;
+      }
+      if (!fails[static_cast<std::size_t>(c - margin)]) continue;
+      const std::size_t j = row + static_cast<std::size_t>(c);
       const GroundMatchLut::Parallax& pq = lut.parallax(c, r);
       if (pq.ref_px <= 0) continue;
       // An edge between two plateaus, not a thin line (the cheaper test first).
@@ -171,6 +192,11 @@ int parallax_seeds(const RgbView& img, const VehicleRayTable& rays, const Ground
           const std::size_t q = j + static_cast<std::size_t>(dr * S + dc);
           cost[0] += bm9[q] >= 0 ? std::abs(as9[q] - bm9[q]) : 9 * 255;
         }
+      // A height only matters while it is the best so far and below parallax_gain of the ground's: its
+      // sum stops there (the same choice as the full sums; ties keep the lower height).
+      const double gain_cost0 = p.parallax_gain * cost[0];
+      const int bound = gain_cost0 >= std::numeric_limits<int>::max() ? std::numeric_limits<int>::max() : static_cast<int>(std::ceil(gain_cost0));
+      int best = bound;
       for (std::size_t k = 1; k < kHeightsM.size(); ++k) {
         const double sh = pq.ref_px * scale[k];
         const double x = c - sh * pq.nx, y = r - sh * pq.ny;
@@ -186,13 +212,14 @@ int parallax_seeds(const RgbView& img, const VehicleRayTable& rays, const Ground
           if (valid) {
             const double fx = x - x0, fy = y - y0;
             const double w00 = (1 - fy) * (1 - fx), w01 = (1 - fy) * fx, w10 = fy * (1 - fx), w11 = fy * fx;
-            for (int dr = 0; dr < 3; ++dr)
+            for (int dr = 0; dr < 3 && sum < best; ++dr)
               for (int dc = 0; dc < 3; ++dc) {
                 const std::int16_t* t = q + dr * S + dc;
                 const int v = static_cast<int>(w00 * t[0] + w01 * t[1] + w10 * t[S] + w11 * t[S + 1] + 0.5);  // >= 0
                 sum += std::abs(as9[j + static_cast<std::size_t>((dr - 1) * S + dc - 1)] - v);
               }
             cost[k] = sum;
+            best = std::min(best, sum);
             continue;
           }
         }
@@ -202,6 +229,7 @@ int parallax_seeds(const RgbView& img, const VehicleRayTable& rays, const Ground
             sum += bm_at(c + dc - sh * pq.nx, r + dr - sh * pq.ny, v) ? std::abs(as9[j + static_cast<std::size_t>(dr * S + dc)] - v) : 9 * 255;
           }
         cost[k] = sum;
+        best = std::min(best, sum);
       }
       std::size_t kb = 1;
       for (std::size_t k = 2; k < kHeightsM.size(); ++k)
@@ -217,6 +245,7 @@ int parallax_seeds(const RgbView& img, const VehicleRayTable& rays, const Ground
       fl[j] = f;
       ++candidates;
     }
+  }
   if (candidates < p.parallax_min_area) return 0;
   // Opened (a speck or a one-pixel line is not an edge's band), labelled.
   for (int r = 0; r < wh; ++r)
