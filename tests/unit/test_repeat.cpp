@@ -921,6 +921,45 @@ TEST(Repeat, TheNextLegsCurbSeenBeforeABendIsNotTakenForALostCurb) {
   EXPECT_LT(std::hypot(t.pose.x_m - end.x, t.pose.y_m - end.y), 0.25);
 }
 
+// Past a corner the curb sighted before it does not give the far edge: the sidewalk bends left by 25
+// deg at x = 10, the curb window sees nothing from 1.7 m before x = 9 to x = 14 (a driveway at the
+// corner), and a box 0.6 m in radius stands on the second leg 2.5 m past the corner. Around it away
+// from the curb the body would pass 0.13 m beyond the sidewalk's far edge (the trainer's 1 m of free
+// space from the path); the first leg's curb line, carried across the corner, lies 0.15-0.25 m from
+// that way and would call it room. The dog waits instead; with the path's straightness not checked it
+// steps off the sidewalk (the check's reason to be).
+TEST(Repeat, TheCurbSightedBeforeACornerDoesNotGiveTheFarEdgeBeyondIt) {
+  struct Out {
+    bool arrived = false;
+    double max_curb_m = 0;  // the body centre's farthest from the curb of the leg it is beside
+  };
+  const auto run = [](double straight_rad) {
+    const Route route = bent_route(25 * kPi / 180);
+    RepeatConfig cfg;
+    cfg.curb_far_straight_rad = straight_rad;
+    cfg.blocked_wait_ms = 3000;
+    Repeat rep(cfg);
+    start(rep, route);
+    Truth t;
+    t.bent = true;
+    t.gap_from_x = 9.0;
+    t.gap_to_x = 14.0;
+    t.box = true;
+    t.box_r = 0.6;
+    t.box_c = {10 + 2.5 * std::cos(t.bend_rad), 2.5 * std::sin(t.bend_rad)};
+    Out o;
+    o.arrived = drive(rep, t, 90, true, [&](Truth& w) { o.max_curb_m = std::max(o.max_curb_m, w.curb_dist(w.beside_leg())); }).arrived;
+    return o;
+  };
+  const double far_edge_m = kCurbY + 1.0;  // the curb distance of the sidewalk's far edge (free space 1 m)
+  const RepeatConfig cfg;
+  const Out with = run(cfg.curb_far_straight_rad);
+  EXPECT_FALSE(with.arrived);
+  EXPECT_LT(with.max_curb_m + cfg.half_width_m, far_edge_m + 0.03) << "the body left the sidewalk";
+  const Out without = run(10.0);
+  EXPECT_GT(without.max_curb_m + cfg.half_width_m, far_edge_m + 0.05) << "stayed on the sidewalk without the check: the test no longer tests it";
+}
+
 // A person crosses the sidewalk in front of the dog toward the side away from the curb, where a detour
 // would go (default variant 1017 stepped around a crossing pedestrian into its way). Two sightings a
 // frame apart show it moving: the dog waits for it to pass, then goes on.
