@@ -81,10 +81,12 @@ struct RepeatConfig {
   double curb_seen_within_m = 1.0;   // a detour toward the curb only if a curb sighting was taken this recently (travelled)
   // The sidewalk's far edge (away from the curb) judged from the curb as last sighted, when that is at
   // most this far back (travelled): a straight curb's line carries on across a driveway gap, where the
-  // taught curb line is poor (stress variant 1018 refused its passable box in the gap so: the line its
-  // node in the gap holds turned 6.6 deg from the curb's, the sighting 2.7 m back right). Farther back
-  // than curb_seen_within_m, only where the taught path runs straight from the sighting to there (its
-  // segments nearest both within this angle; the trainer's wobble is 1-2 deg, a corner 15 or more).
+  // taught curb line is poor, and a fresh sighting holds none of the estimate's error (stress variant
+  // 1011 refused its passable box by 1 mm through the taught line). Farther back than
+  // curb_seen_within_m, only where the taught path runs straight from the sighting to there (its
+  // segments nearest both within this angle; the trainer's wobble is 1-2 deg, a corner 15 or more):
+  // stress variant 1018's path turns 6.5 deg in its gap (the teaching's estimate turned there), so its
+  // sighting 2.7 m back, which would pass its box, is not carried and it still waits.
   double curb_far_seen_within_m = 3.5;
   double curb_far_straight_rad = 0.09;
   double curb_node_reach_m = 4.0;    // a taught curb line describes the curb this far from its node

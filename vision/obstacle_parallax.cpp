@@ -81,7 +81,7 @@ namespace {
 GD_VEC_CLONES void ground_fails_row(const std::int16_t* __restrict a9, const std::int16_t* __restrict b9, std::uint8_t* __restrict out,
                                     int n, int thr_min9, float rel) {
   for (int c = 0; c < n; ++c) {
-    const int a = a9[c], b = b9[c], m = std::max(a, b);  // m >= 0: A's sums are
+    const int a = a9[c], b = b9[c], m = std::max(a, b);  // m >= 0: A's sums never are negative
     const int t = std::max(thr_min9, 9 * static_cast<int>(rel * static_cast<float>(m / 9)));
     out[c] = static_cast<std::uint8_t>((b >= 0) & (std::abs(a - b) >= t));
   }

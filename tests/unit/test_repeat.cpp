@@ -19,23 +19,34 @@ namespace {
 constexpr double kCurbY = 1.0;  // the inner curb line y = 1 (left of the path y = 0)
 constexpr double kPi = 3.14159265358979323846;
 
-Route straight_route(bool with_landmark = true, float free_m = 1.0f, float dist1 = 0.7f) {
+// A route with the curb on the left, Dist2 1.3 m; its nodes added by add_node.
+Route curb_left_route(const char* name, float free_m = 1.0f, float dist1 = 0.7f) {
   Route r;
-  EXPECT_TRUE(r.set_name("test"));
+  EXPECT_TRUE(r.set_name(name));
   r.curb_side = +1;
   r.dist1_m = dist1;
   r.dist2_m = 1.3f;
   r.free_m = free_m;
+  return r;
+}
+// A node at pose, with a taught curb line parallel to its heading curb_m to the left (< 0: none).
+void add_node(Route& r, NodeType t, const Pose2& pose, double curb_m) {
+  Node n;
+  n.type = t;
+  n.pose = pose;
+  if (curb_m >= 0) {
+    n.curb_heading_rad = 0;
+    n.curb_distance_m = static_cast<float>(curb_m);
+  }
+  n.params.env_intensity = 100;
+  EXPECT_TRUE(r.nodes.push_back(n));
+}
+
+Route straight_route(bool with_landmark = true, float free_m = 1.0f, float dist1 = 0.7f) {
+  Route r = curb_left_route("test", free_m, dist1);
   auto node = [&](NodeType t, double x, double y, double h = 0) {
-    Node n;
-    n.type = t;
-    n.pose = {x, y, h};
-    if (t == NodeType::terminal || t == NodeType::curb_following || t == NodeType::curb_calibration) {
-      n.curb_heading_rad = 0;
-      n.curb_distance_m = static_cast<float>(kCurbY - y);
-    }
-    n.params.env_intensity = 100;
-    EXPECT_TRUE(r.nodes.push_back(n));
+    const bool curb = t == NodeType::terminal || t == NodeType::curb_following || t == NodeType::curb_calibration;
+    add_node(r, t, {x, y, h}, curb ? kCurbY - y : -1);
   };
   node(NodeType::terminal, 0, 0);
   node(NodeType::curb_following, 10, 0);
@@ -52,21 +63,8 @@ Route straight_route(bool with_landmark = true, float free_m = 1.0f, float dist1
 // The sidewalk bends left by bend_rad at x = 10: curb following to the corner (curb nodes at 5 and 8.7 m,
 // as a follow leaves them), then 12 m along the second leg, the curb 1 m to the left of both.
 Route bent_route(double bend_rad) {
-  Route r;
-  EXPECT_TRUE(r.set_name("bent"));
-  r.curb_side = +1;
-  r.dist1_m = 0.7f;
-  r.dist2_m = 1.3f;
-  r.free_m = 1.0f;
-  auto node = [&](NodeType t, double x, double y, double h) {
-    Node n;
-    n.type = t;
-    n.pose = {x, y, h};
-    n.curb_heading_rad = 0;
-    n.curb_distance_m = static_cast<float>(kCurbY);
-    n.params.env_intensity = 100;
-    EXPECT_TRUE(r.nodes.push_back(n));
-  };
+  Route r = curb_left_route("bent");
+  auto node = [&](NodeType t, double x, double y, double h) { add_node(r, t, {x, y, h}, kCurbY); };
   node(NodeType::terminal, 0, 0, 0);
   node(NodeType::curb_following, 5, 0, 0);
   node(NodeType::curb_following, 8.7, 0, 0);  // a node every 2.5 m of the follow: the last is short of the corner
@@ -1270,24 +1268,12 @@ TEST(Repeat, AnUnseenBoxBesideTheCurbIsPassedAfterATouchOrTwo) {
 // before the gap (the pass line 0.165 m inside the trainer's width from it, 0.025 m beyond the free
 // space from the path). By the taught line it is off the sidewalk (stress variant 1018 waited so at its
 // passable box in the driveway: the taught line in the gap turned 6.6 deg, the sighting 2.7 m back
-// right). Without the sighted far edge, or with fresh sightings only, the dog waits.
+// right, but there the taught path turns 6.5 deg in the gap too, so the sighting is not carried and it
+// still waits). Without the sighted far edge, or with fresh sightings only, the dog waits.
 struct GapRun {
   static Route route() {
-    Route r;
-    EXPECT_TRUE(r.set_name("gap"));
-    r.curb_side = +1;
-    r.dist1_m = 0.7f;
-    r.dist2_m = 1.3f;
-    r.free_m = 0.9f;
-    auto node = [&](NodeType ty, double x, double d) {
-      Node n;
-      n.type = ty;
-      n.pose = {x, 0, 0};
-      n.curb_heading_rad = 0;
-      n.curb_distance_m = static_cast<float>(d);
-      n.params.env_intensity = 100;
-      EXPECT_TRUE(r.nodes.push_back(n));
-    };
+    Route r = curb_left_route("gap", 0.9f);
+    auto node = [&](NodeType ty, double x, double d) { add_node(r, ty, {x, 0, 0}, d); };
     node(NodeType::terminal, 0, kCurbY);
     node(NodeType::curb_following, 5, kCurbY);
     node(NodeType::curb_following, 9, kCurbY + 0.2);  // taught beyond the gap: 0.2 m too far
