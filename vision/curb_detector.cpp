@@ -52,9 +52,23 @@ namespace {
 // 0.3 + 0.3 lat beyond the line (the top's inner and outer edges); A's samples are 3x3 means, B's single
 // pixels (about three times coarser on the ground). A row counts as raised when the best shift of B's
 // profile is inward by at least half that (and one sample) and fits clearly better than none. Rows without contrast
-// (a uniform band) say nothing; no such rows: 0. Only the line's own rows count (row_lat within tol of
+// (a uniform band) say nothing about the shift (but see below); no such rows: 0. Only the line's own rows count (row_lat within tol of
 // it): beside a gap's end the curb's rows are raised, but their boundary is the curb's, not the line's
 // drawn along the gap's sidewalk edge, and must not vouch for it.
+// A raised curb's inner line has the top's outer edge (top to road) beyond it, within the profile: a
+// line along which most rows see nothing beyond is a flat edge with the road behind it (the sidewalk's
+// edge in a driveway, on the curb's outer side, 0.15 m out; near a gap's start it runs on as the top's
+// outer edge over the few rows where the curb still stands, and those rows are raised). So rows with a
+// profile but no contrast count, and below min_contrast of the line's rows with contrast the share is
+// 0 (measured with a debug print, session 21, `eval perception --only curb --verbose` seeds 1-4: true
+// gray curbs 0.70-1.0 of their rows with contrast; beside a gap's start in
+// component.GrayCurb.TheGapsFlatEdge... 0.02-0.14).
+// A sign test besides: on flat ground the best shift is noise about zero (the boundary's texture, B's
+// coarser pixels), outward about as often as inward, and a few rows still pass as raised; on a raised
+// curb it is inward in nearly every row. Where more than max_outward of the rows with a shift have it
+// outward, the share is 0 (measured with a debug print, session 21, `eval perception --verbose`, seed
+// 1 full and --only curb seeds 1-3: true gray curbs 0-0.17 of the shifted rows outward, the two gap
+// frames that passed 0.30 and 0.35, two lines 0.44 and 0.83 m off the curb 0.27 and 0.44).
 constexpr int kMaxProfile = CurbGrid::kCols;
 constexpr int kMinShift = -8, kMaxShift = 3;
 int mean3x3(const RgbView& img, std::int32_t i) {
@@ -70,10 +84,10 @@ int intensity_at(const RgbView& img, std::int32_t i) {
   const std::uint8_t* q = img.at(i % img.width_px, i / img.width_px);
   return (q[0] + q[1] + q[2]) / 3;
 }
-double step_share(const RgbView& img, const CurbGrid& g, double a, double b, std::span<const float> row_lat, double tol) {
+double step_share(const RgbView& img, const CurbGrid& g, double a, double b, std::span<const float> row_lat, double tol, double min_contrast, double max_outward) {
   const CurbWindowSpec& sp = g.spec();
   std::array<int, kMaxProfile> pa{}, pb{};
-  int rows = 0, raised = 0;
+  int rows = 0, flat = 0, raised = 0, inward = 0, outward = 0;
   for (int r = 0; r < g.rows(); ++r) {
     const double x = sp.x0_m + r * sp.dx_m, lat = a * x + b;
     // NaN fails the comparison: a row without a boundary is not the line's either.
@@ -92,7 +106,8 @@ double step_share(const RgbView& img, const CurbGrid& g, double a, double b, std
       hi = std::max(hi, pa[static_cast<std::size_t>(n)]);
       ++n;
     }
-    if (n < -2 * kMinShift || hi - lo < std::max(16, hi / 5)) continue;
+    if (n < -2 * kMinShift) continue;
+    if (hi - lo < std::max(16, hi / 5)) { ++flat; continue; }
     ++rows;
     // Mean absolute difference of A's profile against B's shifted by s samples outward (B's sample k + s
     // against A's k), over the samples both have.
@@ -109,7 +124,10 @@ double step_share(const RgbView& img, const CurbGrid& g, double a, double b, std
     // At least half the shift a 0.14 m curb gives (0.024 lat), and one sample.
     const int need = std::max(1, static_cast<int>(std::lround(0.012 * lat / sp.dlat_m)));
     raised += best_s <= -need && best < 0.7 * at_zero;
+    inward += best_s < 0;
+    outward += best_s > 0;
   }
+  if (rows < min_contrast * (rows + flat) || outward > max_outward * (inward + outward)) return 0.0;
   return rows ? static_cast<double>(raised) / rows : 0.0;
 }
 }  // namespace
@@ -206,7 +224,7 @@ bool check_gray_height(const RgbView& img, const CurbGrid& g, const CurbParams& 
   }
   cut[static_cast<std::size_t>(n_cut)] = n;
   if (n_cut == 1) {
-    res.step_share = static_cast<float>(step_share(img, g, res.slope, res.offset_m, s.best_row_lat, p.inlier_m));
+    res.step_share = static_cast<float>(step_share(img, g, res.slope, res.offset_m, s.best_row_lat, p.inlier_m, p.step_min_contrast_share, p.step_max_outward_share));
     return res.step_share >= p.step_min_share;
   }
   res.step_share = 0;
@@ -244,7 +262,7 @@ bool check_gray_height(const RgbView& img, const CurbGrid& g, const CurbParams& 
   // the component test's gap end, 1.6 m ahead, 32 against the bridge's 42).
   if (10 * inl < 9 * res.inliers) return false;
   if (inl < p.min_points || span < p.min_span_m) return false;
-  const double share = step_share(img, g, a, b, lat, p.inlier_m);
+  const double share = step_share(img, g, a, b, lat, p.inlier_m, p.step_min_contrast_share, p.step_max_outward_share);
   if (share < p.step_min_share) return false;
   res.slope = a;
   res.offset_m = b;

@@ -63,6 +63,12 @@ struct CurbParams {
   // the top, Mirror B still the face; then A the road, B the top), on flat ground the same. Below this
   // share of rows with such a step the line is the sidewalk's edge, not a curb. 0: not checked.
   double step_min_share = 0.08;
+  // ... and a raised curb's inner line has its top's outer edge beyond it: below this share of the line's
+  // rows with contrast beyond it, the line is a flat edge with the road behind (a driveway's).
+  double step_min_contrast_share = 0.4;
+  // ... and flat ground's shifts are as often outward as inward: more than this share of the rows with
+  // a shift having it outward is no raised line either (curb_detector.cpp, step_share).
+  double step_max_outward_share = 0.22;
   // A gray curb's boundary that jumps by more than this between neighbouring stretches of rows (the
   // medians of 5 rows either side) is two things: beside a gap's end, the gap's sidewalk edge and the
   // curb 0.15 m nearer. Each stretch is then fitted and height-checked alone, the longest first.

@@ -2,6 +2,7 @@
 // a sunlit red top that clips in its red channel, a face in shade more saturated than the learned range.
 // Against the scene's truth (the curb's inner line 1 m to the left, along the dog's heading). And a gray
 // curb with and without a gap, told apart by its height.
+#include <numbers>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -186,10 +187,10 @@ class GrayCurb : public CurbLight {
     s.light.sun_irradiance = 1.0;
     return s;
   }
-  static vision::RgbView gray_street(bool gap, double gap_end_s = 24.0, double gap_start_s = 18.5) {
+  static vision::RgbView gray_street(bool gap, double gap_end_s = 24.0, double gap_start_s = 18.5, double heading_rad = 0.0) {
     sim::Scene s = gray_scene(gap, gap_end_s, gap_start_s);
     sim::World world(s);
-    renderer_->render(world, {0, 0, 0}, 10.0f, 4, rgb_);
+    renderer_->render(world, {0, 0, heading_rad}, 10.0f, 4, rgb_);
     return {rgb_.data(), 1600, 1200, 4800};
   }
   // The trainer's samples (as in teaching; the evaluation learns so too): the 5x5 mean colours of the
@@ -288,6 +289,42 @@ TEST_F(GrayCurb, AGapEndingInTheWindowDoesNotLendTheCurbsHeightToTheGapsEdge) {
     std::printf("gap %.1f to %.1f m ahead: found %d at %.3f m, step share %.2f, inliers %d of %d\n", start_s - 20, end_s - 20, r.status.found, r.distance_m, r.step_share,
                 r.inliers, r.points);
   }
+}
+
+// The dog following the curb up to a gap (a driveway) that starts in or before the window: in the gap
+// the sidewalk runs on to the curb's outer side, 0.15 m beyond the curb line, flat, and the colour draws
+// it as a line. Every stress teaching of session 20 took such lines for the curb for a few frames before
+// the gap (1018's estimate turned 6.6 deg there). The line runs on over the
+// few rows where the curb still stands (its top's outer edge, raised, on the same line), and the gap's
+// rows see nothing beyond the line: the contrast test (a curb's inner line has the top's outer edge
+// beyond it) refuses them; the sign test (flat ground shifts as often outward as inward) refuses the
+// whole-window gaps the texture lets through (the evaluation's). Either no curb, or the curb where it
+// is; with the two flat-ground tests off, the gap's edge is taken in some of the cases.
+TEST_F(GrayCurb, TheGapsFlatEdgeBeforeAndInADrivewayIsNoCurb) {
+  vision::CurbParams cp = learned();
+  const vision::CurbParams with{};
+  int taken_without = 0, cases = 0;
+  for (double start_ahead_m : {0.0, 0.6, 1.0, 1.3})
+    for (double heading_deg : {0.0, -2.0, -3.5, 2.0}) {
+      const vision::RgbView img = gray_street(true, 30.0, 20.0 + start_ahead_m, heading_deg * std::numbers::pi / 180);
+      cp.step_min_contrast_share = with.step_min_contrast_share;
+      cp.step_max_outward_share = with.step_max_outward_share;
+      const vision::CurbResult r = vision::detect_curb(img, *grid_, cp, *scratch_);
+      // The curb line y = 1.0 seen from a dog at the origin turned by h: 1.0 m away, at heading -h.
+      const double h = heading_deg * std::numbers::pi / 180;
+      if (r.status.found) {
+        EXPECT_NEAR(r.distance_m, 1.0, 0.05) << "gap from " << start_ahead_m << " m ahead, heading " << heading_deg << " deg: step share " << r.step_share;
+        EXPECT_NEAR(r.heading_rad, -h, 0.02);
+      }
+      cp.step_min_contrast_share = 0.0;
+      cp.step_max_outward_share = 1.0;
+      const vision::CurbResult off = vision::detect_curb(img, *grid_, cp, *scratch_);
+      taken_without += off.status.found && std::abs(off.distance_m - 1.0) > 0.1;
+      ++cases;
+      std::printf("gap from %.1f m ahead, heading %+.1f deg: found %d at %.3f m (step share %.2f); without the flat-ground tests %d at %.3f m\n", start_ahead_m, heading_deg,
+                  r.status.found, r.distance_m, r.step_share, off.status.found, off.distance_m);
+    }
+  EXPECT_GT(taken_without, 0) << "of " << cases << " cases none needs the flat-ground tests: the test does not show what it is for";
 }
 
 }  // namespace
