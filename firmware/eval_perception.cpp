@@ -462,6 +462,9 @@ struct Evaluator {
     return st;
   }
 
+  // A found curb line farther than these from the true one is not the curb's detection (counted apart
+  // as misplaced; its errors stay in the medians).
+  static constexpr double kCurbMisplacedM = 0.10, kCurbMisplacedDeg = 5.0;
   nlohmann::json eval_curb() {
     vision::CurbWindowSpec spec;  // left side, 0.9-2.5 m ahead, 0.15-1.9 m out
     vs.grid->build(vs.cal, spec);
@@ -472,7 +475,7 @@ struct Evaluator {
     const Colour colours[] = {{"red", like.curb.color}, {"gray", {0.48f, 0.48f, 0.47f}}, {"yellow", {0.75f, 0.62f, 0.08f}}};
     nlohmann::json by;
     std::vector<double> all_h, all_d;
-    int all_vis = 0, all_det = 0, gap_frames = 0, gap_false = 0;
+    int all_vis = 0, all_det = 0, all_misplaced = 0, gap_frames = 0, gap_false = 0;
     const double edge_y = 0.5 * like.sidewalk.width_m;  // inner face of the curb, GCS (centre line y = 0)
     for (const Colour& col : colours) {
       vision::CurbParams cp;
@@ -509,7 +512,7 @@ struct Evaluator {
         }
       }
       std::vector<double> herr, derr;
-      int vis = 0, det = 0, c_gap = 0, c_gap_false = 0;
+      int vis = 0, det = 0, c_gap = 0, c_gap_false = 0, c_misplaced = 0;
       const int n = std::max(1, opt.frames / 3 + (opt.frames % 3 ? 1 : 0));
       for (int k = 0; k < n + n / 4; ++k) {
         const bool gap = k >= n;  // the last quarter: the curb has a gap over the whole window
@@ -545,9 +548,13 @@ struct Evaluator {
         } else {
           ++vis;
           if (r.status.found) {
-            ++det;
-            herr.push_back(std::abs(std::remainder(r.heading_rad - true_heading, kPi)) * 180 / kPi);
-            derr.push_back(std::abs(r.distance_m - true_dist));
+            const double eh = std::abs(std::remainder(r.heading_rad - true_heading, kPi)) * 180 / kPi, ed = std::abs(r.distance_m - true_dist);
+            herr.push_back(eh);
+            derr.push_back(ed);
+            // A line far off the curb is another line (a gap's edge, a shadow's): not the curb found.
+            const bool placed = ed <= kCurbMisplacedM && eh <= kCurbMisplacedDeg;
+            det += placed;
+            c_misplaced += !placed;
           }
         }
         if (opt.verbose)
@@ -557,6 +564,7 @@ struct Evaluator {
       }
       by[col.name] = {{"frames", vis},
                       {"detection_rate", vis ? static_cast<double>(det) / vis : NAN},
+                      {"misplaced_rate", vis ? static_cast<double>(c_misplaced) / vis : NAN},
                       {"heading_error_median_deg", num(median(herr))},
                       {"distance_error_median_m", num(median(derr))},
                       {"gap_frames", c_gap},
@@ -566,11 +574,13 @@ struct Evaluator {
                                    {"intensity_ratio", {cp.intensity_ratio_min, cp.intensity_ratio_max}}}}};
       all_vis += vis;
       all_det += det;
+      all_misplaced += c_misplaced;
       all_h.insert(all_h.end(), herr.begin(), herr.end());
       all_d.insert(all_d.end(), derr.begin(), derr.end());
     }
     return {{"frames", all_vis},
             {"detection_rate", all_vis ? static_cast<double>(all_det) / all_vis : NAN},
+            {"misplaced_rate", all_vis ? static_cast<double>(all_misplaced) / all_vis : NAN},
             {"heading_error_median_deg", num(median(all_h))},
             {"distance_error_median_m", num(median(all_d))},
             {"gap_frames", gap_frames},
@@ -601,6 +611,23 @@ struct Evaluator {
     vision::ObstacleParams op;
     op.parallax_cue = opt.obstacle_parallax;
     op.edge_cue = !opt.obstacle_no_edges;
+    // The route's curb colour, learned as teaching does (the curb evaluation's sample), which the hue
+    // growth keeps off. From a copy of the random stream and with the frame counter put back, so that
+    // the obstacle frames are those of an evaluation without it.
+    if (!opt.obstacle_no_curb_colour) {
+      auto rng_copy = rng;
+      const std::uint32_t frame = ss.frame;
+      Lighting light;
+      sim::Scene s = base_scene(like, rng_copy, light);
+      s.light.sun_elevation_deg = 55;
+      s.light.sun_irradiance = 1.0;
+      sim::World world(s);
+      const vision::CurbWindowSpec spec;
+      const vision::PixelWindow gwin = vision::ground_window(vs.cal, spec.x0_m, spec.x1_m, spec.lat0_m, spec.lat1_m);
+      const float e = settle_exposure(ss, world, {0, 0, 0}, roi_of({gwin}), gwin, 8, target_y, tol_y).exposure_ms;
+      if (!sample_colour(world, {0, 0, 0}, e, sim::ObjectClass::curb, gwin, op.curb_colour, true)) throw std::runtime_error("curb colour sample too small");
+      ss.frame = frame;
+    }
     int with = 0, det = 0, without = 0, fa = 0, shadow_frames = 0, shadow_fa = 0;
     std::array<int, 4> bin_with{}, bin_det{};
     std::vector<double> err, ext_err;
@@ -764,6 +791,7 @@ int eval_perception(const EvalPerceptionOptions& o) {
   out["seed"] = o.seed;
   out["obstacle_parallax"] = o.obstacle_parallax;
   out["obstacle_edges"] = !o.obstacle_no_edges;
+  out["obstacle_curb_colour"] = !o.obstacle_no_curb_colour;
   std::printf("%s\n", out.dump(2).c_str());
   return 0;
 }

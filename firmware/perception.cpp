@@ -170,7 +170,13 @@ void Perception::process(const hal::FrameView& f, const mission::PerceptionReque
                    f.exposure_ms, out.window_intensity, out.exposure_settled);
   }
   if (req.obstacle) {
-    const vision::ObstacleResult r = vision::detect_obstacle(img, *rays_, *lut_, vision::ObstacleParams{}, *buf_);
+    vision::ObstacleParams op;
+    // The route's curb colour, kept out of the hue growth (none without curb parameters: any hue).
+    if (req.curb_params) {
+      const mission::ColourParams& c = req.curb_params->colour;
+      op.curb_colour = {c.h_min_deg, c.h_max_deg, c.s_min, c.s_max, c.any_hue};
+    }
+    const vision::ObstacleResult r = vision::detect_obstacle(img, *rays_, *lut_, op, *buf_);
     out.obstacle_found = r.status.found;
     out.obstacle_v = {r.nearest_v.x(), r.nearest_v.y()};
     out.obstacle_left_v = {r.left_v.x(), r.left_v.y()};

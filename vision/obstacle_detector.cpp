@@ -533,6 +533,19 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
       }
     }
   }
+  // The curb's pixels stay out of the hue growth (ObstacleParams::curb_colour), its saturation down to
+  // half the learned lower bound (the curb detector tries bounds that far down in other light).
+  HueSatRange curb = p.curb_colour;
+  curb.s_min *= 0.5f;
+  curb.s_max = 1.0f;
+  const HueSatTest curb_test(curb);
+  bool keep_off_curb = false;
+  if (grow && res.sat >= p.min_growth_s && !p.curb_colour.any_hue) {
+    const auto in_hue = [&](double h) {
+      return curb.h_min_deg <= curb.h_max_deg ? h >= curb.h_min_deg && h <= curb.h_max_deg : h >= curb.h_min_deg || h <= curb.h_max_deg;
+    };
+    keep_off_curb = !(in_hue(res.hue_deg) && res.sat >= curb.s_min);
+  }
   if (grow) {
     std::size_t top = 0;
     for (int r = std::max(box.r0, 0); r <= box.r1; ++r)
@@ -546,6 +559,10 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
         if (n[0] < 0 || n[1] < 0 || n[0] >= wh || n[1] >= ww) continue;
         const std::size_t j = static_cast<std::size_t>(n[0]) * stride + n[1];
         if (buf.labels[j] || !buf.tmp1[j]) continue;
+        if (keep_off_curb) {
+          const std::uint8_t* q = img.at(w.col0 + n[1], w.row0 + n[0]);
+          if (curb_test.hue_ok(q[0], q[1], q[2]) && curb_test.sat_ok(q[0], q[1], q[2])) continue;
+        }
         buf.labels[j] = 1;
         buf.stack[top++] = static_cast<std::uint32_t>(j);
         box.add(n[1], n[0]);

@@ -13,6 +13,7 @@
 #include <array>
 #include <cstdint>
 
+#include "color_kernels.hpp"
 #include "env_window.hpp"
 #include "ground_matching.hpp"
 #include "image_view.hpp"
@@ -90,6 +91,11 @@ struct ObstacleParams {
   int min_area = 30;         // pixels of a seed component of the (unopened) difference mask
   double hue_tol_deg = 25;    // hue growth around the learned obstacle hue
   double min_growth_s = 0.10; // below this mean saturation the obstacle's hue is not used (gray)
+  // The curb's learned colour (the route's; any_hue: none, a gray curb). The hue growth does not take
+  // its pixels unless the obstacle's own colour is the curb's: a brown box's hue range holds a red curb's
+  // hue, and a box standing before the curb in the image grew into it and was placed at the corridor's
+  // edge where the curb crosses it.
+  HueSatRange curb_colour{};
   double gray_growth_tol = 0.12;       // ... and a gray one grows by brightness within this fraction of its seeds'
   double gray_growth_margin_deg = 0.5; // ... within its seeds' bearings and this much beyond (0 tol: no growth)
   double min_range_m = 0.3;

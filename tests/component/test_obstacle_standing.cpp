@@ -6,13 +6,17 @@
 // parallax cue (low boxes) and the vertical-edge cue (tall faces of the ground's colour) on the same street.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <memory>
+#include <numbers>
 #include <vector>
 
 #include "omni_optics.hpp"
 #include "renderer.hpp"
 #include "scene.hpp"
 #include "sim_dog.hpp"
+#include "vision/color_kernels.hpp"
 #include "vision/env_window.hpp"
 #include "vision/obstacle_detector.hpp"
 #include "vision/pano_calibration.hpp"
@@ -453,6 +457,92 @@ TEST_F(ObstacleEdges, AGrayBoxWhoseTopEdgeIsInViewIsPlacedAtItsFootBySides) {
       EXPECT_LT(r.right_v.y(), -0.15 + 0.05);
       EXPECT_GT(r.right_v.y(), -0.15 - 0.15);
     }
+}
+
+// A brown box before the red curb: brown's hue range (24 +- 25 deg) holds the red curb's hue, and where
+// the box stands before the curb in the image the hue growth ran on into the curb, whose pixels in the
+// corridor (the dog turned 10 deg toward it) made the nearest point the corridor's edge (`eval perception
+// --only obstacle` lost 6 brown boxes so on seeds 1 and 2). With the route's curb colour kept out of
+// the growth the box is where it stands; a red box is still grown by its own colour, the curb's.
+TEST_F(ObstacleStanding, ABrownBoxBeforeTheRedCurbIsNotGrownIntoTheCurb) {
+  const sim::Pose2 pose{0, 0.05, 10 * std::numbers::pi / 180};
+  // The curb's colour as teaching learns it: 5x5-uniform samples of the curb in Mirror A.
+  vision::HueSatRange curb_colour;
+  {
+    sim::Scene s = street();
+    sim::World world(s);
+    sim::GroundTruth gt;
+    renderer_->render(world, pose, 8.0f, 3, rgb_, &gt);
+    const auto is_curb = [&](int j) {
+      return gt.mirror[static_cast<std::size_t>(j)] == 1 && gt.object[static_cast<std::size_t>(j)] < world.objects().size() &&
+             world.objects()[gt.object[static_cast<std::size_t>(j)]].cls == sim::ObjectClass::curb;
+    };
+    std::vector<std::uint8_t> sample;
+    for (int r = 2; r < 1198; r += 3)
+      for (int c = 2; c < 1598; c += 3) {
+        bool all = true;
+        for (int dr = -2; dr <= 2 && all; ++dr)
+          for (int dc = -2; dc <= 2 && all; ++dc) all = is_curb((r + dr) * 1600 + c + dc);
+        if (!all) continue;
+        const std::size_t i = 3 * static_cast<std::size_t>(r * 1600 + c);
+        sample.insert(sample.end(), rgb_.begin() + static_cast<long>(i), rgb_.begin() + static_cast<long>(i) + 3);
+      }
+    ASSERT_TRUE(vision::learn_hue_sat(sample, curb_colour));
+    ASSERT_FALSE(curb_colour.any_hue);
+  }
+  int misplaced_without = 0;
+  for (const double ahead_m : {1.2, 1.45, 1.7}) {
+    sim::Scene s = street();
+    sim::Box b;
+    b.length_m = 0.3;
+    b.width_m = 0.35;
+    b.height_m = 0.35;
+    b.color = {0.6f, 0.3f, 0.1f};
+    b.yaw_rad = pose.heading_rad;
+    const double cx = ahead_m + 0.5 * b.length_m, c = std::cos(pose.heading_rad), sn = std::sin(pose.heading_rad);
+    b.pos_gcs = {pose.x_m + c * cx, pose.y_m + sn * cx};
+    s.boxes.push_back(b);
+    sim::World world(s);
+    renderer_->render(world, pose, 8.0f, 4, rgb_);
+    const vision::RgbView img{rgb_.data(), 1600, 1200, 4800};
+    vision::ObstacleParams p;
+    p.curb_colour = curb_colour;
+    long allocations = -1;
+    const vision::ObstacleResult r = run(img, p, &allocations);
+    EXPECT_EQ(allocations, 0);
+    ASSERT_TRUE(r.status.found) << ahead_m << " m: " << vision::to_string(r.status.reason);
+    // Its near face: ahead_m ahead, from 0.175 m right to 0.175 m left.
+    EXPECT_NEAR(r.nearest_v.x(), ahead_m, 0.1) << ahead_m << " m";
+    EXPECT_LT(r.left_v.y(), 0.175 + 0.15) << ahead_m << " m: reaches toward the curb";
+    EXPECT_GT(r.left_v.y(), 0.175 - 0.08) << ahead_m << " m";
+    const vision::ObstacleResult off = run(img, vision::ObstacleParams{});
+    misplaced_without += !off.status.found || std::abs(off.nearest_v.x() - ahead_m) > 0.3 || off.left_v.y() > 0.5;
+    std::printf("%.2f m ahead: near (%.2f, %.2f) left %.2f right %.2f; without the curb's colour: found %d near (%.2f, %.2f) left %.2f\n", ahead_m, r.nearest_v.x(),
+                r.nearest_v.y(), r.left_v.y(), r.right_v.y(), off.status.found, off.nearest_v.x(), off.nearest_v.y(), off.left_v.y());
+  }
+  EXPECT_GT(misplaced_without, 0) << "no pose needs the curb's colour: the test does not show what it is for";
+  // A box of the curb's own colour: the growth cannot tell them apart, and is not cut (as without it).
+  {
+    sim::Scene s = street();
+    sim::Box b;
+    b.length_m = 0.3;
+    b.width_m = 0.35;
+    b.height_m = 0.35;
+    b.color = s.curb.color;
+    b.yaw_rad = pose.heading_rad;
+    const double cx = 1.45 + 0.5 * b.length_m;
+    b.pos_gcs = {pose.x_m + std::cos(pose.heading_rad) * cx, pose.y_m + std::sin(pose.heading_rad) * cx};
+    s.boxes.push_back(b);
+    sim::World world(s);
+    renderer_->render(world, pose, 8.0f, 4, rgb_);
+    const vision::RgbView img{rgb_.data(), 1600, 1200, 4800};
+    vision::ObstacleParams p;
+    p.curb_colour = curb_colour;
+    const vision::ObstacleResult with = run(img, p), without = run(img, vision::ObstacleParams{});
+    ASSERT_TRUE(with.status.found);
+    EXPECT_EQ(with.area, without.area);
+    EXPECT_EQ(with.nearest_v, without.nearest_v);
+  }
 }
 
 }  // namespace

@@ -46,6 +46,9 @@ TEST(EvalPerception, LandmarksCurbAndExposureMeetTheirTargetsOnASmallRun) {
     EXPECT_LE(b["heading_error_median_deg"].get<double>(), 0.5);
     EXPECT_LE(b["distance_error_median_m"].get<double>(), 0.02);
   }
+  // A line more than 10 cm or 5 deg off the curb is counted apart, not as found.
+  expect_rate(c, "misplaced_rate");
+  EXPECT_LE(c["detection_rate"].get<double>() + c["misplaced_rate"].get<double>(), 1.0 + 1e-9);
   EXPECT_GE(c["gap_frames"].get<int>(), 3);
   expect_rate(c, "gap_false_detection_rate");
   // Exposure: within Thr_Y after at most 8 captured frames with the 2-frame camera delay, never giving up.
