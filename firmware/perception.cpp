@@ -12,6 +12,11 @@
 
 namespace gd::firmware {
 
+namespace {
+// A learned colour of the map as the detectors take it.
+vision::HueSatRange hue_sat_range(const mission::ColourParams& c) { return {c.h_min_deg, c.h_max_deg, c.s_min, c.s_max, c.any_hue}; }
+}  // namespace
+
 Perception::Perception(const vision::PanoCalibration& cal, int curb_side, hal::ExposureRange range)
     : cal_(cal), side_(curb_side >= 0 ? 1 : -1), range_(range), ctl_(range.min_ms, range.max_ms, 100, 8) {
   if (cal.width_px > vision::kMaxImageWidth || cal.height_px > vision::kMaxImageHeight)
@@ -155,8 +160,7 @@ void Perception::process(const hal::FrameView& f, const mission::PerceptionReque
   if (req.learn_curb_colour) learn_curb_colour(img, req.curb_lateral_m, out);
   if (req.curb && req.curb_params) {
     vision::CurbParams cp;
-    const mission::ColourParams& c = req.curb_params->colour;
-    cp.color = {c.h_min_deg, c.h_max_deg, c.s_min, c.s_max, c.any_hue};
+    cp.color = hue_sat_range(req.curb_params->colour);
     cp.intensity_ratio_min = req.curb_params->curb_intensity_ratio_min;
     cp.intensity_ratio_max = req.curb_params->curb_intensity_ratio_max;
     const vision::CurbResult r = vision::detect_curb(img, *grid_, cp, *scratch_);
@@ -172,10 +176,7 @@ void Perception::process(const hal::FrameView& f, const mission::PerceptionReque
   if (req.obstacle) {
     vision::ObstacleParams op;
     // The route's curb colour, kept out of the hue growth (none without curb parameters: any hue).
-    if (req.curb_params) {
-      const mission::ColourParams& c = req.curb_params->colour;
-      op.curb_colour = {c.h_min_deg, c.h_max_deg, c.s_min, c.s_max, c.any_hue};
-    }
+    if (req.curb_params) op.curb_colour = hue_sat_range(req.curb_params->colour);
     const vision::ObstacleResult r = vision::detect_obstacle(img, *rays_, *lut_, op, *buf_);
     out.obstacle_found = r.status.found;
     out.obstacle_v = {r.nearest_v.x(), r.nearest_v.y()};

@@ -59,13 +59,13 @@ namespace {
 // line along which most rows see nothing beyond is a flat edge with the road behind it (the sidewalk's
 // edge in a driveway, on the curb's outer side, 0.15 m out; near a gap's start it runs on as the top's
 // outer edge over the few rows where the curb still stands, and those rows are raised). So rows with a
-// profile but no contrast count, and below min_contrast of the line's rows with contrast the share is
+// profile but no contrast count, and below step_min_contrast_share of the line's rows with contrast the share is
 // 0 (measured with a debug print, session 21, `eval perception --only curb --verbose` seeds 1-4: true
 // gray curbs 0.70-1.0 of their rows with contrast; beside a gap's start in
 // component.GrayCurb.TheGapsFlatEdge... 0.02-0.14).
 // A sign test besides: on flat ground the best shift is noise about zero (the boundary's texture, B's
 // coarser pixels), outward about as often as inward, and a few rows still pass as raised; on a raised
-// curb it is inward in nearly every row. Where more than max_outward of the rows with a shift have it
+// curb it is inward in nearly every row. Where more than step_max_outward_share of the rows with a shift have it
 // outward, the share is 0 (measured with a debug print, session 21, `eval perception --verbose`, seed
 // 1 full and --only curb seeds 1-3: true gray curbs 0-0.17 of the shifted rows outward, the two gap
 // frames that passed 0.30 and 0.35, two lines 0.44 and 0.83 m off the curb 0.27 and 0.44).
@@ -84,7 +84,8 @@ int intensity_at(const RgbView& img, std::int32_t i) {
   const std::uint8_t* q = img.at(i % img.width_px, i / img.width_px);
   return (q[0] + q[1] + q[2]) / 3;
 }
-double step_share(const RgbView& img, const CurbGrid& g, double a, double b, std::span<const float> row_lat, double tol, double min_contrast, double max_outward) {
+double step_share(const RgbView& img, const CurbGrid& g, double a, double b, std::span<const float> row_lat, const CurbParams& p) {
+  const double tol = p.inlier_m;
   const CurbWindowSpec& sp = g.spec();
   std::array<int, kMaxProfile> pa{}, pb{};
   int rows = 0, flat = 0, raised = 0, inward = 0, outward = 0;
@@ -127,7 +128,7 @@ double step_share(const RgbView& img, const CurbGrid& g, double a, double b, std
     inward += best_s < 0;
     outward += best_s > 0;
   }
-  if (rows < min_contrast * (rows + flat) || outward > max_outward * (inward + outward)) return 0.0;
+  if (rows < p.step_min_contrast_share * (rows + flat) || outward > p.step_max_outward_share * (inward + outward)) return 0.0;
   return rows ? static_cast<double>(raised) / rows : 0.0;
 }
 }  // namespace
@@ -224,7 +225,7 @@ bool check_gray_height(const RgbView& img, const CurbGrid& g, const CurbParams& 
   }
   cut[static_cast<std::size_t>(n_cut)] = n;
   if (n_cut == 1) {
-    res.step_share = static_cast<float>(step_share(img, g, res.slope, res.offset_m, s.best_row_lat, p.inlier_m, p.step_min_contrast_share, p.step_max_outward_share));
+    res.step_share = static_cast<float>(step_share(img, g, res.slope, res.offset_m, s.best_row_lat, p));
     return res.step_share >= p.step_min_share;
   }
   res.step_share = 0;
@@ -262,7 +263,7 @@ bool check_gray_height(const RgbView& img, const CurbGrid& g, const CurbParams& 
   // the component test's gap end, 1.6 m ahead, 32 against the bridge's 42).
   if (10 * inl < 9 * res.inliers) return false;
   if (inl < p.min_points || span < p.min_span_m) return false;
-  const double share = step_share(img, g, a, b, lat, p.inlier_m, p.step_min_contrast_share, p.step_max_outward_share);
+  const double share = step_share(img, g, a, b, lat, p);
   if (share < p.step_min_share) return false;
   res.slope = a;
   res.offset_m = b;

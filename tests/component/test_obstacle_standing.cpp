@@ -27,6 +27,7 @@
 #include "../site_calibration.hpp"
 
 #include "../alloc_counter.hpp"
+#include "../box_ahead.hpp"
 
 namespace gd {
 namespace {
@@ -493,15 +494,7 @@ TEST_F(ObstacleStanding, ABrownBoxBeforeTheRedCurbIsNotGrownIntoTheCurb) {
   int misplaced_without = 0;
   for (const double ahead_m : {1.2, 1.45, 1.7}) {
     sim::Scene s = street();
-    sim::Box b;
-    b.length_m = 0.3;
-    b.width_m = 0.35;
-    b.height_m = 0.35;
-    b.color = {0.6f, 0.3f, 0.1f};
-    b.yaw_rad = pose.heading_rad;
-    const double cx = ahead_m + 0.5 * b.length_m, c = std::cos(pose.heading_rad), sn = std::sin(pose.heading_rad);
-    b.pos_gcs = {pose.x_m + c * cx, pose.y_m + sn * cx};
-    s.boxes.push_back(b);
+    s.boxes.push_back(test::box_ahead(pose, ahead_m, 0.3, 0.35, 0.35, {0.6f, 0.3f, 0.1f}));
     sim::World world(s);
     renderer_->render(world, pose, 8.0f, 4, rgb_);
     const vision::RgbView img{rgb_.data(), 1600, 1200, 4800};
@@ -524,15 +517,7 @@ TEST_F(ObstacleStanding, ABrownBoxBeforeTheRedCurbIsNotGrownIntoTheCurb) {
   // A box of the curb's own colour: the growth cannot tell them apart, and is not cut (as without it).
   {
     sim::Scene s = street();
-    sim::Box b;
-    b.length_m = 0.3;
-    b.width_m = 0.35;
-    b.height_m = 0.35;
-    b.color = s.curb.color;
-    b.yaw_rad = pose.heading_rad;
-    const double cx = 1.45 + 0.5 * b.length_m;
-    b.pos_gcs = {pose.x_m + std::cos(pose.heading_rad) * cx, pose.y_m + std::sin(pose.heading_rad) * cx};
-    s.boxes.push_back(b);
+    s.boxes.push_back(test::box_ahead(pose, 1.45, 0.3, 0.35, 0.35, s.curb.color));
     sim::World world(s);
     renderer_->render(world, pose, 8.0f, 4, rgb_);
     const vision::RgbView img{rgb_.data(), 1600, 1200, 4800};

@@ -16,6 +16,7 @@
 #include "sim_dog.hpp"
 #include "world.hpp"
 
+#include "../box_ahead.hpp"
 #include "../site_calibration.hpp"
 
 namespace gd {
@@ -54,15 +55,7 @@ TEST(PerceptionTask, TheCurbColourItLearnedKeepsTheObstacleGrowthOffTheCurb) {
   // Repeating: turned 10 deg toward the curb, a brown box 1.45 m ahead (0.35 m wide, tall).
   const sim::Pose2 pose{0, 0.05, 10 * std::numbers::pi / 180};
   sim::Scene s = street;
-  sim::Box b;
-  b.length_m = 0.3;
-  b.width_m = 0.35;
-  b.height_m = 0.35;
-  b.color = {0.6f, 0.3f, 0.1f};
-  b.yaw_rad = pose.heading_rad;
-  const double cx = 1.45 + 0.5 * b.length_m;
-  b.pos_gcs = {pose.x_m + std::cos(pose.heading_rad) * cx, pose.y_m + std::sin(pose.heading_rad) * cx};
-  s.boxes.push_back(b);
+  s.boxes.push_back(test::box_ahead(pose, 1.45, 0.3, 0.35, 0.35, {0.6f, 0.3f, 0.1f}));
   const hal::FrameView f = frame(s, pose);
   mission::PerceptionRequest drive;
   drive.manual_exposure_ms = 8;
