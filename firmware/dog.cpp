@@ -726,13 +726,28 @@ int run_dog(const DogOptions& o) {
   sigaction(SIGTERM, &old_term, nullptr);
   sigaction(SIGINT, &old_int, nullptr);
   // ---- shutdown: stop the base first, then the files ----
+  // CLOSE on a moving Pioneer halts it at once, a jolt in the user's hand: decelerate first and wait for
+  // two SIPs in a row that report both wheels below 5 mm/s (0.5 m/s at ARCOS's 0.3 m/s^2 takes 1.7 s),
+  // at most 3 s and at least 10 periods so the STOP is sent even to a base already at rest.
   link.stop();
-  std::int64_t deadline = clock.now_us();
-  for (int i = 0; i < 10; ++i) {
+  const std::int64_t stop_start_us = clock.now_us();
+  std::int64_t deadline = stop_start_us;
+  std::uint32_t last_sip = link.state().sips;
+  int still_sips = 0;
+  for (int i = 0; clock.now_us() - stop_start_us < 3000000; ++i) {
     deadline += period_us;
     clock.sleep_until(deadline);
     link.poll(clock.now_us());
+    const hal::BaseState& st = link.state();
+    if (!st.connected) break;  // the link is gone: nothing left to wait for
+    if (st.sips != last_sip) {
+      last_sip = st.sips;
+      const bool still = std::abs(st.left_vel_m_s) < 0.005 && std::abs(st.right_vel_m_s) < 0.005;
+      still_sips = still ? still_sips + 1 : 0;
+    }
+    if (i >= 9 && still_sips >= 2) break;
   }
+  if (link.state().connected && still_sips < 2) std::fprintf(stderr, "guidedog: the base did not report rest within 3 s of STOP; closing the link halts it\n");
   link.disconnect();
   clock.sleep_until(clock.now_us() + 200000);
 

@@ -9,7 +9,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -165,18 +167,31 @@ TEST(Service, SigtermStopsTheBaseAndEndsCleanly) {
   const std::string log = test::slurp((dir / "log.txt").string());
   EXPECT_NE(log.find("terminated by a signal"), std::string::npos) << log;
   EXPECT_NE(test::slurp(out + "/mission.json").find("\"terminated\": true"), std::string::npos);
-  // The base was moving and is at rest at the end: the truth's last samples stand still.
+  // The base was moving and is at rest at the end: the truth's last samples stand still. It came to rest
+  // by decelerating (ARCOS's 0.3 m/s^2 takes 0.03 m/s off in a 0.1 s sample), not by the CLOSE that
+  // halts it at once: no sample's mean speed drops by more than 0.12 m/s from the one before.
   std::ifstream f(out + "/truth.csv");
   std::string line, last, before;
   std::getline(f, line);
-  double max_x = 0;
+  double max_x = 0, max_drop_m_s = 0, max_v_m_s = 0;
+  double prev_t = -1, prev_x = 0, prev_y = 0, prev_v = 0;
   while (std::getline(f, line)) {
     before = last;
     last = line;
-    double t, x;
-    if (std::sscanf(line.c_str(), "%lf,%lf", &t, &x) == 2) max_x = std::max(max_x, x);
+    double t, x, y;
+    if (std::sscanf(line.c_str(), "%lf,%lf,%lf", &t, &x, &y) != 3) continue;
+    max_x = std::max(max_x, x);
+    if (prev_t >= 0 && t > prev_t) {
+      const double v = std::hypot(x - prev_x, y - prev_y) / (t - prev_t);
+      max_drop_m_s = std::max(max_drop_m_s, prev_v - v);
+      max_v_m_s = std::max(max_v_m_s, v);
+      prev_v = v;
+    }
+    prev_t = t, prev_x = x, prev_y = y;
   }
   EXPECT_GT(max_x, 0.5);
+  EXPECT_GT(max_v_m_s, 0.3);
+  EXPECT_LT(max_drop_m_s, 0.12);
   double t1, x1, y1, t2, x2, y2;
   ASSERT_EQ(std::sscanf(before.c_str(), "%lf,%lf,%lf", &t1, &x1, &y1), 3);
   ASSERT_EQ(std::sscanf(last.c_str(), "%lf,%lf,%lf", &t2, &x2, &y2), 3);
