@@ -193,8 +193,7 @@ void Teacher::begin(Route& route, std::int64_t now_ms) {
   stats_ = {};
   log_ = {};
   saved_ = curb_learned_ = line_valid_ = false;
-  d_min_ = 1e9;
-  d_max_ = 0;
+  curb_d_.clear();
   width_m_ = 0;
   req_ = {};
 }
@@ -320,8 +319,7 @@ MissionTick Teacher::step_follow(std::int64_t now_ms, const Pose2& odo, const Pe
         line_.offset_m += cfg_.curb_gain * (m.offset_m - line_.offset_m);
         ++stats_.curb_detections;
         last_seen_m_ = travelled_;
-        d_min_ = std::min(d_min_, fresh->curb_distance_m);
-        d_max_ = std::max(d_max_, fresh->curb_distance_m);
+        curb_d_.add(fresh->curb_distance_m);
       } else {
         ++stats_.curb_rejected;
       }
@@ -562,8 +560,7 @@ MissionTick Teacher::update(std::int64_t now_ms, const Pose2& odo, const Percept
         line_valid_ = true;
         d0_ = s.curb_distance_m;
         hold_m_ = s.curb_distance_m;
-        d_min_ = std::min(d_min_, static_cast<double>(s.curb_distance_m));
-        d_max_ = std::max(d_max_, static_cast<double>(s.curb_distance_m));
+        curb_d_.add(s.curb_distance_m);
         say("curb colour: hue %.0f-%.0f deg%s, saturation %.2f-%.2f; the curb %.2f m away at %.1f deg", curb_params_.colour.h_min_deg,
             curb_params_.colour.h_max_deg, curb_params_.colour.any_hue ? " (any: gray)" : "", curb_params_.colour.s_min, curb_params_.colour.s_max,
             s.curb_distance_m, s.curb_heading_rad / kDeg);
@@ -683,10 +680,13 @@ MissionTick Teacher::update(std::int64_t now_ms, const Pose2& odo, const Percept
         n.params = curb_params_;
       }
       if (!add_node(n, now_ms)) { fail(now_ms, "the route is full"); break; }
-      if (d_max_ > 0) {
-        route_->dist1_m = static_cast<float>(std::max(0.25, d_min_ - cfg_.band_m));
-        route_->dist2_m = static_cast<float>(d_max_ + cfg_.band_m);
-        if (width_m_ > 0) route_->free_m = static_cast<float>(std::max(0.0, width_m_ - 0.5 * (d_min_ + d_max_)));
+      if (curb_d_.count() > 0) {
+        // The free space beyond the path from the distance it kept most (repeat.cpp adds the nodes' mean
+        // back to find the far edge), the band from the near and far quantiles.
+        const double d_lo = curb_d_.quantile(cfg_.band_quantile), d_hi = curb_d_.quantile(1 - cfg_.band_quantile);
+        route_->dist1_m = static_cast<float>(std::max(0.25, d_lo - cfg_.band_m));
+        route_->dist2_m = static_cast<float>(d_hi + cfg_.band_m);
+        if (width_m_ > 0) route_->free_m = static_cast<float>(std::max(0.0, width_m_ - curb_d_.quantile(0.5)));
       }
       saved_ = true;
       t.fire = true;

@@ -14,6 +14,7 @@
 #include "mission_log.hpp"
 #include "path_map.hpp"
 #include "perception_link.hpp"
+#include "quantile_histogram.hpp"
 #include "teach_tasks.hpp"
 
 namespace gd::mission {
@@ -50,6 +51,9 @@ struct TeachConfig {
   double curb_gate_heading_rad = 0.12, curb_gate_distance_m = 0.25;
   double hydrant_radius_m = 0.125;  // a hydrant's body, when the trainer does not say
   double band_m = 0.3;              // Dist1 / Dist2: this much inside / outside the taught curb distances
+  // ... taken at these quantiles of the accepted readings, not at their extremes: one stray reading the
+  // gate let through (a driveway's edge, 0.15 m beyond the curb) moved Dist1 or the free space by itself.
+  double band_quantile = 0.02;
   int frames_per_look = 12;
   int curb_retries = 2;              // calibrate_curb: looks again this often, each this far on
   double curb_retry_step_m = 0.3;
@@ -119,7 +123,9 @@ class Teacher {
   // learned the curb's colour, or a follow_curb's second number), 0 before either.
   double hold_m_ = 0, prev_d_ = 0, prev_h_ = 0;
   bool have_prev_ = false;
-  double d0_ = 0, travelled_ = 0, sum_a_ = 0, sum_b_ = 0, hold_heading_ = 0, d_min_ = 1e9, d_max_ = 0, width_m_ = 0;
+  double d0_ = 0, travelled_ = 0, sum_a_ = 0, sum_b_ = 0, hold_heading_ = 0, width_m_ = 0;
+  // The curb distances accepted while teaching, 5 mm bins to 4 m: Dist1, Dist2 and the free space.
+  QuantileHistogram<800> curb_d_{0.0, 0.005};
   Pose2 last_odo_, start_odo_;
   Vec2 lm_guess_;
   FixedVector<LandmarkObservation, 32> obs_;

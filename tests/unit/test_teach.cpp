@@ -66,6 +66,7 @@ struct Truth {
   double hide_lo_x = 1e9, hide_hi_x = 1e9;  // nor between these (a driveway, a corner in the window)
   bool wrong_line = false;    // every other curb reading is a line 1.86 m out in the vehicle frame (the
                               // window's far edge), wherever the dog is
+  int stray_every = 0;        // every n-th curb reading 0.15 m nearer than the truth (inside the gate)
   mutable int curb_reads = 0;
   double wall_x = 1e9;        // a barrier across the sidewalk: the body's front (0.22 m ahead) stops there
   bool stalled = false;       // the base's stall flag: pushing against the barrier
@@ -97,6 +98,7 @@ struct Truth {
         r.curb_heading_rad = 0;
         r.curb_distance_m = 1.86;
       }
+      if (stray_every > 0 && ++curb_reads % stray_every == 0) r.curb_distance_m -= 0.15;
     }
     if (req.landmark == LandmarkKind::hydrant) {
       r.landmark_found = true;
@@ -173,6 +175,24 @@ TEST(Teacher, FollowsTheCurbToTheStopLearnsAHydrantAndBuildsTheRoute) {
   EXPECT_NEAR(route.free_m, 2.0 - 0.98, 0.03);
   // It held the curb distance it started with.
   EXPECT_NEAR(t.pose.y_m, 0.02, 0.03);
+}
+
+TEST(Teacher, AFewStrayCurbReadingsMoveNeitherTheSafeBandNorTheFreeSpace) {
+  // One reading in 60 is 0.15 m nearer (a driveway's edge taken for the curb passes the 0.25 m gate):
+  // the band and the free space come from the readings' quantiles, so the strays do not set Dist1
+  // (0.83 - 0.3 from the nearest one) nor halve the free space's error (2 - (0.83 + 0.98) / 2).
+  Route route;
+  Teacher teacher(TeachConfig{}, nullptr);
+  queue_plan(teacher, route, "guidedog_teach 1\nroute t\ncurb left\nsidewalk 2\ncurb_colour 1.0\nfollow_curb 20\nsave\n");
+  Truth t;
+  t.pose.y_m = 0.02;
+  t.stray_every = 60;
+  run_until_saved(teacher, t);
+  ASSERT_TRUE(teacher.saved()) << teacher.message();
+  EXPECT_GE(teacher.stats().curb_detections, 150);
+  EXPECT_NEAR(route.dist1_m, 0.98 - 0.3, 0.02);
+  EXPECT_NEAR(route.dist2_m, 0.98 + 0.3, 0.02);
+  EXPECT_NEAR(route.free_m, 2.0 - 0.98, 0.02);
 }
 
 TEST(Teacher, ALongCurbGetsANodeEveryFewMetresWithTheCurbWhereItWasSeen) {
