@@ -853,12 +853,13 @@ int run_dog(const DogOptions& o) {
     // dog did what it did.
     std::ofstream f(fs::path(o.out_dir) / "perception.csv");
     f << "t_s,frame,exposure_ms,window_intensity,exposure_settled,curb_found,curb_heading_deg,curb_distance_m,obstacle_found,obstacle_x_m,"
-         "obstacle_y_m,obstacle_left_y_m,obstacle_right_y_m,landmark_found,landmark_x_m,landmark_y_m,landmark_reason\n";
+         "obstacle_y_m,obstacle_left_y_m,obstacle_right_y_m,landmark_found,landmark_x_m,landmark_y_m,landmark_reason,"
+         "obstacle_seed_px,obstacle_standing_px,obstacle_edge_px\n";
     for (const mission::PerceptionResult& r : seen)
       f << r.t_ms * 1e-3 << ',' << r.frame << ',' << r.exposure_ms << ',' << r.window_intensity << ',' << r.exposure_settled << ',' << r.curb_found << ','
         << r.curb_heading_rad / kDeg << ',' << r.curb_distance_m << ',' << r.obstacle_found << ',' << r.obstacle_v.x << ',' << r.obstacle_v.y << ','
         << r.obstacle_left_v.y << ',' << r.obstacle_right_v.y << ',' << r.landmark_found << ',' << r.landmark_v.x << ',' << r.landmark_v.y << ','
-        << (r.landmark_reason ? r.landmark_reason : "") << '\n';
+        << (r.landmark_reason ? r.landmark_reason : "") << ',' << r.obstacle_seed_px << ',' << r.obstacle_standing_px << ',' << r.obstacle_edge_px << '\n';
   }
   board->write_report(o.out_dir, board_track);
   std::printf("guidedog: %s ended in state %s%s%s after %.1f s; loop %lld ticks, %ld late, %ld overruns, worst cycle %.2f ms\n", mode,

@@ -182,6 +182,9 @@ void Perception::process(const hal::FrameView& f, const mission::PerceptionReque
     out.obstacle_v = {r.nearest_v.x(), r.nearest_v.y()};
     out.obstacle_left_v = {r.left_v.x(), r.left_v.y()};
     out.obstacle_right_v = {r.right_v.x(), r.right_v.y()};
+    out.obstacle_seed_px = r.seed_area;
+    out.obstacle_standing_px = r.standing_area;
+    out.obstacle_edge_px = r.edge_area;
     n_.obstacle_found += r.status.found;
     if (debug_)
       std::fprintf(stderr, "vision: frame %u obstacle found %d %s near (%.2f, %.2f) left %.2f right %.2f seeds %d standing %d area %d hue %.0f sat %.2f\n", f.sequence,

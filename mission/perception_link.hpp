@@ -41,6 +41,9 @@ struct PerceptionResult {
   bool obstacle_found = false;
   Vec2 obstacle_v;             // nearest bottom point
   Vec2 obstacle_left_v, obstacle_right_v;  // its bottom points farthest left and right: how far across the way it reaches
+  // Which cue found it, in image pixels: the stereo difference's seeds, the standing outline, the vertical
+  // edges (the maintainer's clue to a detour around nothing; vision/obstacle_detector.hpp).
+  std::int32_t obstacle_seed_px = 0, obstacle_standing_px = 0, obstacle_edge_px = 0;
   bool landmark_found = false;
   Vec2 landmark_v;             // the axis
   double omega_deg = 0, eta = 0, height_m = 0, diameter_m = 0;  // what teaching learns from

@@ -68,10 +68,19 @@ TEST(PerceptionTask, TheCurbColourItLearnedKeepsTheObstacleGrowthOffTheCurb) {
   ASSERT_TRUE(with.obstacle_found);
   EXPECT_NEAR(with.obstacle_v.x, 1.45, 0.1);
   EXPECT_LT(with.obstacle_left_v.y, 0.175 + 0.15) << "reaches toward the curb";
+  // perception.csv's clue to which cue found it: a brown box stands out of the stereo difference.
+  EXPECT_GT(with.obstacle_seed_px, 0);
+  EXPECT_GE(with.obstacle_standing_px, 0);
+  EXPECT_GE(with.obstacle_edge_px, 0);
   // Without the curb's colour the growth takes the curb: the report is not where the box stands.
   ASSERT_TRUE(without.obstacle_found);
   EXPECT_TRUE(std::abs(without.obstacle_v.x - 1.45) > 0.3 || without.obstacle_left_v.y > 0.5)
       << "near (" << without.obstacle_v.x << ", " << without.obstacle_v.y << ") left " << without.obstacle_left_v.y;
+  // The empty street: nothing found, no cue's pixels.
+  mission::PerceptionResult empty;
+  task.process(frame(street, pose), drive, empty, exposure_request_ms);
+  EXPECT_FALSE(empty.obstacle_found);
+  EXPECT_EQ(empty.obstacle_seed_px + empty.obstacle_standing_px + empty.obstacle_edge_px, 0);
 }
 
 }  // namespace
