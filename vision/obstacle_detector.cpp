@@ -546,6 +546,24 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
     };
     keep_off_curb = !(in_hue(res.hue_deg) && res.sat >= curb.s_min);
   }
+  // The obstacle has the curb's colour (a red hydrant by a red curb): its colour cannot keep the growth
+  // off the curb. A face found with its sides already spans the obstacle's bearings, so it grows only
+  // within them (default variant 1015: turned toward the curb, the hydrant's face grew along the curb to
+  // where that enters the corridor, 1.5 m nearer, and the dog stepped around it). Stereo seeds lie on a
+  // top edge that may cover part of the width: those grow as before.
+  bool bound_bearings = false;
+  int psi_lo = 1 << 30, psi_hi = -(1 << 30);
+  if (grow && res.sat >= p.min_growth_s && !p.curb_colour.any_hue && !keep_off_curb && seeds == 0) {
+    for (int r = std::max(box.r0, 0); r <= box.r1; ++r)
+      for (int c = box.c0; c <= box.c1; ++c) {
+        if (!buf.labels[static_cast<std::size_t>(r) * stride + c]) continue;
+        const int psi = rays.psi_q[rays.index(w.col0 + c, w.row0 + r)];
+        psi_lo = std::min(psi_lo, psi), psi_hi = std::max(psi_hi, psi);
+      }
+    const int margin = static_cast<int>(std::lround(100 * p.curb_coloured_margin_deg));
+    psi_lo -= margin, psi_hi += margin;
+    bound_bearings = psi_lo <= psi_hi;
+  }
   if (grow) {
     std::size_t top = 0;
     for (int r = std::max(box.r0, 0); r <= box.r1; ++r)
@@ -562,6 +580,10 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
         if (keep_off_curb) {
           const std::uint8_t* q = img.at(w.col0 + n[1], w.row0 + n[0]);
           if (curb_test.hue_ok(q[0], q[1], q[2]) && curb_test.sat_ok(q[0], q[1], q[2])) continue;
+        }
+        if (bound_bearings) {
+          const int psi = rays.psi_q[rays.index(w.col0 + n[1], w.row0 + n[0])];
+          if (psi < psi_lo || psi > psi_hi) continue;
         }
         buf.labels[j] = 1;
         buf.stack[top++] = static_cast<std::uint32_t>(j);

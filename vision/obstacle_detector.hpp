@@ -96,6 +96,10 @@ struct ObstacleParams {
   // hue, and a box standing before the curb in the image grew into it and was placed at the corridor's
   // edge where the curb crosses it.
   HueSatRange curb_colour{};
+  // ... and when its colour is the curb's, so that the colour cannot tell them apart, a face found with
+  // its sides (no stereo seeds: the standing outline, the vertical edges) grows only within its bearings
+  // and this much beyond.
+  double curb_coloured_margin_deg = 3.0;
   double gray_growth_tol = 0.12;       // ... and a gray one grows by brightness within this fraction of its seeds'
   double gray_growth_margin_deg = 0.5; // ... within its seeds' bearings and this much beyond (0 tol: no growth)
   double min_range_m = 0.3;

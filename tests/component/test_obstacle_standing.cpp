@@ -465,32 +465,33 @@ TEST_F(ObstacleEdges, AGrayBoxWhoseTopEdgeIsInViewIsPlacedAtItsFootBySides) {
 // corridor (the dog turned 10 deg toward it) made the nearest point the corridor's edge (`eval perception
 // --only obstacle` lost 6 brown boxes so on seeds 1 and 2). With the route's curb colour kept out of
 // the growth the box is where it stands; a red box is still grown by its own colour, the curb's.
+// The curb's colour as teaching learns it: 5x5-uniform samples of the street's curb in Mirror A from `pose`.
+bool learn_street_curb(sim::Renderer& renderer, std::vector<std::uint8_t>& rgb, const sim::Scene& s, const sim::Pose2& pose,
+                       vision::HueSatRange& curb_colour) {
+  sim::World world(s);
+  sim::GroundTruth gt;
+  renderer.render(world, pose, 8.0f, 3, rgb, &gt);
+  const auto is_curb = [&](int j) {
+    return gt.mirror[static_cast<std::size_t>(j)] == 1 && gt.object[static_cast<std::size_t>(j)] < world.objects().size() &&
+           world.objects()[gt.object[static_cast<std::size_t>(j)]].cls == sim::ObjectClass::curb;
+  };
+  std::vector<std::uint8_t> sample;
+  for (int r = 2; r < 1198; r += 3)
+    for (int c = 2; c < 1598; c += 3) {
+      bool all = true;
+      for (int dr = -2; dr <= 2 && all; ++dr)
+        for (int dc = -2; dc <= 2 && all; ++dc) all = is_curb((r + dr) * 1600 + c + dc);
+      if (!all) continue;
+      const std::size_t i = 3 * static_cast<std::size_t>(r * 1600 + c);
+      sample.insert(sample.end(), rgb.begin() + static_cast<long>(i), rgb.begin() + static_cast<long>(i) + 3);
+    }
+  return vision::learn_hue_sat(sample, curb_colour) && !curb_colour.any_hue;
+}
+
 TEST_F(ObstacleStanding, ABrownBoxBeforeTheRedCurbIsNotGrownIntoTheCurb) {
   const sim::Pose2 pose{0, 0.05, 10 * std::numbers::pi / 180};
-  // The curb's colour as teaching learns it: 5x5-uniform samples of the curb in Mirror A.
   vision::HueSatRange curb_colour;
-  {
-    sim::Scene s = street();
-    sim::World world(s);
-    sim::GroundTruth gt;
-    renderer_->render(world, pose, 8.0f, 3, rgb_, &gt);
-    const auto is_curb = [&](int j) {
-      return gt.mirror[static_cast<std::size_t>(j)] == 1 && gt.object[static_cast<std::size_t>(j)] < world.objects().size() &&
-             world.objects()[gt.object[static_cast<std::size_t>(j)]].cls == sim::ObjectClass::curb;
-    };
-    std::vector<std::uint8_t> sample;
-    for (int r = 2; r < 1198; r += 3)
-      for (int c = 2; c < 1598; c += 3) {
-        bool all = true;
-        for (int dr = -2; dr <= 2 && all; ++dr)
-          for (int dc = -2; dc <= 2 && all; ++dc) all = is_curb((r + dr) * 1600 + c + dc);
-        if (!all) continue;
-        const std::size_t i = 3 * static_cast<std::size_t>(r * 1600 + c);
-        sample.insert(sample.end(), rgb_.begin() + static_cast<long>(i), rgb_.begin() + static_cast<long>(i) + 3);
-      }
-    ASSERT_TRUE(vision::learn_hue_sat(sample, curb_colour));
-    ASSERT_FALSE(curb_colour.any_hue);
-  }
+  ASSERT_TRUE(learn_street_curb(*renderer_, rgb_, street(), pose, curb_colour));
   int misplaced_without = 0;
   for (const double ahead_m : {1.2, 1.45, 1.7}) {
     sim::Scene s = street();
@@ -528,6 +529,53 @@ TEST_F(ObstacleStanding, ABrownBoxBeforeTheRedCurbIsNotGrownIntoTheCurb) {
     EXPECT_EQ(with.area, without.area);
     EXPECT_EQ(with.nearest_v, without.nearest_v);
   }
+}
+
+// A red hydrant by the red curb, seen ahead while the dog is turned toward the curb (back from a
+// detour): its colour is the curb's, so the colour cannot keep the hue growth off the curb, and from a
+// face the vertical edges found the growth ran along the curb to where it enters the corridor (default
+// variant 1015 so reported it 1.5 m nearer and reaching the corridor's edge, and stepped around
+// nothing). A face found with its sides grows only within its bearings and 3 deg beyond.
+TEST_F(ObstacleStanding, ARedHydrantByTheRedCurbIsNotGrownAlongTheCurb) {
+  vision::HueSatRange curb_colour;
+  ASSERT_TRUE(learn_street_curb(*renderer_, rgb_, street(), {0, 0, 0}, curb_colour));
+  int faces = 0, along_without = 0;
+  for (const double ahead_m : {2.3, 2.6, 2.9})
+    for (const double sun_az_deg : {150.0, 60.0}) {
+      sim::Scene s = street();
+      s.light.sun_azimuth_deg = sun_az_deg;
+      const double hx = 3.0, hy = 0.72, r_m = 0.125;  // 0.28 m inside the curb, as in the default scene
+      s.hydrants.push_back({{hx, hy}});
+      // Turned toward the curb so that the hydrant is straight ahead at ahead_m (its axis).
+      const double th = std::asin((hy - (-0.1)) / ahead_m);
+      const sim::Pose2 pose{hx - ahead_m * std::cos(th), -0.1, th};
+      sim::World world(s);
+      renderer_->render(world, pose, 8.0f, 5, rgb_);
+      const vision::RgbView img{rgb_.data(), 1600, 1200, 4800};
+      vision::ObstacleParams p;
+      p.curb_colour = curb_colour;
+      long allocations = -1;
+      const vision::ObstacleResult r = run(img, p, &allocations);
+      EXPECT_EQ(allocations, 0);
+      vision::ObstacleParams unbounded = p;
+      unbounded.curb_coloured_margin_deg = 180;
+      const vision::ObstacleResult u = run(img, unbounded);
+      std::printf("%.1f m, sun %.0f deg: found %d seeds %d standing %d edge %d near (%.2f, %.2f) left %.2f right %.2f; unbounded near (%.2f, %.2f) left %.2f\n",
+                  ahead_m, sun_az_deg, r.status.found, r.seed_area, r.standing_area, r.edge_area, r.nearest_v.x(), r.nearest_v.y(), r.left_v.y(),
+                  r.right_v.y(), u.nearest_v.x(), u.nearest_v.y(), u.left_v.y());
+      if (!r.status.found) continue;
+      faces += r.seed_area == 0;
+      // Where it stands: its near face ahead_m - r_m ahead; across, its body within 8 cm on each side and
+      // not on along the curb (the 3 deg take in the curb just behind it on the curb's side: up to 0.28 m).
+      EXPECT_NEAR(r.nearest_v.x(), ahead_m - r_m, 0.15) << ahead_m << " m, sun " << sun_az_deg;
+      EXPECT_LT(r.left_v.y(), r_m + 0.2) << ahead_m << " m, sun " << sun_az_deg << ": reaches along the curb";
+      EXPECT_GT(r.left_v.y(), r_m - 0.08) << ahead_m << " m, sun " << sun_az_deg;
+      EXPECT_LT(r.right_v.y(), -r_m + 0.08) << ahead_m << " m, sun " << sun_az_deg;
+      EXPECT_GT(r.right_v.y(), -r_m - 0.12) << ahead_m << " m, sun " << sun_az_deg;
+      along_without += u.status.found && (u.nearest_v.x() < ahead_m - r_m - 0.3 || u.left_v.y() > 0.5);
+    }
+  ASSERT_GT(faces, 0) << "no hydrant found by a face without stereo seeds: the test does not reach the bound";
+  EXPECT_GT(along_without, 0) << "unbounded, no growth ran along the curb: the test does not show what the bound is for";
 }
 
 }  // namespace
