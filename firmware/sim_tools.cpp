@@ -169,7 +169,7 @@ void add_board_tools(CLI::App& app, std::vector<std::pair<CLI::App*, CommandFn>>
     auto variant = std::make_shared<std::uint64_t>(0);
     CLI::App* sub = app.add_subcommand("check-scene", "sim: validate a scene file and print what it holds");
     sub->add_option("scene", *path, "scene name or path")->required();
-    sub->add_option("--variant", *variant, "the seeded variation of it (as run --variant): also list its boxes");
+    sub->add_option("--variant", *variant, "the seeded variation of it (as run --variant): also list its boxes and landmarks");
     out.emplace_back(sub, [path, variant]() {
       sim::Scene s = sim::load_scene(sim::resolve_scene_path(*path));
       if (*variant) sim::vary_scene(s, *variant);
@@ -179,6 +179,11 @@ void add_board_tools(CLI::App& app, std::vector<std::pair<CLI::App*, CommandFn>>
       for (const sim::Box& b : s.boxes)
         std::printf("box at (%.3f, %.3f) m, %.2f x %.2f m, %.2f m tall, yaw %.1f deg\n", b.pos_gcs.x, b.pos_gcs.y, b.length_m, b.width_m, b.height_m,
                     b.yaw_rad * 180 / M_PI);
+      // Where the variant moved the landmarks (the truth a landmark fix is measured against).
+      if (*variant) {
+        for (const sim::Hydrant& h : s.hydrants) std::printf("hydrant at (%.3f, %.3f) m\n", h.pos_gcs.x, h.pos_gcs.y);
+        for (const sim::LightPole& l : s.poles) std::printf("light pole at (%.3f, %.3f) m, %.2f m across\n", l.pos_gcs.x, l.pos_gcs.y, l.diameter_m);
+      }
       std::printf("%s: ok: route %.1f m, %zu hydrants, %zu light poles, %zu sewer covers, %zu boxes, %zu bins, %zu pedestrians, "
                   "%zu trees, %zu walls, %zu markings, %zu markers, %zu clouds; %zu primitives\n",
                   s.source_path.c_str(), w.route_length_m(), s.hydrants.size(), s.poles.size(), s.sewers.size(), s.boxes.size(), s.bins.size(),
