@@ -1,5 +1,6 @@
 gd_test(sil_sim_run sil test_sim_run.cpp)
 add_dependencies(sil_sim_run guidedog)
+target_link_libraries(sil_sim_run PRIVATE gd_sim)
 gd_test(sil_pano_calibrate sil test_pano_calibrate_cli.cpp)
 add_dependencies(sil_pano_calibrate guidedog)
 target_link_libraries(sil_pano_calibrate PRIVATE gd_sim)

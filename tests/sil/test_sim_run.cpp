@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include "../test_files.hpp"
+#include "scene.hpp"
+#include "scene_variant.hpp"
 
 #include <cmath>
 #include <cstdlib>
@@ -132,3 +134,35 @@ TEST(SimRun, TheStopButtonStopsTheDogAtOnceAndTheRunEndsInASafeStop) {
 }
 
 }  // namespace
+
+// check-scene --variant prints where the variant put the boxes, hydrants and light poles: the same
+// places the simulator's own variation gives (in-process, the peer), each to the millimetre printed.
+TEST(SimRun, CheckSceneListsTheVariantsBoxesAndLandmarksWhereTheSimulatorPutsThem) {
+  namespace fs = std::filesystem;
+  const fs::path out = gd::test::temp_path("gd_sil_check_scene.txt");
+  const std::string cmd = std::string(GUIDEDOG_BINARY_DIR) + "/firmware/guidedog check-scene stress --variant 1006 > " + out.string() + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const std::string text = gd::test::slurp(out.string());
+  gd::sim::Scene s = gd::sim::load_scene(gd::sim::resolve_scene_path("stress"));
+  gd::sim::vary_scene(s, 1006);
+  const auto count = [&](const std::string& what) {
+    std::size_t n = 0;
+    for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count("\nhydrant at "), s.hydrants.size());
+  EXPECT_EQ(count("light pole at "), s.poles.size());
+  char line[96];
+  for (const auto& h : s.hydrants) {
+    std::snprintf(line, sizeof line, "hydrant at (%.3f, %.3f) m", h.pos_gcs.x, h.pos_gcs.y);
+    EXPECT_NE(text.find(line), std::string::npos) << line << "\n" << text;
+  }
+  for (const auto& p : s.poles) {
+    std::snprintf(line, sizeof line, "light pole at (%.3f, %.3f) m", p.pos_gcs.x, p.pos_gcs.y);
+    EXPECT_NE(text.find(line), std::string::npos) << line << "\n" << text;
+  }
+  // The variant moved them: not the scene file's places.
+  const gd::sim::Scene plain = gd::sim::load_scene(gd::sim::resolve_scene_path("stress"));
+  std::snprintf(line, sizeof line, "light pole at (%.3f, %.3f) m", plain.poles[0].pos_gcs.x, plain.poles[0].pos_gcs.y);
+  EXPECT_EQ(text.find(line), std::string::npos) << "the variant left the first pole where the scene file has it";
+}
