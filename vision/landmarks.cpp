@@ -119,7 +119,7 @@ Boundaries pole_boundaries(const RgbView& img, const VehicleRayTable& rays, Mirr
       if (std::abs(peaks[k].bin - b) < 0.5) { inner_sign = peaks[k].sign; inner_votes = peaks[k].votes; }
     for (int k = 0; k < np; ++k) {
       const double d = (peaks[k].bin - b) * dir;
-      if (d <= 1.5 || d * bin > 1.0 * kPi / 180 || peaks[k].sign == inner_sign || peaks[k].votes < 0.25 * inner_votes) continue;
+      if (d <= 1.5 || d * bin > p.rim_reach_deg * kPi / 180 || peaks[k].sign == inner_sign || peaks[k].votes < 0.25 * inner_votes) continue;
       if (best_k < 0 || std::abs(peaks[k].bin - b) < std::abs(peaks[best_k].bin - b)) best_k = k;
     }
     if (best_k < 0) return false;

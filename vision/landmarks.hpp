@@ -18,6 +18,10 @@ struct PoleParams {
   int canny_low = 40, canny_high = 100;
   int min_votes = 25;                // per boundary line
   double bin_deg = 0.05;
+  // A boundary's outer partner (a sunlit rim's or a shading edge's silhouette) is looked for this far
+  // outward: 1 deg missed the silhouette 1.25 deg out in Mirror B of a pole 1.6 m away in low sun, and
+  // the pole was put 0.21 m too far with a diameter the check passed (default variant 1015).
+  double rim_reach_deg = 1.5;
 };
 struct PoleResult {
   DetectionStatus status;
