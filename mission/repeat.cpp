@@ -16,6 +16,7 @@ double dot(const Vec2& a, const Vec2& b) { return a.x * b.x + a.y * b.y; }
 Vec2 sub(const Vec2& a, const Vec2& b) { return {a.x - b.x, a.y - b.y}; }
 Vec2 add_scaled(const Vec2& a, const Vec2& d, double s) { return {a.x + d.x * s, a.y + d.y * s}; }
 double norm(const Vec2& a) { return std::hypot(a.x, a.y); }
+double bearing(const Vec2& from, const Vec2& to) { return std::atan2(to.y - from.y, to.x - from.x); }
 bool is_vehicle_pose(NodeType t) { return static_cast<int>(t) <= static_cast<int>(NodeType::localization); }
 }  // namespace
 
@@ -1161,7 +1162,15 @@ MissionTick Repeat::step(std::int64_t now_ms, const Pose2& odometry, const Perce
       static constexpr double kLook[] = {0.0, 10 * kDeg, -10 * kDeg, 20 * kDeg, -20 * kDeg};
       bool done = false, retry = false;
       if (turning_) {
-        const double look = wrap_angle(w.heading_rad + kLook[std::min<std::size_t>(static_cast<std::size_t>(retry_), 4)]);
+        // Aimed so that the landmark lies where the trainer saw it from the look-from point (its bearing
+        // off the taught heading), from wherever the dog stands: the taught heading itself at that point,
+        // but a look from elsewhere (the end of a detour around something at the look-from point) with
+        // the taught heading put stress variant 1006's hydrant 74 deg off it, beside the dog, and every
+        // turned look missed it.
+        const Vec2 lm_pos = pos_of(lm.pose);
+        const double taught_off = wrap_angle(bearing(w.pos, lm_pos) - w.heading_rad);
+        const double aim = cfg_.aim_looks && norm(sub(lm_pos, pos_of(est))) > 0.3 ? wrap_angle(bearing(pos_of(est), lm_pos) - taught_off) : w.heading_rad;
+        const double look = wrap_angle(aim + kLook[std::min<std::size_t>(static_cast<std::size_t>(retry_), 4)]);
         const double err = wrap_angle(look - est.heading_rad);
         if (std::abs(err) < 1.5 * kDeg) {
           turning_ = false;

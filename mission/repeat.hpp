@@ -53,6 +53,9 @@ struct RepeatConfig {
   // first, before a detour takes the dog past the point (from beyond it the landmark is out of the
   // learned view).
   double look_early_m = 0.75;
+  // A landmark look is aimed so that the landmark lies as far off the heading as the trainer saw it from
+  // the look-from point, wherever the dog stands (false: the taught heading, as before session 22).
+  bool aim_looks = true;
   int blocked_wait_ms = 3000;        // blocked: wait, then look again
   // A sighting in the way is confirmed by a second frame (standing meanwhile) before a detour is planned:
   // what moved between the two faster than this is a person or a vehicle, and the dog waits for it to

@@ -391,6 +391,7 @@ TEST(Repeat, SomethingInTheWayJustBeforeALandmarksLookFromPointIsLookedPastFirst
     SCOPED_TRACE(early_m);
     RepeatConfig cfg;
     cfg.look_early_m = early_m;
+    cfg.aim_looks = false;  // the look from past the box with the taught heading (the next test aims it)
     const Route route = straight_route();
     Repeat rep(cfg);
     start(rep, route);
@@ -405,6 +406,32 @@ TEST(Repeat, SomethingInTheWayJustBeforeALandmarksLookFromPointIsLookedPastFirst
     EXPECT_GT(t.min_box_clear, 0.19 + 0.05);
     EXPECT_EQ(rep.stats().landmark_fixes, early_m > 0 ? 1 : 0);
     EXPECT_EQ(rep.stats().landmarks_missed, early_m > 0 ? 0 : 1);
+  }
+}
+
+// The look from past a detour (the look-from point lay on it, and the look did not come early) with the
+// taught heading: the hydrant lies far off it, beside the dog, outside every turned look (stress variant
+// 1006 so missed its hydrant at 74 deg). Aimed so that the hydrant lies where the trainer saw it, the
+// look finds it and fixes the position.
+TEST(Repeat, ALookFromPastADetourIsAimedWhereTheTrainerSawTheLandmark) {
+  for (const bool aim : {true, false}) {
+    SCOPED_TRACE(aim);
+    RepeatConfig cfg;
+    cfg.look_early_m = 0;
+    cfg.aim_looks = aim;
+    const Route route = straight_route();
+    Repeat rep(cfg);
+    start(rep, route);
+    Truth t;
+    t.landmark_range_m = 2.8;
+    t.landmark_half_view_rad = 20 * kPi / 180;
+    t.box = true;
+    t.box_c = {9.9, 0.0};
+    const RunResult r = drive(rep, t);
+    ASSERT_TRUE(r.arrived);
+    EXPECT_EQ(rep.stats().obstacles_avoided, 1);
+    EXPECT_EQ(rep.stats().landmark_fixes, aim ? 1 : 0);
+    EXPECT_EQ(rep.stats().landmarks_missed, aim ? 0 : 1);
   }
 }
 
