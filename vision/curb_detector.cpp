@@ -319,8 +319,6 @@ CurbResult detect_curb(const RgbView& img, const CurbGrid& g, const CurbParams& 
   // gray one is less (vary S_max).
   const bool vary_max = p.color.any_hue;
   const float learned = vary_max ? p.color.s_max : p.color.s_min;
-  bool any = false;
-  double best_rms = 1e9;
   Reason why = Reason::too_few_points;
   const int steps = std::max(1, p.steps);
   // A colourful curb is looked for below its learned S_max first, then, while no line holds most of the
@@ -333,8 +331,12 @@ CurbResult detect_curb(const RgbView& img, const CurbGrid& g, const CurbParams& 
   // a line 1.86 m out beside the true one at 1.43 m).
   constexpr int kUpperLevels = 4;
   constexpr float kUpperStep = 0.1f;
-  int best_inliers = 0;
   const int levels = vary_max ? 1 : kUpperLevels;
+  s.start_col.fill(0);
+  for (int look = 0;; ++look) {
+  bool any = false;
+  double best_rms = 1e9;
+  int best_inliers = 0;
   for (int k = 0; k < levels * steps; ++k) {
     const int ks = k % steps, level = k / steps;
     if (ks == 0 && level > 0 && 2 * best_inliers >= rows) break;
@@ -350,7 +352,7 @@ CurbResult detect_curb(const RgbView& img, const CurbGrid& g, const CurbParams& 
       const std::uint8_t* row = s.s8.data() + static_cast<std::size_t>(r) * CurbGrid::kCols;
       const std::uint8_t* irow = s.i8.data() + static_cast<std::size_t>(r) * CurbGrid::kCols;
       int runlen = 0;
-      for (int c = 0; c < cols; ++c) {
+      for (int c = s.start_col[static_cast<std::size_t>(r)]; c < cols; ++c) {
         if (g.pixel(r, c) < 0) { runlen = 0; continue; }
         const bool in = row[c] >= lo && row[c] <= hi;
         runlen = in ? runlen + 1 : 0;
@@ -393,8 +395,38 @@ CurbResult detect_curb(const RgbView& img, const CurbGrid& g, const CurbParams& 
       s.best_row_lat = s.row_lat;
     }
   }
-  if (!any) { res.status = DetectionStatus::fail(why); return res; }
-  if (p.color.any_hue && p.step_min_share > 0 && !check_gray_height(img, g, p, s, res)) { res.status = DetectionStatus::fail(Reason::too_few_points); return res; }
+  // Beyond a refused flat line nothing fits: still no curb (a gap), not a bad line.
+  if (!any) { res.status = DetectionStatus::fail(look > 0 ? Reason::too_few_points : why); return res; }
+  if (!p.color.any_hue || p.step_min_share <= 0 || check_gray_height(img, g, p, s, res)) break;
+  // Refused as flat. Its rows are scanned again from where their gray run ends (the far side of a
+  // shadow band, the sidewalk again): a curb beyond is found there; through a gap the run reaches the
+  // window's end and the row has nothing more.
+  const int hi = std::max(1, static_cast<int>(std::lround(res.s_bound * 255)));
+  int moved = 0;
+  for (int r = 0; r < rows && look < p.looks_beyond_flat; ++r) {
+    const float lat = s.best_row_lat[static_cast<std::size_t>(r)];
+    const double x = g.spec().x0_m + r * g.spec().dx_m;
+    // Only beyond the refused line: a row off it is not looked at again (what it held was no better).
+    if (!(std::abs(lat - (res.slope * x + res.offset_m)) <= p.inlier_m)) { s.start_col[static_cast<std::size_t>(r)] = static_cast<std::int16_t>(cols); continue; }
+    int c = static_cast<int>(std::lround((lat - g.spec().lat0_m) / g.spec().dlat_m + 0.5));
+    const std::uint8_t* row = s.s8.data() + static_cast<std::size_t>(r) * CurbGrid::kCols;
+    const std::uint8_t* irow = s.i8.data() + static_cast<std::size_t>(r) * CurbGrid::kCols;
+    // The same surface in the same light: gray, and from 5 samples in (past a shadow's penumbra, which
+    // the sample means blur over a few cm) within a fifth of the brightness there. A shadowed sidewalk
+    // ends at the curb's face (darker, or its sunlit top brighter) even when both read gray.
+    const int c_ref = c + 5;
+    int i_ref = -1;
+    for (; c < cols && g.pixel(r, c) >= 0 && row[c] >= 1 && row[c] <= hi; ++c) {
+      if (c == c_ref) i_ref = irow[c];
+      if (i_ref >= 0 && 5 * std::abs(irow[c] - i_ref) > i_ref) break;
+    }
+    s.start_col[static_cast<std::size_t>(r)] = static_cast<std::int16_t>(std::min(c, cols));
+    ++moved;
+  }
+  if (moved < p.min_points) { res.status = DetectionStatus::fail(Reason::too_few_points); return res; }
+  ++res.flat_refused;
+  res.step_share = -1;
+  }
   // Back to the vehicle frame: y = side * (a x + b).
   res.heading_rad = std::atan(g.spec().side * res.slope);
   res.distance_m = std::abs(res.offset_m) / std::sqrt(1 + res.slope * res.slope);

@@ -73,6 +73,10 @@ struct CurbParams {
   // medians of 5 rows either side) is two things: beside a gap's end, the gap's sidewalk edge and the
   // curb 0.15 m nearer. Each stretch is then fitted and height-checked alone, the longest first.
   double boundary_jump_m = 0.08;
+  // A gray curb's line refused by the height check is often a flat one nearer than the curb (a shadow
+  // band's edge on the sidewalk reads gray too): its rows are scanned again beyond the end of their gray
+  // run, at most this many times. Through a gap the gray runs on to the window's end: nothing beyond.
+  int looks_beyond_flat = 2;
 };
 
 struct CurbResult {
@@ -84,6 +88,7 @@ struct CurbResult {
   int points = 0, inliers = 0;
   float s_bound = 0;        // the separating saturation bound chosen
   float step_share = -1;    // gray curb: share of rows where the mirrors see a step beyond the line (-1: not checked)
+  int flat_refused = 0;     // gray curb: flat lines refused nearer than the one returned (looks_beyond_flat)
 };
 
 // Scratch: per-sample saturation bytes of one frame.
@@ -94,6 +99,8 @@ struct CurbScratch {
   // Per grid row, the boundary's lateral position at the level being scanned and at the best fit's
   // (NaN: none in that row): the gray curb's height check reads only the rows of the line it checks.
   std::array<float, CurbGrid::kRows> row_lat{}, best_row_lat{};
+  // Per grid row, the first column scanned (beyond a refused flat line's gray run; 0 at first).
+  std::array<std::int16_t, CurbGrid::kRows> start_col{};
 };
 
 CurbResult detect_curb(const RgbView& img, const CurbGrid& grid, const CurbParams& p, CurbScratch& scratch);

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -325,6 +326,45 @@ TEST_F(GrayCurb, TheGapsFlatEdgeBeforeAndInADrivewayIsNoCurb) {
                   r.status.found, r.distance_m, r.step_share, off.status.found, off.distance_m);
     }
   EXPECT_GT(taken_without, 0) << "of " << cases << " cases none needs the flat-ground tests: the test does not show what it is for";
+}
+
+// A building across the road, its shadow over the road, the curb and the sidewalk up to a line 0.3-0.5 m
+// inside the curb (the evaluation's shadow bands, seed 2: three of its 67 gray curbs lost so), exposed for
+// the shade (the sunlit sidewalk clips: no colour there). The shadowed sidewalk reads gray too, so the first gray run of each row is the shadow's edge, a flat line
+// the height check refuses; the curb lies beyond it. Its rows are scanned again from where the shadowed
+// sidewalk ends (its brightness changes at the curb's face): the curb where it is, or no curb; with no
+// look beyond (looks_beyond_flat 0), no curb in some of the cases.
+TEST_F(GrayCurb, AShadowsEdgeNearerThanTheCurbIsLookedPast) {
+  vision::CurbParams cp = learned();
+  const int looks = cp.looks_beyond_flat;
+  int found = 0, found_without = 0, cases = 0;
+  for (double edge_inside_m : {0.3, 0.4, 0.5})
+    for (double heading_deg : {0.0, 4.0, -4.0}) {
+      sim::Scene s = gray_scene(false);
+      // Wall 4 m out (across the road), 3 m tall, the sun beyond it: the shadow reaches y = 4 - 3 / tan(e).
+      s.walls.push_back({{-20, 4.0}, {20, 4.0}, 3.0});
+      s.light.sun_azimuth_deg = 90;
+      s.light.sun_elevation_deg = std::atan(3.0 / (3.0 + edge_inside_m)) * 180 / std::numbers::pi;
+      sim::World world(s);
+      const double h = heading_deg * std::numbers::pi / 180;
+      renderer_->render(world, {0, 0, h}, 25.0f, 6, rgb_);
+      const vision::RgbView img{rgb_.data(), 1600, 1200, 4800};
+      cp.looks_beyond_flat = looks;
+      const vision::CurbResult r = vision::detect_curb(img, *grid_, cp, *scratch_);
+      if (r.status.found) {
+        EXPECT_NEAR(r.distance_m, 1.0, 0.05) << "shadow edge " << edge_inside_m << " m inside, heading " << heading_deg << " deg: step share " << r.step_share;
+        EXPECT_NEAR(r.heading_rad, -h, 0.02);
+      }
+      found += r.status.found;
+      cp.looks_beyond_flat = 0;
+      const vision::CurbResult off = vision::detect_curb(img, *grid_, cp, *scratch_);
+      found_without += off.status.found && std::abs(off.distance_m - 1.0) < 0.05;
+      ++cases;
+      std::printf("shadow edge %.1f m inside the curb, heading %+.0f deg: found %d at %.3f m (step share %.2f, %d flat refused); with no look beyond %d at %.3f m\n",
+                  edge_inside_m, heading_deg, r.status.found, r.distance_m, r.step_share, r.flat_refused, off.status.found, off.distance_m);
+    }
+  EXPECT_GT(found, found_without) << "of " << cases << " cases the look beyond finds no more curbs: the test does not show what it is for";
+  EXPECT_GE(found, cases * 2 / 3);
 }
 
 }  // namespace
