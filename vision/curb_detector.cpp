@@ -332,100 +332,102 @@ CurbResult detect_curb(const RgbView& img, const CurbGrid& g, const CurbParams& 
   constexpr int kUpperLevels = 4;
   constexpr float kUpperStep = 0.1f;
   const int levels = vary_max ? 1 : kUpperLevels;
+  // Each look runs the levels over the rows from their start column; a gray line the height check
+  // refuses is looked past (at its end), at most looks_beyond_flat times.
   s.start_col.fill(0);
   for (int look = 0;; ++look) {
-  bool any = false;
-  double best_rms = 1e9;
-  int best_inliers = 0;
-  for (int k = 0; k < levels * steps; ++k) {
-    const int ks = k % steps, level = k / steps;
-    if (ks == 0 && level > 0 && 2 * best_inliers >= rows) break;
-    const float f = steps == 1 ? 1.0f : (1.0f - p.s_spread) + 2.0f * p.s_spread * static_cast<float>(ks) / static_cast<float>(steps - 1);
-    const float bound = std::clamp(learned * f, 0.0f, 1.0f);
-    const int lo = vary_max ? 1 : std::max(1, static_cast<int>(std::lround(bound * 255)));
-    const float upper = level + 1 < kUpperLevels ? std::min(1.0f, p.color.s_max + kUpperStep * static_cast<float>(level)) : 1.0f;
-    const int hi = vary_max ? std::max(1, static_cast<int>(std::lround(bound * 255))) : static_cast<int>(std::lround(upper * 255));
-    if (hi < lo) continue;
-    int n = 0;
-    s.row_lat.fill(std::numeric_limits<float>::quiet_NaN());
-    for (int r = 0; r < rows; ++r) {
-      const std::uint8_t* row = s.s8.data() + static_cast<std::size_t>(r) * CurbGrid::kCols;
-      const std::uint8_t* irow = s.i8.data() + static_cast<std::size_t>(r) * CurbGrid::kCols;
-      int runlen = 0;
-      for (int c = s.start_col[static_cast<std::size_t>(r)]; c < cols; ++c) {
-        if (g.pixel(r, c) < 0) { runlen = 0; continue; }
-        const bool in = row[c] >= lo && row[c] <= hi;
-        runlen = in ? runlen + 1 : 0;
-        if (runlen == p.run) {
-          const int c0 = c - p.run + 1;
-          if (c0 == 0) break;  // curb colour from the first sample on: the dog's side is not sidewalk here
-          if (p.intensity_ratio_max < 1e8f) {
-            // Brightness over the sidewalk just inside; not a curb (the road through a gap): scan on.
-            int side = 0, curb = 0, ns = 0;
-            for (int q = std::max(0, c0 - 4); q < c0 - 1; ++q) { side += irow[q]; ++ns; }
-            for (int q = c0; q <= c; ++q) curb += irow[q];
-            const float ratio = ns && side > 0 ? (static_cast<float>(curb) / static_cast<float>(p.run)) / (static_cast<float>(side) / static_cast<float>(ns)) : 0.0f;
-            if (ratio < p.intensity_ratio_min || ratio > p.intensity_ratio_max) { runlen = 0; continue; }
+    bool any = false;
+    double best_rms = 1e9;
+    int best_inliers = 0;
+    for (int k = 0; k < levels * steps; ++k) {
+      const int ks = k % steps, level = k / steps;
+      if (ks == 0 && level > 0 && 2 * best_inliers >= rows) break;
+      const float f = steps == 1 ? 1.0f : (1.0f - p.s_spread) + 2.0f * p.s_spread * static_cast<float>(ks) / static_cast<float>(steps - 1);
+      const float bound = std::clamp(learned * f, 0.0f, 1.0f);
+      const int lo = vary_max ? 1 : std::max(1, static_cast<int>(std::lround(bound * 255)));
+      const float upper = level + 1 < kUpperLevels ? std::min(1.0f, p.color.s_max + kUpperStep * static_cast<float>(level)) : 1.0f;
+      const int hi = vary_max ? std::max(1, static_cast<int>(std::lround(bound * 255))) : static_cast<int>(std::lround(upper * 255));
+      if (hi < lo) continue;
+      int n = 0;
+      s.row_lat.fill(std::numeric_limits<float>::quiet_NaN());
+      for (int r = 0; r < rows; ++r) {
+        const std::uint8_t* row = s.s8.data() + static_cast<std::size_t>(r) * CurbGrid::kCols;
+        const std::uint8_t* irow = s.i8.data() + static_cast<std::size_t>(r) * CurbGrid::kCols;
+        int runlen = 0;
+        for (int c = s.start_col[static_cast<std::size_t>(r)]; c < cols; ++c) {
+          if (g.pixel(r, c) < 0) { runlen = 0; continue; }
+          const bool in = row[c] >= lo && row[c] <= hi;
+          runlen = in ? runlen + 1 : 0;
+          if (runlen == p.run) {
+            const int c0 = c - p.run + 1;
+            if (c0 == 0) break;  // curb colour from the first sample on: the dog's side is not sidewalk here
+            if (p.intensity_ratio_max < 1e8f) {
+              // Brightness over the sidewalk just inside; not a curb (the road through a gap): scan on.
+              int side = 0, curb = 0, ns = 0;
+              for (int q = std::max(0, c0 - 4); q < c0 - 1; ++q) { side += irow[q]; ++ns; }
+              for (int q = c0; q <= c; ++q) curb += irow[q];
+              const float ratio = ns && side > 0 ? (static_cast<float>(curb) / static_cast<float>(p.run)) / (static_cast<float>(side) / static_cast<float>(ns)) : 0.0f;
+              if (ratio < p.intensity_ratio_min || ratio > p.intensity_ratio_max) { runlen = 0; continue; }
+            }
+            s.px[n] = static_cast<float>(g.spec().x0_m + r * g.spec().dx_m);
+            s.py[n] = static_cast<float>(g.spec().lat0_m + (c0 - 0.5) * g.spec().dlat_m);
+            s.row_lat[static_cast<std::size_t>(r)] = s.py[n];
+            ++n;
+            break;
           }
-          s.px[n] = static_cast<float>(g.spec().x0_m + r * g.spec().dx_m);
-          s.py[n] = static_cast<float>(g.spec().lat0_m + (c0 - 0.5) * g.spec().dlat_m);
-          s.row_lat[static_cast<std::size_t>(r)] = s.py[n];
-          ++n;
-          break;
         }
       }
+      if (n < p.min_points) continue;
+      double a = 0, b = 0, rms = 0, span = 0;
+      int inl = 0;
+      if (!fit_line(s.px.data(), s.py.data(), n, p.inlier_m, p.min_distance_m, a, b, rms, inl, span)) continue;
+      if (inl < p.min_points || span < p.min_span_m || inl < n / 3) { why = Reason::ambiguous; continue; }
+      // Rank by fitting error, penalized by the share of rows that are not inliers.
+      const double score = rms + 0.02 * (1.0 - static_cast<double>(inl) / rows);
+      if (score < best_rms) {
+        best_rms = score;
+        any = true;
+        res.slope = a;
+        res.offset_m = b;
+        res.rms_m = rms;
+        res.points = n;
+        res.inliers = inl;
+        res.s_bound = bound;
+        best_inliers = inl;
+        s.best_row_lat = s.row_lat;
+      }
     }
-    if (n < p.min_points) continue;
-    double a = 0, b = 0, rms = 0, span = 0;
-    int inl = 0;
-    if (!fit_line(s.px.data(), s.py.data(), n, p.inlier_m, p.min_distance_m, a, b, rms, inl, span)) continue;
-    if (inl < p.min_points || span < p.min_span_m || inl < n / 3) { why = Reason::ambiguous; continue; }
-    // Rank by fitting error, penalized by the share of rows that are not inliers.
-    const double score = rms + 0.02 * (1.0 - static_cast<double>(inl) / rows);
-    if (score < best_rms) {
-      best_rms = score;
-      any = true;
-      res.slope = a;
-      res.offset_m = b;
-      res.rms_m = rms;
-      res.points = n;
-      res.inliers = inl;
-      res.s_bound = bound;
-      best_inliers = inl;
-      s.best_row_lat = s.row_lat;
+    // Beyond a refused flat line nothing fits: still no curb (a gap), not a bad line.
+    if (!any) { res.status = DetectionStatus::fail(look > 0 ? Reason::too_few_points : why); return res; }
+    if (!p.color.any_hue || p.step_min_share <= 0 || check_gray_height(img, g, p, s, res)) break;
+    // Refused as flat. Its rows are scanned again from where their gray run ends (the far side of a
+    // shadow band, the sidewalk again): a curb beyond is found there; through a gap the run reaches the
+    // window's end and the row has nothing more.
+    const int hi = std::max(1, static_cast<int>(std::lround(res.s_bound * 255)));
+    int moved = 0;
+    for (int r = 0; r < rows && look < p.looks_beyond_flat; ++r) {
+      const float lat = s.best_row_lat[static_cast<std::size_t>(r)];
+      const double x = g.spec().x0_m + r * g.spec().dx_m;
+      // Only beyond the refused line: a row off it is not looked at again (what it held was no better).
+      if (!(std::abs(lat - (res.slope * x + res.offset_m)) <= p.inlier_m)) { s.start_col[static_cast<std::size_t>(r)] = static_cast<std::int16_t>(cols); continue; }
+      int c = static_cast<int>(std::lround((lat - g.spec().lat0_m) / g.spec().dlat_m + 0.5));
+      const std::uint8_t* row = s.s8.data() + static_cast<std::size_t>(r) * CurbGrid::kCols;
+      const std::uint8_t* irow = s.i8.data() + static_cast<std::size_t>(r) * CurbGrid::kCols;
+      // The same surface in the same light: gray, and from 5 samples in (past a shadow's penumbra, which
+      // the sample means blur over a few cm) within a fifth of the brightness there. A shadowed sidewalk
+      // ends at the curb's face (darker, or its sunlit top brighter) even when both read gray.
+      const int c_ref = c + 5;
+      int i_ref = -1;
+      for (; c < cols && g.pixel(r, c) >= 0 && row[c] >= 1 && row[c] <= hi; ++c) {
+        if (c == c_ref) i_ref = irow[c];
+        if (i_ref >= 0 && 5 * std::abs(irow[c] - i_ref) > i_ref) break;
+      }
+      s.start_col[static_cast<std::size_t>(r)] = static_cast<std::int16_t>(std::min(c, cols));
+      ++moved;
     }
-  }
-  // Beyond a refused flat line nothing fits: still no curb (a gap), not a bad line.
-  if (!any) { res.status = DetectionStatus::fail(look > 0 ? Reason::too_few_points : why); return res; }
-  if (!p.color.any_hue || p.step_min_share <= 0 || check_gray_height(img, g, p, s, res)) break;
-  // Refused as flat. Its rows are scanned again from where their gray run ends (the far side of a
-  // shadow band, the sidewalk again): a curb beyond is found there; through a gap the run reaches the
-  // window's end and the row has nothing more.
-  const int hi = std::max(1, static_cast<int>(std::lround(res.s_bound * 255)));
-  int moved = 0;
-  for (int r = 0; r < rows && look < p.looks_beyond_flat; ++r) {
-    const float lat = s.best_row_lat[static_cast<std::size_t>(r)];
-    const double x = g.spec().x0_m + r * g.spec().dx_m;
-    // Only beyond the refused line: a row off it is not looked at again (what it held was no better).
-    if (!(std::abs(lat - (res.slope * x + res.offset_m)) <= p.inlier_m)) { s.start_col[static_cast<std::size_t>(r)] = static_cast<std::int16_t>(cols); continue; }
-    int c = static_cast<int>(std::lround((lat - g.spec().lat0_m) / g.spec().dlat_m + 0.5));
-    const std::uint8_t* row = s.s8.data() + static_cast<std::size_t>(r) * CurbGrid::kCols;
-    const std::uint8_t* irow = s.i8.data() + static_cast<std::size_t>(r) * CurbGrid::kCols;
-    // The same surface in the same light: gray, and from 5 samples in (past a shadow's penumbra, which
-    // the sample means blur over a few cm) within a fifth of the brightness there. A shadowed sidewalk
-    // ends at the curb's face (darker, or its sunlit top brighter) even when both read gray.
-    const int c_ref = c + 5;
-    int i_ref = -1;
-    for (; c < cols && g.pixel(r, c) >= 0 && row[c] >= 1 && row[c] <= hi; ++c) {
-      if (c == c_ref) i_ref = irow[c];
-      if (i_ref >= 0 && 5 * std::abs(irow[c] - i_ref) > i_ref) break;
-    }
-    s.start_col[static_cast<std::size_t>(r)] = static_cast<std::int16_t>(std::min(c, cols));
-    ++moved;
-  }
-  if (moved < p.min_points) { res.status = DetectionStatus::fail(Reason::too_few_points); return res; }
-  ++res.flat_refused;
-  res.step_share = -1;
+    if (moved < p.min_points) { res.status = DetectionStatus::fail(Reason::too_few_points); return res; }
+    ++res.flat_refused;
+    res.step_share = -1;
   }
   // Back to the vehicle frame: y = side * (a x + b).
   res.heading_rad = std::atan(g.spec().side * res.slope);
