@@ -169,8 +169,8 @@ void Perception::process(const hal::FrameView& f, const mission::PerceptionReque
     out.curb_distance_m = r.distance_m;
     n_.curb_found += r.status.found;
     if (debug_)
-      std::fprintf(stderr, "vision: frame %u curb found %d %s distance %.3f m heading %.2f deg points %d inliers %d rms %.3f s_bound %.2f step %.2f exposure %.2f ms window %.1f settled %d\n",
-                   f.sequence, r.status.found, vision::to_string(r.status.reason), r.distance_m, r.heading_rad * 57.29578, r.points, r.inliers, r.rms_m, r.s_bound, r.step_share,
+      std::fprintf(stderr, "vision: frame %u curb found %d %s distance %.3f m heading %.2f deg points %d inliers %d rms %.3f s_bound %.2f step %.2f flat refused %d exposure %.2f ms window %.1f settled %d\n",
+                   f.sequence, r.status.found, vision::to_string(r.status.reason), r.distance_m, r.heading_rad * 57.29578, r.points, r.inliers, r.rms_m, r.s_bound, r.step_share, r.flat_refused,
                    f.exposure_ms, out.window_intensity, out.exposure_settled);
   }
   if (req.obstacle) {

@@ -399,7 +399,11 @@ CurbResult detect_curb(const RgbView& img, const CurbGrid& g, const CurbParams& 
     }
     // Beyond a refused flat line nothing fits: still no curb (a gap), not a bad line.
     if (!any) { res.status = DetectionStatus::fail(look > 0 ? Reason::too_few_points : why); return res; }
-    if (!p.color.any_hue || p.step_min_share <= 0 || check_gray_height(img, g, p, s, res)) break;
+    if (!p.color.any_hue || p.step_min_share <= 0 || check_gray_height(img, g, p, s, res)) {
+      if (look == 0 || res.inliers >= p.beyond_min_row_share * rows) break;
+      res.status = DetectionStatus::fail(Reason::too_few_points);
+      return res;
+    }
     // Refused as flat. Its rows are scanned again from where their gray run ends (the far side of a
     // shadow band, the sidewalk again): a curb beyond is found there; through a gap the run reaches the
     // window's end and the row has nothing more.

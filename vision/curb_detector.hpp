@@ -77,6 +77,10 @@ struct CurbParams {
   // band's edge on the sidewalk reads gray too): its rows are scanned again beyond the end of their gray
   // run, at most this many times. Through a gap the gray runs on to the window's end: nothing beyond.
   int looks_beyond_flat = 2;
+  // ... and a line found so must hold this share of the grid's rows: a curb seen past a shadow's edge
+  // runs through the window, while past a refused real curb line the scan finds short pieces on its
+  // top and beyond, 0.2 m out, whose step is real (stress 1009's teaching, session 23: 14-48 of 81 rows).
+  double beyond_min_row_share = 0.8;
 };
 
 struct CurbResult {

@@ -329,11 +329,12 @@ TEST_F(GrayCurb, TheGapsFlatEdgeBeforeAndInADrivewayIsNoCurb) {
 }
 
 // A building across the road, its shadow over the road, the curb and the sidewalk up to a line 0.3-0.5 m
-// inside the curb (the evaluation's shadow bands, seed 2: three of its 67 gray curbs lost so), exposed for
-// the shade (the sunlit sidewalk clips: no colour there). The shadowed sidewalk reads gray too, so the first gray run of each row is the shadow's edge, a flat line
-// the height check refuses; the curb lies beyond it. Its rows are scanned again from where the shadowed
-// sidewalk ends (its brightness changes at the curb's face): the curb where it is, or no curb; with no
-// look beyond (looks_beyond_flat 0), no curb in some of the cases.
+// inside the curb (the evaluation's shadow bands, seed 2: two of its 67 gray curbs lost so), exposed for
+// the shade (the sunlit sidewalk clips: no colour there). The shadowed sidewalk reads gray too, so the
+// first gray run of each row is the shadow's edge, a flat line the height check refuses; the curb lies
+// beyond it. Its rows are scanned again from where the shadowed sidewalk ends (its brightness changes at
+// the curb's face): the curb where it is (holding 0.8 of the rows), or no curb; with no look beyond
+// (looks_beyond_flat 0), no curb in most of the cases.
 TEST_F(GrayCurb, AShadowsEdgeNearerThanTheCurbIsLookedPast) {
   vision::CurbParams cp = learned();
   const int looks = cp.looks_beyond_flat;
