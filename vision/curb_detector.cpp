@@ -407,9 +407,10 @@ CurbResult detect_curb(const RgbView& img, const CurbGrid& g, const CurbParams& 
     // Refused as flat. Its rows are scanned again from where their gray run ends (the far side of a
     // shadow band, the sidewalk again): a curb beyond is found there; through a gap the run reaches the
     // window's end and the row has nothing more.
-    const int hi = std::max(1, static_cast<int>(std::lround(res.s_bound * 255)));
+    if (look >= p.looks_beyond_flat) { res.status = DetectionStatus::fail(Reason::too_few_points); return res; }
+    const int gray_hi = std::max(1, static_cast<int>(std::lround(res.s_bound * 255)));
     int moved = 0;
-    for (int r = 0; r < rows && look < p.looks_beyond_flat; ++r) {
+    for (int r = 0; r < rows; ++r) {
       const float lat = s.best_row_lat[static_cast<std::size_t>(r)];
       const double x = g.spec().x0_m + r * g.spec().dx_m;
       // Only beyond the refused line: a row off it is not looked at again (what it held was no better).
@@ -422,7 +423,7 @@ CurbResult detect_curb(const RgbView& img, const CurbGrid& g, const CurbParams& 
       // ends at the curb's face (darker, or its sunlit top brighter) even when both read gray.
       const int c_ref = c + 5;
       int i_ref = -1;
-      for (; c < cols && g.pixel(r, c) >= 0 && row[c] >= 1 && row[c] <= hi; ++c) {
+      for (; c < cols && g.pixel(r, c) >= 0 && row[c] >= 1 && row[c] <= gray_hi; ++c) {
         if (c == c_ref) i_ref = irow[c];
         if (i_ref >= 0 && 5 * std::abs(irow[c] - i_ref) > i_ref) break;
       }
