@@ -162,10 +162,13 @@ ExposureRun settle_exposure(SimSide& ss, sim::World& world, const sim::Pose2& po
   return out;
 }
 
+// A landmark found farther than this from the truth, or an obstacle reported farther than this from
+// its footprint, is not its detection (the mission's landmark fix gate is 0.08 m + 1 % of the distance
+// driven, at most 0.6 m; an obstacle so far off is often something else, or where the rays of its top
+// edge meet the ground): counted as missed, and apart as misplaced.
+constexpr double kMisplacedM = 0.3;
+
 struct Stats {
-  // A landmark found farther than this from the truth is not its detection (the mission's fix gate is
-  // 0.08 m + 1 % of the distance driven, at most 0.6 m): counted as missed and apart, as for obstacles.
-  static constexpr double kMisplacedM = 0.3;
   int frames_with = 0, detected = 0, misplaced = 0, frames_without = 0, false_pos = 0;
   std::vector<double> err_m;  // every found one's
   void found(double err) {
@@ -588,8 +591,6 @@ struct Evaluator {
             {"by_colour", by}};
   }
 
-  // A found obstacle whose reported point lies farther than this from its footprint is not its detection.
-  static constexpr double kMisplacedM = 0.3;
   nlohmann::json eval_obstacles() {
     // The obstacle window of thesis §6.2: 0.8-3 m ahead, 1.6 m wide; the ground matching table built
     // from the calibration once.

@@ -75,13 +75,6 @@ void GroundMatchLut::build(const GroundMatchTable& t, const VehicleRayTable& ray
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
-// Bearing bins of the radial scan: 0.5 deg, about 1.3 cm across at 1.5 m, finer than Mirror A's pixels there.
-constexpr int kBearingBins = 720;
-constexpr int bearing_bin(std::int16_t psi_q) {
-  // psi_q in (-18000, 18000] hundredths of a degree
-  return std::clamp((psi_q + 18000) / 50, 0, kBearingBins - 1);
-}
-static_assert(bearing_bin(18000) == kBearingBins - 1 && bearing_bin(-17999) == 0);
 
 // The ground's chroma (R-G, B-G)/(R+G+B): the mode over the corridor, every other pixel, in bins of
 // 1/16, refined by the mean over the mode's 3x3 bins. Chroma, not intensity: a shadow or a sunlit patch
@@ -597,7 +590,7 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
   // steepest ray down that still sees it). Over the bins: the nearest ground point, and the bottom points
   // farthest left and right, which say how far the obstacle reaches across the way (a detour needs its
   // edges, not only its nearest point).
-  std::array<int, kBearingBins> bin_eps, bin_i;
+  std::array<int, kBearingCells> bin_eps, bin_i;
   bin_eps.fill(1 << 30);
   bin_i.fill(-1);
   for (int r = std::max(box.r0, 0); r <= box.r1; ++r)
@@ -607,7 +600,7 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
       if (!buf.labels[static_cast<std::size_t>(r) * stride + c] || !(lut.flags_row(r)[c] & GroundMatchLut::kMatched)) continue;
       const int i = rays.index(w.col0 + c, w.row0 + r);
       if (rays.mirror[i] != static_cast<std::uint8_t>(Mirror::a)) continue;
-      const int b = bearing_bin(rays.psi_q[i]);
+      const int b = bearing_cell(rays.psi_q[i]);
       if (rays.eps_q[i] < bin_eps[static_cast<std::size_t>(b)]) {
         bin_eps[static_cast<std::size_t>(b)] = rays.eps_q[i];
         bin_i[static_cast<std::size_t>(b)] = i;
@@ -615,8 +608,8 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
     }
   const GroundRect& gr = lut.rect();
   int best_eps = 1 << 30, bins = 0;
-  std::array<Eigen::Vector2d, kBearingBins> bottom;
-  std::array<bool, kBearingBins> in_corridor{};
+  std::array<Eigen::Vector2d, kBearingCells> bottom;
+  std::array<bool, kBearingCells> in_corridor{};
   for (std::size_t b = 0; b < bin_i.size(); ++b) {
     if (bin_i[b] < 0) continue;
     // The bottom must stand in the corridor itself (near..far, +-half width), not in its wedge beyond:

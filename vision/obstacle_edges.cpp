@@ -13,9 +13,9 @@ namespace gd::vision {
 namespace {
 constexpr int kN = GroundMatchLut::kEdgeCells;
 constexpr int kCellQ = 50;  // a cell's side in the ray table's units (1/100 deg)
-constexpr int bearing_cell(int psi_q) { return std::clamp((psi_q + 18000) / kCellQ, 0, 719); }
 constexpr int elevation_cell(int eps_q) { return std::clamp((eps_q + 9000) / kCellQ, 0, 179); }
-static_assert(bearing_cell(18000) == 719 && elevation_cell(0) == 179 && elevation_cell(-9000) == 0);
+static_assert(kCellQ * kBearingCells == 36000, "bearing cells (ray_table.hpp) of the same size as elevation cells");
+static_assert(elevation_cell(0) == 179 && elevation_cell(-9000) == 0);
 static_assert(PerceptionBuffers::kCells == kN * kN, "the tallies hold the table's cells");
 constexpr int kMaxSides = 64;
 struct Side {

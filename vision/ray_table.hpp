@@ -3,6 +3,7 @@
 // psi is eq 5.9's one parameter: every point of a vertical line has the same psi from a focus.
 #pragma once
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -13,6 +14,12 @@ namespace gd::vision {
 
 constexpr double kRayUnitDeg = 0.01;  // psi and eps in 1/100 deg
 constexpr double kRayUnitRad = kRayUnitDeg * 3.14159265358979323846 / 180.0;
+// Half-degree bearing cells over the full turn (0..719) of a psi_q in (-18000, 18000]: the obstacle
+// detector's radial scan and its vertical-edge cue tally by them (about 1.3 cm across at 1.5 m, finer
+// than Mirror A's pixels there).
+constexpr int kBearingCells = 720;
+constexpr int bearing_cell(int psi_q) { return std::clamp((psi_q + 18000) / 50, 0, kBearingCells - 1); }
+static_assert(bearing_cell(18000) == kBearingCells - 1 && bearing_cell(-17999) == 0 && bearing_cell(0) == 360);
 
 struct VehicleRayTable {
   int width_px = 0, height_px = 0;

@@ -6,9 +6,6 @@
 #include <random>
 
 namespace gd::sim {
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-}
 
 double route_length(const Scene& s) {
   double l = 0;
@@ -119,17 +116,13 @@ void vary_scene(Scene& s, std::uint64_t variant) {
     b.length_m = 0.3 + 0.3 * u(rng);
     b.width_m = 0.3 + 0.3 * u(rng);
     b.height_m = 0.3 + 0.4 * u(rng);
-    double s0 = 0, l0 = 0, s1 = 0, l1 = 0;
-    to_route(s, from_route(s, sb - 0.5, 0), s0, l0);
     const Vec2 a = from_route(s, sb - 0.5, 0), c = from_route(s, sb + 0.5, 0);
-    (void)s1; (void)l1;
     b.yaw_rad = std::atan2(c.y - a.y, c.x - a.x) + (u(rng) - 0.5) * 0.4;
     const Rgb palette[] = {{0.1f, 0.25f, 0.6f}, {0.6f, 0.3f, 0.1f}, {0.15f, 0.45f, 0.15f}, {0.55f, 0.1f, 0.4f}};
     b.color = palette[static_cast<int>(u(rng) * 4) % 4];
     s.boxes.push_back(b);
     break;
   }
-  (void)kPi;
 }
 
 void remove_dynamic(Scene& s) {
