@@ -560,10 +560,14 @@ struct Evaluator {
             c_misplaced += !placed;
           }
         }
-        if (opt.verbose)
-          std::fprintf(stderr, "curb %s %d gap=%d found=%d reason=%s dh=%.2f deg dd=%.3f m pts=%d inl=%d bound=%.3f step=%.2f\n", col.name, k, gap, r.status.found,
-                       vision::to_string(r.status.reason), (r.heading_rad - true_heading) * 180 / kPi, r.distance_m - true_dist, r.points, r.inliers,
-                       r.s_bound, r.step_share);
+        // The errors only for a line found (a result not found holds zeros, which read as minus the truth).
+        if (opt.verbose && r.status.found)
+          std::fprintf(stderr, "curb %s %d gap=%d found=1 reason=%s truth %.2f m %.1f deg dh=%.2f deg dd=%.3f m pts=%d inl=%d bound=%.3f step=%.2f flat_refused=%d\n", col.name,
+                       k, gap, vision::to_string(r.status.reason), true_dist, true_heading * 180 / kPi, (r.heading_rad - true_heading) * 180 / kPi,
+                       r.distance_m - true_dist, r.points, r.inliers, r.s_bound, r.step_share, r.flat_refused);
+        else if (opt.verbose)
+          std::fprintf(stderr, "curb %s %d gap=%d found=0 reason=%s truth %.2f m %.1f deg pts=%d inl=%d flat_refused=%d\n", col.name, k, gap,
+                       vision::to_string(r.status.reason), true_dist, true_heading * 180 / kPi, r.points, r.inliers, r.flat_refused);
       }
       by[col.name] = {{"frames", vis},
                       {"detection_rate", vis ? static_cast<double>(det) / vis : NAN},
