@@ -275,6 +275,29 @@ bool check_gray_height(const RgbView& img, const CurbGrid& g, const CurbParams& 
 }
 }  // namespace
 
+namespace {
+// A gray run darker than the learned range (c its last sample) is still the curb's face when the top
+// shows beyond it within the face's reach on the ground: `run` samples of gray at least the range's
+// minimum over the sidewalk inside, or clipped (a sunlit top brighter than the camera's range, whose
+// colour is lost). Beside the dog (0.3 m) the face is in shade while the sidewalk and the top are in
+// the sun: the face alone reads 0.2-0.3 of the sidewalk. The road through a gap is dark on and on.
+bool lit_top_beyond(const std::uint8_t* row, const std::uint8_t* irow, const CurbGrid& g, int r, int c, float side_mean, int lo, int hi,
+                    const CurbParams& p) {
+  const CurbWindowSpec& sp = g.spec();
+  const double lat = sp.lat0_m + c * sp.dlat_m;
+  const int reach = c + static_cast<int>(std::lround((p.face_reach * lat + 0.02) / sp.dlat_m));
+  int lit = 0;
+  for (int q = c + 1; q <= std::min(reach + p.run, g.cols() - 1); ++q) {
+    if (g.pixel(r, q) < 0) return false;
+    const bool clipped = row[q] == 0;  // seen and no colour: clipped (a gray curb's test passes every hue)
+    const bool top = (clipped || (row[q] >= lo && row[q] <= hi)) && static_cast<float>(irow[q]) >= p.intensity_ratio_min * side_mean;
+    lit = top ? lit + 1 : 0;
+    if (lit == p.run) return q - p.run + 1 <= reach;
+  }
+  return false;
+}
+}  // namespace
+
 CurbResult detect_curb(const RgbView& img, const CurbGrid& g, const CurbParams& p, CurbScratch& s) {
   CurbResult res;
   if (g.rows() == 0 || img.width_px != g.width_px() || img.height_px != g.height_px()) { res.status = DetectionStatus::fail(Reason::not_in_window); return res; }
@@ -366,8 +389,12 @@ CurbResult detect_curb(const RgbView& img, const CurbGrid& g, const CurbParams& 
               int side = 0, curb = 0, ns = 0;
               for (int q = std::max(0, c0 - 4); q < c0 - 1; ++q) { side += irow[q]; ++ns; }
               for (int q = c0; q <= c; ++q) curb += irow[q];
-              const float ratio = ns && side > 0 ? (static_cast<float>(curb) / static_cast<float>(p.run)) / (static_cast<float>(side) / static_cast<float>(ns)) : 0.0f;
-              if (ratio < p.intensity_ratio_min || ratio > p.intensity_ratio_max) { runlen = 0; continue; }
+              const float side_mean = ns ? static_cast<float>(side) / static_cast<float>(ns) : 0.0f;
+              const float ratio = side_mean > 0 ? (static_cast<float>(curb) / static_cast<float>(p.run)) / side_mean : 0.0f;
+              if (ratio > p.intensity_ratio_max || (ratio < p.intensity_ratio_min && !(p.face_reach > 0 && lit_top_beyond(row, irow, g, r, c, side_mean, lo, hi, p)))) {
+                runlen = 0;
+                continue;
+              }
             }
             s.px[n] = static_cast<float>(g.spec().x0_m + r * g.spec().dx_m);
             s.py[n] = static_cast<float>(g.spec().lat0_m + (c0 - 0.5) * g.spec().dlat_m);

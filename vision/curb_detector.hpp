@@ -58,6 +58,10 @@ struct CurbParams {
   // Learned brightness of the curb over the sidewalk's beside it (same light, so shade does not change
   // it). Separates a gray curb from the dark road seen through a gap. 0..1e9: not used.
   float intensity_ratio_min = 0.0f, intensity_ratio_max = 1e9f;
+  // ... but a run darker than that range is the curb's face in shade when its lit top follows within
+  // face_reach of the run's lateral (plus 2 cm): a face of height h seen from a focus at f covers
+  // h / (f - h) of its distance on the ground (0.18 for a 0.15 m curb and a 1 m focus). 0: not used.
+  double face_reach = 0.25;
   // A gray curb's colour does not tell it from the road seen through a gap (a driveway): its height
   // does. Just beyond a raised curb's inner line the two mirrors see different things (Mirror A already
   // the top, Mirror B still the face; then A the road, B the top), on flat ground the same. Below this

@@ -368,5 +368,55 @@ TEST_F(GrayCurb, AShadowsEdgeNearerThanTheCurbIsLookedPast) {
   EXPECT_GE(found, cases * 2 / 3);
 }
 
+// The dog close beside a gray curb (0.30-0.40 m, the near end of the range) under a high sun
+// from across the road: the sidewalk and the curb's top in the sun, its face, toward the dog, in shade.
+// The face is the first gray run of each row and reads 0.13 of the sunlit sidewalk, far below the
+// brightness range learned in another light (the evaluation's seeds 2 and 3 lost such curbs, 0.30 and
+// 0.34 m away; seeds 2-8 put 55 others 2-9 cm beyond their inner line, at the top). A run darker than
+// the range whose lit top follows within the face's reach is the face: the curb within 1 cm; with
+// face_reach 0 the top's outer edge or the road beyond, or no curb, in most of the cases.
+TEST_F(GrayCurb, AFaceInShadeBesideTheDogIsTheCurbWhenItsLitTopFollows) {
+  vision::CurbParams cp = learned();
+  const double reach = cp.face_reach;
+  int found = 0, found_without = 0, cases = 0;
+  for (double dist_m : {0.30, 0.33, 0.36, 0.40})
+    for (double heading_deg : {0.0, 3.0, -3.0}) {
+      sim::Scene s = gray_scene(false);
+      s.light.sun_azimuth_deg = 90;  // from the road's side (+y): the face, toward -y, in shade
+      s.light.sun_elevation_deg = 75;  // high: the curb's own shadow on the sidewalk 4 cm wide
+      sim::World world(s);
+      const double h = heading_deg * std::numbers::pi / 180;
+      renderer_->render(world, {0, 1.0 - dist_m, h}, 12.0f, 7, rgb_);
+      const vision::RgbView img{rgb_.data(), 1600, 1200, 4800};
+      // The face's brightness over the sidewalk's, by lateral bands of the grid (square to the curb only
+      // at heading 0).
+      double ratio = -1;
+      if (heading_deg == 0.0) {
+        double face = 0, walk = 0;
+        int n_face = 0, n_walk = 0;
+        for_band(img, dist_m + 0.005, dist_m + 0.04, [&](const std::uint8_t* q) { face += (q[0] + q[1] + q[2]) / 3.0, ++n_face; });
+        for_band(img, dist_m - 0.12, dist_m - 0.05, [&](const std::uint8_t* q) { walk += (q[0] + q[1] + q[2]) / 3.0, ++n_walk; });
+        ratio = n_face && n_walk && walk > 0 ? (face / n_face) / (walk / n_walk) : 0.0;
+        EXPECT_LT(ratio, cp.intensity_ratio_min) << "the face is not darker than the learned range: the case is not made";
+      }
+      cp.face_reach = reach;
+      const vision::CurbResult r = vision::detect_curb(img, *grid_, cp, *scratch_);
+      const bool on = r.status.found && std::abs(r.distance_m - dist_m) < 0.01 && std::abs(r.heading_rad + h) < 0.02;
+      found += on;
+      cp.face_reach = 0;
+      const vision::CurbResult off = vision::detect_curb(img, *grid_, cp, *scratch_);
+      found_without += off.status.found && std::abs(off.distance_m - dist_m) < 0.01 && std::abs(off.heading_rad + h) < 0.02;
+      ++cases;
+      std::printf("curb %.2f m away, heading %+.0f deg (face %.2f of the sidewalk, -1 not measured; learned from %.2f): found %d at %.3f m; with face_reach 0: %d at %.3f m\n",
+                  dist_m, heading_deg, ratio, cp.intensity_ratio_min, r.status.found, r.distance_m, off.status.found, off.distance_m);
+      // Whatever is found is the curb: not its top's outer edge, 0.15 m out.
+      if (r.status.found) {
+        EXPECT_NEAR(r.distance_m, dist_m, 0.02) << dist_m << " m, heading " << heading_deg << " deg";
+      }
+    }
+  EXPECT_GT(found, found_without) << "of " << cases << " cases the face rule finds no more curbs: the test does not show what it is for";
+  EXPECT_GE(found, cases * 3 / 4);
+}
+
 }  // namespace
 }  // namespace gd
