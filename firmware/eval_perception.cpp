@@ -482,6 +482,7 @@ struct Evaluator {
     const double edge_y = 0.5 * like.sidewalk.width_m;  // inner face of the curb, GCS (centre line y = 0)
     for (const Colour& col : colours) {
       vision::CurbParams cp;
+      cp.face_reach = opt.curb_face_reach;
       // Teaching: the trainer points at the curb once in good light.
       {
         Lighting light;
@@ -795,6 +796,7 @@ int eval_perception(const EvalPerceptionOptions& o) {
   out["scene"] = o.scene;
   out["seed"] = o.seed;
   out["obstacle_parallax"] = o.obstacle_parallax;
+  out["curb_face_reach"] = o.curb_face_reach;
   out["obstacle_edges"] = !o.obstacle_no_edges;
   out["obstacle_curb_colour"] = !o.obstacle_no_curb_colour;
   std::printf("%s\n", out.dump(2).c_str());

@@ -276,21 +276,26 @@ bool check_gray_height(const RgbView& img, const CurbGrid& g, const CurbParams& 
 }  // namespace
 
 namespace {
-// A gray run darker than the learned range (c its last sample) is still the curb's face when the top
-// shows beyond it within the face's reach on the ground: `run` samples of gray at least the range's
-// minimum over the sidewalk inside, or clipped (a sunlit top brighter than the camera's range, whose
-// colour is lost). Beside the dog (0.3 m) the face is in shade while the sidewalk and the top are in
-// the sun: the face alone reads 0.2-0.3 of the sidewalk. The road through a gap is dark on and on.
-bool lit_top_beyond(const std::uint8_t* row, const std::uint8_t* irow, const CurbGrid& g, int r, int c, float side_mean, int lo, int hi,
-                    const CurbParams& p) {
+// A gray run darker than the learned range (c its last sample, face_i its mean intensity) is still the
+// curb's face when the top shows beyond it within the face's reach on the ground: `run` samples gray
+// (or clipped: a sunlit top brighter than the camera's range has lost its colour) and lit, at least
+// twice the face and the middle of the learned range over the sidewalk inside. Beside the dog (0.3 m)
+// the face is in shade while the sidewalk and the top are in the sun: the face alone reads 0.1-0.3 of
+// the sidewalk. A top is horizontal like the sidewalk, so it keeps its ratio to it (gray concrete
+// 0.8-1.2) where the road seen through a gap stays dark (asphalt about 0.3 in the same light, near the
+// range's bottom: a bound at the minimum let the road's own noise pass, stress 1003's teaching at a
+// driveway's start took a line 7 deg off so).
+bool lit_top_beyond(const std::uint8_t* row, const std::uint8_t* irow, const CurbGrid& g, int r, int c, float side_mean, float face_i, int lo,
+                    int hi, const CurbParams& p) {
   const CurbWindowSpec& sp = g.spec();
   const double lat = sp.lat0_m + c * sp.dlat_m;
   const int reach = c + static_cast<int>(std::lround((p.face_reach * lat + 0.02) / sp.dlat_m));
+  const float need = std::max(2.0f * face_i, 0.5f * (p.intensity_ratio_min + p.intensity_ratio_max) * side_mean);
   int lit = 0;
   for (int q = c + 1; q <= std::min(reach + p.run, g.cols() - 1); ++q) {
     if (g.pixel(r, q) < 0) return false;
     const bool clipped = row[q] == 0;  // seen and no colour: clipped (a gray curb's test passes every hue)
-    const bool top = (clipped || (row[q] >= lo && row[q] <= hi)) && static_cast<float>(irow[q]) >= p.intensity_ratio_min * side_mean;
+    const bool top = (clipped || (row[q] >= lo && row[q] <= hi)) && static_cast<float>(irow[q]) >= need;
     lit = top ? lit + 1 : 0;
     if (lit == p.run) return q - p.run + 1 <= reach;
   }
@@ -391,7 +396,7 @@ CurbResult detect_curb(const RgbView& img, const CurbGrid& g, const CurbParams& 
               for (int q = c0; q <= c; ++q) curb += irow[q];
               const float side_mean = ns ? static_cast<float>(side) / static_cast<float>(ns) : 0.0f;
               const float ratio = side_mean > 0 ? (static_cast<float>(curb) / static_cast<float>(p.run)) / side_mean : 0.0f;
-              if (ratio > p.intensity_ratio_max || (ratio < p.intensity_ratio_min && !(p.face_reach > 0 && lit_top_beyond(row, irow, g, r, c, side_mean, lo, hi, p)))) {
+              if (ratio > p.intensity_ratio_max || (ratio < p.intensity_ratio_min && !(p.face_reach > 0 && lit_top_beyond(row, irow, g, r, c, side_mean, static_cast<float>(curb) / static_cast<float>(p.run), lo, hi, p)))) {
                 runlen = 0;
                 continue;
               }

@@ -61,7 +61,11 @@ struct CurbParams {
   // ... but a run darker than that range is the curb's face in shade when its lit top follows within
   // face_reach of the run's lateral (plus 2 cm): a face of height h seen from a focus at f covers
   // h / (f - h) of its distance on the ground (0.18 for a 0.15 m curb and a 1 m focus). 0: not used.
-  double face_reach = 0.25;
+  // Off in the firmware until a driveway's start is told from a face (docs/perception.md, "A face in
+  // shade"): with 0.25 the curb evaluation finds more gray curbs and places them better, but stress
+  // 1003's teaching took the curb's end at a driveway's start (the road, then the curb's end face) for
+  // a face and top, a line 7 deg off, and the teaching's curb follow went astray.
+  double face_reach = 0.0;
   // A gray curb's colour does not tell it from the road seen through a gap (a driveway): its height
   // does. Just beyond a raised curb's inner line the two mirrors see different things (Mirror A already
   // the top, Mirror B still the face; then A the road, B the top), on flat ground the same. Below this

@@ -377,7 +377,7 @@ TEST_F(GrayCurb, AShadowsEdgeNearerThanTheCurbIsLookedPast) {
 // face_reach 0 the top's outer edge or the road beyond, or no curb, in most of the cases.
 TEST_F(GrayCurb, AFaceInShadeBesideTheDogIsTheCurbWhenItsLitTopFollows) {
   vision::CurbParams cp = learned();
-  const double reach = cp.face_reach;
+  const double reach = 0.25;  // off in the firmware (CurbParams::face_reach): what it would do
   int found = 0, found_without = 0, cases = 0;
   for (double dist_m : {0.30, 0.33, 0.36, 0.40})
     for (double heading_deg : {0.0, 3.0, -3.0}) {
