@@ -376,12 +376,13 @@ CurbResult detect_curb(const RgbView& img, const CurbGrid& g, const CurbParams& 
       const float upper = level + 1 < kUpperLevels ? std::min(1.0f, p.color.s_max + kUpperStep * static_cast<float>(level)) : 1.0f;
       const int hi = vary_max ? std::max(1, static_cast<int>(std::lround(bound * 255))) : static_cast<int>(std::lround(upper * 255));
       if (hi < lo) continue;
-      int n = 0;
+      int n = 0, n_face = 0;
       s.row_lat.fill(std::numeric_limits<float>::quiet_NaN());
       for (int r = 0; r < rows; ++r) {
         const std::uint8_t* row = s.s8.data() + static_cast<std::size_t>(r) * CurbGrid::kCols;
         const std::uint8_t* irow = s.i8.data() + static_cast<std::size_t>(r) * CurbGrid::kCols;
         int runlen = 0;
+        bool face = false;
         for (int c = s.start_col[static_cast<std::size_t>(r)]; c < cols; ++c) {
           if (g.pixel(r, c) < 0) { runlen = 0; continue; }
           const bool in = row[c] >= lo && row[c] <= hi;
@@ -396,7 +397,10 @@ CurbResult detect_curb(const RgbView& img, const CurbGrid& g, const CurbParams& 
               for (int q = c0; q <= c; ++q) curb += irow[q];
               const float side_mean = ns ? static_cast<float>(side) / static_cast<float>(ns) : 0.0f;
               const float ratio = side_mean > 0 ? (static_cast<float>(curb) / static_cast<float>(p.run)) / side_mean : 0.0f;
-              if (ratio > p.intensity_ratio_max || (ratio < p.intensity_ratio_min && !(p.face_reach > 0 && lit_top_beyond(row, irow, g, r, c, side_mean, static_cast<float>(curb) / static_cast<float>(p.run), lo, hi, p)))) {
+              if (ratio < p.intensity_ratio_min && p.face_reach > 0 &&
+                  lit_top_beyond(row, irow, g, r, c, side_mean, static_cast<float>(curb) / static_cast<float>(p.run), lo, hi, p))
+                face = true;
+              else if (ratio < p.intensity_ratio_min || ratio > p.intensity_ratio_max) {
                 runlen = 0;
                 continue;
               }
@@ -404,9 +408,39 @@ CurbResult detect_curb(const RgbView& img, const CurbGrid& g, const CurbParams& 
             s.px[n] = static_cast<float>(g.spec().x0_m + r * g.spec().dx_m);
             s.py[n] = static_cast<float>(g.spec().lat0_m + (c0 - 0.5) * g.spec().dlat_m);
             s.row_lat[static_cast<std::size_t>(r)] = s.py[n];
+            s.row_face[static_cast<std::size_t>(n)] = face;
+            n_face += face;
             ++n;
             break;
           }
+        }
+      }
+      // Face rows (a face in shade, found by its lit top) must make a curb line of their own where they
+      // are a minority: a face runs along the curb, while the curb's end at a gap's start (the road, then
+      // the end face and top) gives a few rows along a radial line from the curb to the gap's edge,
+      // which bridge the two for the fit (stress 1003's teaching: 11 such rows between 37 of the curb
+      // and 33 of the gap's edge, a line 7 deg off). A radial line passes through the dog: no line.
+      if (n_face > 0 && 2 * n_face < n) {
+        std::array<float, CurbGrid::kRows> fx{}, fy{};
+        int m = 0;
+        for (int j = 0; j < n; ++j)
+          if (s.row_face[static_cast<std::size_t>(j)]) fx[static_cast<std::size_t>(m)] = s.px[static_cast<std::size_t>(j)], fy[static_cast<std::size_t>(m++)] = s.py[static_cast<std::size_t>(j)];
+        double fa = 0, fb = 0, frms = 0, fspan = 0;
+        int finl = 0;
+        const bool own_line = fit_line(fx.data(), fy.data(), m, p.inlier_m, p.min_distance_m, fa, fb, frms, finl, fspan) && finl >= p.min_points && fspan >= p.min_span_m;
+        if (!own_line) {
+          m = 0;
+          for (int j = 0; j < n; ++j) {
+            const auto sj = static_cast<std::size_t>(j);
+            if (s.row_face[sj]) {
+              s.row_lat[static_cast<std::size_t>(std::lround((s.px[sj] - g.spec().x0_m) / g.spec().dx_m))] = std::numeric_limits<float>::quiet_NaN();
+              continue;
+            }
+            s.px[static_cast<std::size_t>(m)] = s.px[sj];
+            s.py[static_cast<std::size_t>(m)] = s.py[sj];
+            ++m;
+          }
+          n = m;
         }
       }
       if (n < p.min_points) continue;

@@ -61,10 +61,11 @@ struct CurbParams {
   // ... but a run darker than that range is the curb's face in shade when its lit top follows within
   // face_reach of the run's lateral (plus 2 cm): a face of height h seen from a focus at f covers
   // h / (f - h) of its distance on the ground (0.18 for a 0.15 m curb and a 1 m focus). 0: not used.
-  // Off in the firmware until a driveway's start is told from a face (docs/perception.md, "A face in
-  // shade"): with 0.25 the curb evaluation finds more gray curbs and places them better, but stress
-  // 1003's teaching took the curb's end at a driveway's start (the road, then the curb's end face) for
-  // a face and top, a line 7 deg off, and the teaching's curb follow went astray.
+  // Off in the firmware (docs/perception.md, "A face in shade"): with 0.25 the curb evaluation finds
+  // more gray curbs and places them better, but the curb's end beside a driveway still fools it: at a
+  // gap's start (stress 1003's teaching) face rows along a radial line bridged the curb and the gap's
+  // edge, which face rows in a minority must now make a line of their own against; at a gap's end 1.6 m
+  // ahead (component.GrayCurb.AGapEndingInTheWindow...) it takes a line 0.12 m out and 2.5 deg off.
   double face_reach = 0.0;
   // A gray curb's colour does not tell it from the road seen through a gap (a driveway): its height
   // does. Just beyond a raised curb's inner line the two mirrors see different things (Mirror A already
@@ -111,6 +112,8 @@ struct CurbScratch {
   // Per grid row, the boundary's lateral position at the level being scanned and at the best fit's
   // (NaN: none in that row): the gray curb's height check reads only the rows of the line it checks.
   std::array<float, CurbGrid::kRows> row_lat{}, best_row_lat{};
+  // Per boundary point of the level being scanned (the order of px / py): found by the face rule.
+  std::array<bool, CurbGrid::kRows> row_face{};
   // Per grid row, the first column scanned (beyond a refused flat line's gray run; 0 at first).
   std::array<std::int16_t, CurbGrid::kRows> start_col{};
 };
