@@ -36,6 +36,7 @@ std::vector<std::vector<double>> read_csv(const std::filesystem::path& p) {
 TEST(SimRun, DefaultPlanFinishesWithoutCollisionAndTheFirmwareOdometryIsTheRobots) {
   namespace fs = std::filesystem;
   const fs::path out = gd::test::temp_path("gd_sil_run");
+  gd::test::TempPaths::instance().add(out.string() + ".log");  // the run's output beside its folder
   fs::remove_all(out);
   const std::string cmd = std::string(GUIDEDOG_BINARY_DIR) + "/firmware/guidedog run --plan " + std::string(GUIDEDOG_SOURCE_DIR) + "/hal/sim/scenes/default.plan.yaml --no-dynamic --odometry-scale 0.02 --width 320 --out " + out.string() + " > " +
                           (out.string() + ".log") + " 2>&1";
@@ -92,6 +93,7 @@ namespace {
 TEST(SimRun, TheLoopReportsItsTasksAndTheStateMachineArrives) {
   namespace fs = std::filesystem;
   const fs::path out = gd::test::temp_path("gd_sil_run_loop");
+  gd::test::TempPaths::instance().add(out.string() + ".log");  // the run's output beside its folder
   fs::remove_all(out);
   const std::string cmd = std::string(GUIDEDOG_BINARY_DIR) + "/firmware/guidedog run --plan " + std::string(GUIDEDOG_SOURCE_DIR) + "/hal/sim/scenes/default.plan.yaml --no-dynamic --odometry-scale 0.02 --width 160 --out " + out.string() + " > " +
                           (out.string() + ".log") + " 2>&1";
@@ -109,6 +111,7 @@ TEST(SimRun, TheLoopReportsItsTasksAndTheStateMachineArrives) {
 TEST(SimRun, TheStopButtonStopsTheDogAtOnceAndTheRunEndsInASafeStop) {
   namespace fs = std::filesystem;
   const fs::path out = gd::test::temp_path("gd_sil_run_stop");
+  gd::test::TempPaths::instance().add(out.string() + ".log");  // the run's output beside its folder
   fs::remove_all(out);
   const std::string cmd = std::string(GUIDEDOG_BINARY_DIR) + "/firmware/guidedog run --plan " + std::string(GUIDEDOG_SOURCE_DIR) + "/hal/sim/scenes/default.plan.yaml --no-dynamic --odometry-scale 0.02 --width 160 --press stop@25 --out " + out.string() +
                           " > " + (out.string() + ".log") + " 2>&1";
