@@ -396,9 +396,9 @@ CurbResult detect_curb(const RgbView& img, const CurbGrid& g, const CurbParams& 
               for (int q = std::max(0, c0 - 4); q < c0 - 1; ++q) { side += irow[q]; ++ns; }
               for (int q = c0; q <= c; ++q) curb += irow[q];
               const float side_mean = ns ? static_cast<float>(side) / static_cast<float>(ns) : 0.0f;
-              const float ratio = side_mean > 0 ? (static_cast<float>(curb) / static_cast<float>(p.run)) / side_mean : 0.0f;
-              if (ratio < p.intensity_ratio_min && p.face_reach > 0 &&
-                  lit_top_beyond(row, irow, g, r, c, side_mean, static_cast<float>(curb) / static_cast<float>(p.run), lo, hi, p))
+              const float curb_mean = static_cast<float>(curb) / static_cast<float>(p.run);
+              const float ratio = side_mean > 0 ? curb_mean / side_mean : 0.0f;
+              if (ratio < p.intensity_ratio_min && p.face_reach > 0 && lit_top_beyond(row, irow, g, r, c, side_mean, curb_mean, lo, hi, p))
                 face = true;
               else if (ratio < p.intensity_ratio_min || ratio > p.intensity_ratio_max) {
                 runlen = 0;
@@ -408,7 +408,8 @@ CurbResult detect_curb(const RgbView& img, const CurbGrid& g, const CurbParams& 
             s.px[n] = static_cast<float>(g.spec().x0_m + r * g.spec().dx_m);
             s.py[n] = static_cast<float>(g.spec().lat0_m + (c0 - 0.5) * g.spec().dlat_m);
             s.row_lat[static_cast<std::size_t>(r)] = s.py[n];
-            s.row_face[static_cast<std::size_t>(n)] = face;
+            s.pt_row[static_cast<std::size_t>(n)] = static_cast<std::int16_t>(r);
+            s.pt_face[static_cast<std::size_t>(n)] = face;
             n_face += face;
             ++n;
             break;
@@ -423,21 +424,26 @@ CurbResult detect_curb(const RgbView& img, const CurbGrid& g, const CurbParams& 
       if (n_face > 0 && 2 * n_face < n) {
         std::array<float, CurbGrid::kRows> fx{}, fy{};
         int m = 0;
-        for (int j = 0; j < n; ++j)
-          if (s.row_face[static_cast<std::size_t>(j)]) fx[static_cast<std::size_t>(m)] = s.px[static_cast<std::size_t>(j)], fy[static_cast<std::size_t>(m++)] = s.py[static_cast<std::size_t>(j)];
+        for (int k2 = 0; k2 < n; ++k2) {
+          const auto sk = static_cast<std::size_t>(k2);
+          if (!s.pt_face[sk]) continue;
+          fx[static_cast<std::size_t>(m)] = s.px[sk];
+          fy[static_cast<std::size_t>(m)] = s.py[sk];
+          ++m;
+        }
         double fa = 0, fb = 0, frms = 0, fspan = 0;
         int finl = 0;
         const bool own_line = fit_line(fx.data(), fy.data(), m, p.inlier_m, p.min_distance_m, fa, fb, frms, finl, fspan) && finl >= p.min_points && fspan >= p.min_span_m;
         if (!own_line) {
           m = 0;
-          for (int j = 0; j < n; ++j) {
-            const auto sj = static_cast<std::size_t>(j);
-            if (s.row_face[sj]) {
-              s.row_lat[static_cast<std::size_t>(std::lround((s.px[sj] - g.spec().x0_m) / g.spec().dx_m))] = std::numeric_limits<float>::quiet_NaN();
+          for (int k2 = 0; k2 < n; ++k2) {
+            const auto sk = static_cast<std::size_t>(k2);
+            if (s.pt_face[sk]) {
+              s.row_lat[static_cast<std::size_t>(s.pt_row[sk])] = std::numeric_limits<float>::quiet_NaN();
               continue;
             }
-            s.px[static_cast<std::size_t>(m)] = s.px[sj];
-            s.py[static_cast<std::size_t>(m)] = s.py[sj];
+            const auto sm = static_cast<std::size_t>(m);
+            s.px[sm] = s.px[sk], s.py[sm] = s.py[sk], s.pt_row[sm] = s.pt_row[sk], s.pt_face[sm] = false;
             ++m;
           }
           n = m;

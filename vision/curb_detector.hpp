@@ -112,8 +112,10 @@ struct CurbScratch {
   // Per grid row, the boundary's lateral position at the level being scanned and at the best fit's
   // (NaN: none in that row): the gray curb's height check reads only the rows of the line it checks.
   std::array<float, CurbGrid::kRows> row_lat{}, best_row_lat{};
-  // Per boundary point of the level being scanned (the order of px / py): found by the face rule.
-  std::array<bool, CurbGrid::kRows> row_face{};
+  // Per boundary point of the level being scanned (the order of px / py): its grid row, and whether
+  // the face rule found it.
+  std::array<std::int16_t, CurbGrid::kRows> pt_row{};
+  std::array<bool, CurbGrid::kRows> pt_face{};
   // Per grid row, the first column scanned (beyond a refused flat line's gray run; 0 at first).
   std::array<std::int16_t, CurbGrid::kRows> start_col{};
 };
