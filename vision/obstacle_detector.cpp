@@ -191,6 +191,119 @@ struct Box {
     if (b.c1 >= 0) add(b.c0, b.r0), add(b.c1, b.r1);
   }
 };
+// The low form of the standing-outline cue, for a region that does not reach the top of Mirror A's view
+// (a box lower than that view, its top edge's parallax band inside one of Mirror B's coarse pixels, so that
+// the stereo difference misses it): a region is standing when one of its free sides keeps its bearing
+// over the elevation that a thing standing at that side's foot would span over low_min_h_m of height, where
+// a flat side at the same bearing and range would turn by at least low_min_flat_deg (a side parallel to the
+// way: atan(y / R) shrinks with R), by at most low_max_share of that. A flat patch's sides turn; a flush
+// circle's widen from its near point; a vertical edge, seen from one focus, has one bearing at every
+// height. Only the outer side of a box beside the dog's axis is such an edge from its foot: the inner side
+// begins with the bottom of the box's side face, a line on the ground.
+struct LowSide {
+  std::array<int, 48> psi;   // per elevation bin above the region's lowest pixel: the extreme bearing
+  std::array<int, 48> at;    // ... and its pixel (ray index), -1 where the region has none
+};
+constexpr int kLowBins = 48, kLowBinQ = 25;  // bins of 1/4 deg of elevation
+template <class Cand>
+bool low_standing(const VehicleRayTable& rays, const GroundMatchLut& lut, const ObstacleParams& p, const PerceptionBuffers& buf, const Cand* cand,
+                  int n, const std::int8_t* slot, const Eigen::Vector2d* low, const bool* low_ok, const Box& bb, bool* take) {
+  const GroundRect& gr = lut.rect();
+  const PixelWindow& w = lut.window();
+  const int stride = PerceptionBuffers::kStride;
+  std::array<std::int8_t, kMaxStanding> low_slot;  // candidate -> its index among the low ones, -1 none
+  low_slot.fill(-1);
+  constexpr int kMaxLow = 8;
+  std::array<int, kMaxLow> which{};
+  int m = 0;
+  for (int j = 0; j < n && m < kMaxLow; ++j) {
+    const Cand& k = cand[j];
+    const Eigen::Vector2d& q = low[j];
+    if (take[j] || k.top >= 3 || !low_ok[j] || q.x() < gr.near_m || q.x() > gr.far_m || std::abs(q.y()) > gr.half_width_m - 0.05) continue;
+    low_slot[static_cast<std::size_t>(j)] = static_cast<std::int8_t>(m);
+    which[static_cast<std::size_t>(m++)] = j;
+  }
+  if (m == 0) return false;
+  std::array<LowSide, kMaxLow> lo, hi;  // the right (smallest bearing) and left sides
+  for (int t = 0; t < m; ++t) {
+    lo[static_cast<std::size_t>(t)].psi.fill(1 << 30), lo[static_cast<std::size_t>(t)].at.fill(-1);
+    hi[static_cast<std::size_t>(t)].psi.fill(-(1 << 30)), hi[static_cast<std::size_t>(t)].at.fill(-1);
+  }
+  for (int r = bb.r0; r <= bb.r1; ++r)
+    for (int c = bb.c0; c <= bb.c1; ++c) {
+      const int l = buf.mag[static_cast<std::size_t>(r) * stride + c];
+      if (!l || slot[l] < 0) continue;
+      const int t = low_slot[static_cast<std::size_t>(slot[l])];
+      if (t < 0) continue;
+      const int i = rays.index(w.col0 + c, w.row0 + r);
+      const int bin = (rays.eps_q[i] - cand[which[static_cast<std::size_t>(t)]].low_eps) / kLowBinQ;
+      if (bin < 0 || bin >= kLowBins) continue;
+      const int psi = rays.psi_q[i];
+      LowSide& a = lo[static_cast<std::size_t>(t)];
+      LowSide& b = hi[static_cast<std::size_t>(t)];
+      if (psi < a.psi[static_cast<std::size_t>(bin)]) a.psi[static_cast<std::size_t>(bin)] = psi, a.at[static_cast<std::size_t>(bin)] = i;
+      if (psi > b.psi[static_cast<std::size_t>(bin)]) b.psi[static_cast<std::size_t>(bin)] = psi, b.at[static_cast<std::size_t>(bin)] = i;
+    }
+  const double f_z = rays.focus_v[static_cast<int>(Mirror::a)].z();
+  // A side pixel is free when the region ends there by its colour: no pixel within 3 px lies outside
+  // the window or the ground table's matches (the corridor's edges, Mirror B's rim, the window's own
+  // border, which a region's side would follow).
+  const auto free_at = [&](int i) {
+    const int c = i % rays.width_px - w.col0, r = i / rays.width_px - w.row0;
+    if (c < 3 || r < 3 || c + 3 >= w.width() || r + 3 >= w.height()) return false;
+    for (int dr = -3; dr <= 3; ++dr) {
+      const std::uint8_t* f = lut.flags_row(r + dr);
+      for (int dc = -3; dc <= 3; ++dc)
+        if (!(f[c + dc] & GroundMatchLut::kMatched)) return false;
+    }
+    return true;
+  };
+  // Whether a side holds a vertical run (see above): fitted by a line over the span, whose turn and
+  // largest residual (a flush circle's widest point is as straight, but over a short span only) stay
+  // within the share of a flat side's turn.
+  const auto vertical = [&](const LowSide& s, int low_eps) {
+    std::array<bool, kLowBins> ok{};
+    for (int k = 0; k < kLowBins; ++k) ok[static_cast<std::size_t>(k)] = s.at[static_cast<std::size_t>(k)] >= 0 && free_at(s.at[static_cast<std::size_t>(k)]);
+    for (int k0 = 0; k0 < kLowBins; ++k0) {
+      if (!ok[static_cast<std::size_t>(k0)]) continue;
+      const double eps_s = (low_eps + (k0 + 0.5) * kLowBinQ) * kRayUnitRad;
+      if (eps_s > -0.02) break;
+      const double range_s = f_z / std::tan(-eps_s);
+      if (f_z <= p.standing_low_min_h_m) return false;
+      const double eps_e = -std::atan((f_z - p.standing_low_min_h_m) / range_s);
+      const int span = static_cast<int>(std::ceil((eps_e - eps_s) / (kLowBinQ * kRayUnitRad)));
+      if (span < 3 || k0 + span >= kLowBins) break;
+      double sn = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+      for (int k = k0; k <= k0 + span; ++k) {
+        if (!ok[static_cast<std::size_t>(k)]) continue;
+        const double x = k - k0, y = s.psi[static_cast<std::size_t>(k)];
+        sn += 1, sx += x, sy += y, sxx += x * x, sxy += x * y;
+      }
+      if (sn < 0.75 * (span + 1)) continue;
+      const double d = sn * sxx - sx * sx;
+      if (d <= 0) continue;
+      const double slope = (sn * sxy - sx * sy) / d, psi0 = (sy - slope * sx) / sn;  // psi_q per bin, psi_q at k0
+      const double turned_q = slope * span;
+      const double psi0_rad = psi0 * kRayUnitRad, y_m = range_s * std::tan(psi0_rad);
+      const double range_e = range_s * f_z / (f_z - p.standing_low_min_h_m);
+      const double flat_q = (std::atan2(y_m, range_e) - psi0_rad) / kRayUnitRad;
+      const double tol_q = p.standing_low_max_share * std::abs(flat_q);
+      if (std::abs(flat_q) < 100 * p.standing_low_min_flat_deg || std::abs(turned_q) > tol_q) continue;
+      double worst = 0;
+      for (int k = k0; k <= k0 + span; ++k)
+        if (ok[static_cast<std::size_t>(k)]) worst = std::max(worst, std::abs(s.psi[static_cast<std::size_t>(k)] - (psi0 + slope * (k - k0))));
+      if (worst <= p.standing_low_max_residual_share * std::abs(flat_q)) return true;
+    }
+    return false;
+  };
+  bool any = false;
+  for (int t = 0; t < m; ++t) {
+    const int j = which[static_cast<std::size_t>(t)];
+    if (vertical(lo[static_cast<std::size_t>(t)], cand[j].low_eps) || vertical(hi[static_cast<std::size_t>(t)], cand[j].low_eps)) take[j] = any = true;
+  }
+  return any;
+}
+
 int standing_regions(const RgbView& img, const VehicleRayTable& rays, const GroundMatchLut& lut, const ObstacleParams& p, PerceptionBuffers& buf,
                      long& sr, long& sg, long& sb, Box& marked) {
   const PixelWindow& w = lut.window();
@@ -325,6 +438,7 @@ int standing_regions(const RgbView& img, const VehicleRayTable& rays, const Grou
     if (!(lo_free || hi_free) || (lo_free && !lo_vertical) || (hi_free && !hi_vertical)) continue;
     take[sj] = any = true;
   }
+  if (p.standing_low) any |= low_standing(rays, lut, p, buf, cand.data(), n, slot.data(), low.data(), low_ok.data(), Box{bc0, br0, bc1, br1}, take.data());
   if (!any) return 0;
   int area = 0;
   for (int r = br0; r <= br1; ++r) {

@@ -141,6 +141,15 @@ struct ObstacleParams {
   int standing_min_area = 200;     // pixels of the region after opening
   double standing_side_tol_deg = 0.8;  // a side's bearing at the top of the view against its widest
   double standing_min_width_deg = 1.5;
+  // ... and its low form (a region below the top of that view: a low box at 2 m whose top edge's
+  // parallax Mirror B's coarse pixels blur): a free side vertical over the elevation of
+  // standing_low_min_h_m of height at its foot, turning by at most standing_low_max_share of what a flat
+  // side there would (at least standing_low_min_flat_deg).
+  bool standing_low = true;
+  double standing_low_min_h_m = 0.08;
+  double standing_low_max_share = 0.1;
+  double standing_low_max_residual_share = 0.06;  // ... and its line fit's largest residual at most this share
+  double standing_low_min_flat_deg = 0.4;
   // The vertical-edge cue (obstacle_edges.hpp: a tall face of the ground's colour, by its two sides):
   // a step across the radial direction of at least edge_min_rel of the intensity (not below
   // edge_min_intensity) and edge_dir_ratio times the step along it, in runs from the top of Mirror A's

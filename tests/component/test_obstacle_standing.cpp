@@ -84,9 +84,12 @@ class ObstacleStanding : public ::testing::Test {
     p.standing_cue = cue;
     return run({rgb_.data(), 1600, 1200, 4800}, p, allocations);
   }
+  // The parallax cue on or off, and the standing cue's low form off: it finds the low coloured boxes
+  // that the parallax tests are about by their sides (ObstacleLowStanding below).
   static vision::ObstacleParams with_parallax(bool on) {
     vision::ObstacleParams p;
     p.parallax_cue = on;
+    p.standing_low = false;
     return p;
   }
   // Renders the street with one 0.4 x 0.4 m box whose near face is near_m ahead, from 0.15 m right to
@@ -378,6 +381,87 @@ TEST_F(ObstacleParallax, AFlatMatOfTheSameColourAndTheCurbAcrossTheWayAreNot) {
   }
 }
 
+// The standing-outline cue's low form: a coloured box lower than Mirror A's view, whose top edge's
+// parallax band lies inside one of Mirror B's coarse pixels (no stereo seeds), stands on an outer side
+// that keeps its bearing over 8 cm of height; a flat thing of the same colour and footprint, a flush
+// disc (a sewer cover, painted blue so that its chroma is not the ground's) and a painted square do not.
+using ObstacleLowStanding = ObstacleStanding;
+
+TEST_F(ObstacleLowStanding, ALowColouredBoxWithoutStereoSeedsIsFoundByItsSide) {
+  struct Case { double near_m, height_m; sim::Rgb colour; };
+  for (const Case k : {Case{1.05, 0.10, {0.15f, 0.45f, 0.15f}}, Case{1.6, 0.12, {0.15f, 0.45f, 0.15f}}, Case{2.2, 0.15, {0.1f, 0.25f, 0.6f}},
+                       Case{2.4, 0.17, {0.55f, 0.1f, 0.4f}}}) {
+    SCOPED_TRACE(k.near_m);
+    const vision::RgbView img = render_box(k.near_m, k.height_m, k.colour);
+    vision::ObstacleParams off;
+    off.standing_low = false;
+    const vision::ObstacleResult without = run(img, off);
+    EXPECT_FALSE(without.status.found) << "seeds " << without.seed_area << " standing " << without.standing_area;
+    long allocations = -1;
+    const vision::ObstacleResult r = run(img, vision::ObstacleParams{}, &allocations);
+    ASSERT_TRUE(r.status.found) << vision::to_string(r.status.reason);
+    EXPECT_EQ(allocations, 0);
+    EXPECT_GT(r.standing_area, 0);
+    // The near face: near_m ahead, from 0.15 m right to 0.25 m left.
+    EXPECT_NEAR(r.nearest_v.x(), k.near_m, 0.1);
+    EXPECT_NEAR(r.left_v.y(), 0.25, 0.08);
+    EXPECT_NEAR(r.right_v.y(), -0.15, 0.08);
+  }
+}
+
+TEST_F(ObstacleLowStanding, FlatThingsOfAColourAreNot) {
+  // The same footprints 1 cm tall (a mat), at the distances above and beside the way.
+  for (const double near_m : {1.05, 1.6, 2.2}) {
+    SCOPED_TRACE(near_m);
+    const vision::ObstacleResult r = run(render_box(near_m, 0.01, {0.15f, 0.45f, 0.15f}), vision::ObstacleParams{});
+    EXPECT_FALSE(r.status.found) << "standing " << r.standing_area << " at " << r.nearest_v.transpose();
+  }
+  // Flush sewer covers (blue discs 0.6 m across) and painted squares 0.4 m wide, at 1.2 to 2.4 m ahead,
+  // centred and 0.3 m to either side: a disc's widest bearing is stationary, a square's sides turn.
+  for (const double ahead_m : {1.2, 1.6, 2.0, 2.4})
+    for (const double lat_m : {-0.3, 0.0, 0.3}) {
+      SCOPED_TRACE(::testing::Message() << ahead_m << " m ahead, " << lat_m << " m left");
+      sim::Scene disc = street();
+      sim::SewerCover sc;
+      sc.pos_gcs = {ahead_m + 0.3, lat_m};
+      sc.handle_height_m = 0.0;
+      sc.color = {0.1f, 0.25f, 0.6f};
+      disc.sewers.push_back(sc);
+      sim::World w1(disc);
+      renderer_->render(w1, {0, 0, 0}, 8.0f, 2, rgb_);
+      const vision::ObstacleResult r1 = run({rgb_.data(), 1600, 1200, 4800}, vision::ObstacleParams{});
+      EXPECT_FALSE(r1.status.found) << "disc: standing " << r1.standing_area << " at " << r1.nearest_v.transpose();
+      sim::Scene square = street();
+      square.markings.push_back({{ahead_m, lat_m}, {ahead_m + 0.4, lat_m}, 0.4, {0.55f, 0.1f, 0.4f}});
+      sim::World w2(square);
+      renderer_->render(w2, {0, 0, 0}, 8.0f, 2, rgb_);
+      const vision::ObstacleResult r2 = run({rgb_.data(), 1600, 1200, 4800}, vision::ObstacleParams{});
+      EXPECT_FALSE(r2.status.found) << "square: standing " << r2.standing_area << " at " << r2.nearest_v.transpose();
+    }
+}
+
+TEST_F(ObstacleLowStanding, WithoutTheResidualTestAFlushDiscWouldStand) {
+  // The disc's widest bearing is stationary, so that a line fits it with little turn: only the fit's
+  // residual (its curvature over 8 cm of height) tells it from a vertical edge. With a residual share so
+  // wide that any passes, some of the poses above report an obstacle.
+  vision::ObstacleParams loose;
+  loose.standing_low_max_residual_share = 10;
+  int found = 0;
+  for (const double ahead_m : {1.2, 1.6, 2.0, 2.4})
+    for (const double lat_m : {-0.3, 0.0, 0.3}) {
+      sim::Scene disc = street();
+      sim::SewerCover sc;
+      sc.pos_gcs = {ahead_m + 0.3, lat_m};
+      sc.handle_height_m = 0.0;
+      sc.color = {0.1f, 0.25f, 0.6f};
+      disc.sewers.push_back(sc);
+      sim::World w(disc);
+      renderer_->render(w, {0, 0, 0}, 8.0f, 2, rgb_);
+      found += run({rgb_.data(), 1600, 1200, 4800}, loose).status.found;
+    }
+  EXPECT_GT(found, 0);
+}
+
 // The vertical-edge cue (obstacle_edges.hpp) on the same street: a light gray box 0.75 m tall, of the
 // ground's chroma and about its brightness, its top above Mirror A's view: with the sun at azimuth 0 or
 // 330 deg neither the stereo difference nor the standing-outline cue sees it (seed 1 of `eval perception
@@ -489,7 +573,10 @@ bool learn_street_curb(sim::Renderer& renderer, std::vector<std::uint8_t>& rgb, 
 }
 
 TEST_F(ObstacleStanding, ABrownBoxBeforeTheRedCurbIsNotGrownIntoTheCurb) {
-  const sim::Pose2 pose{0, 0.05, 10 * std::numbers::pi / 180};
+  // Turned 15 deg toward the curb (at 10 deg the standing cue's low form takes the box's own region
+  // before the vertical-edge cue's face that touches the curb, and the growth keeps off the curb without
+  // its colour at 1.2-1.5 m; at 15 deg it does not, from 1.0 to 2.4 m).
+  const sim::Pose2 pose{0, 0.05, 15 * std::numbers::pi / 180};
   vision::HueSatRange curb_colour;
   ASSERT_TRUE(learn_street_curb(*renderer_, rgb_, street(), pose, curb_colour));
   int misplaced_without = 0;

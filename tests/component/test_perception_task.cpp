@@ -52,8 +52,8 @@ TEST(PerceptionTask, TheCurbColourItLearnedKeepsTheObstacleGrowthOffTheCurb) {
   mission::TaskParams curb_node;
   curb_node.colour = learned.curb_colour;
 
-  // Repeating: turned 10 deg toward the curb, a brown box 1.45 m ahead (0.35 m wide, tall).
-  const sim::Pose2 pose{0, 0.05, 10 * std::numbers::pi / 180};
+  // Repeating: turned 15 deg toward the curb, a brown box 1.45 m ahead (0.35 m wide, tall).
+  const sim::Pose2 pose{0, 0.05, 15 * std::numbers::pi / 180};
   sim::Scene s = street;
   s.boxes.push_back(test::box_ahead(pose, 1.45, 0.3, 0.35, 0.35, {0.6f, 0.3f, 0.1f}));
   const hal::FrameView f = frame(s, pose);
