@@ -3,6 +3,8 @@
 #include <cstdint>
 #include <string>
 
+#include "vision/curb_detector.hpp"
+
 namespace gd::firmware {
 
 struct EvalPerceptionOptions {
@@ -15,7 +17,7 @@ struct EvalPerceptionOptions {
   bool obstacle_parallax = false; // the obstacle detector's parallax cue on (off by default in the firmware)
   bool obstacle_no_edges = false;  // the obstacle detector's vertical-edge cue off (on in the firmware)
   bool obstacle_no_curb_colour = false;  // the obstacle's hue growth may take the curb's colour (kept off it in the firmware)
-  double curb_face_reach = 0.0;   // a gray curb's face in shade (CurbParams::face_reach; 0, off, in the firmware)
+  double curb_face_reach = vision::CurbParams{}.face_reach;  // a gray curb's face in shade (the firmware's CurbParams::face_reach unless set)
 };
 
 // Prints one JSON object on stdout; returns the exit code.

@@ -433,7 +433,11 @@ CurbResult detect_curb(const RgbView& img, const CurbGrid& g, const CurbParams& 
         }
         double fa = 0, fb = 0, frms = 0, fspan = 0;
         int finl = 0;
-        const bool own_line = fit_line(fx.data(), fy.data(), m, p.inlier_m, p.min_distance_m, fa, fb, frms, finl, fspan) && finl >= p.min_points && fspan >= p.min_span_m;
+        // Half the points and span of a curb line: the curb's start beside a gap's end, in the window's
+        // last 0.5 m, gives fewer (component.GrayCurb.AGapEndingInTheWindow..., the gap ending 1.6 m
+        // ahead: 13 face rows over 0.46 m, all on the curb; dropped, the rest bridged to the gap's edge).
+        const bool own_line = fit_line(fx.data(), fy.data(), m, p.inlier_m, p.min_distance_m, fa, fb, frms, finl, fspan) && finl >= p.min_points / 2 &&
+                              fspan >= p.min_span_m / 2;
         if (!own_line) {
           m = 0;
           for (int k2 = 0; k2 < n; ++k2) {

@@ -61,12 +61,11 @@ struct CurbParams {
   // ... but a run darker than that range is the curb's face in shade when its lit top follows within
   // face_reach of the run's lateral (plus 2 cm): a face of height h seen from a focus at f covers
   // h / (f - h) of its distance on the ground (0.18 for a 0.15 m curb and a 1 m focus). 0: not used.
-  // Off in the firmware (docs/perception.md, "A face in shade"): with 0.25 the curb evaluation finds
-  // more gray curbs and places them better, but the curb's end beside a driveway still fools it: at a
-  // gap's start (stress 1003's teaching) face rows along a radial line bridged the curb and the gap's
-  // edge, which face rows in a minority must now make a line of their own against; at a gap's end 1.6 m
-  // ahead (component.GrayCurb.AGapEndingInTheWindow...) it takes a line 0.12 m out and 2.5 deg off.
-  double face_reach = 0.0;
+  // On since session 25 (docs/perception.md, "A face in shade"): the curb's ends beside a driveway
+  // fooled it at first. At a gap's start (stress 1003's teaching) face rows along a radial line bridged
+  // the curb and the gap's edge: face rows in a minority must make a line of their own (half a curb
+  // line's points and span, so that the curb's start beside a gap's end still does).
+  double face_reach = 0.25;
   // A gray curb's colour does not tell it from the road seen through a gap (a driveway): its height
   // does. Just beyond a raised curb's inner line the two mirrors see different things (Mirror A already
   // the top, Mirror B still the face; then A the road, B the top), on flat ground the same. Below this

@@ -219,7 +219,10 @@ bool low_standing(const VehicleRayTable& rays, const GroundMatchLut& lut, const 
   for (int j = 0; j < n && m < kMaxLow; ++j) {
     const Cand& k = cand[j];
     const Eigen::Vector2d& q = low[j];
-    if (take[j] || k.top >= 3 || !low_ok[j] || q.x() < gr.near_m || q.x() > gr.far_m || std::abs(q.y()) > gr.half_width_m - 0.05) continue;
+    // Its foot in view: a region cut by the corridor's near edge (a box beside the dog as it comes
+    // back from a detour) has there the bearing of its far top corner, not a foot, and its extent
+    // would come out toward the dog (default variant 1004 so stopped beside its box for good).
+    if (take[j] || k.top >= 3 || !low_ok[j] || q.x() < gr.near_m + 0.05 || q.x() > gr.far_m || std::abs(q.y()) > gr.half_width_m - 0.05) continue;
     low_slot[static_cast<std::size_t>(j)] = static_cast<std::int8_t>(m);
     which[static_cast<std::size_t>(m++)] = j;
   }
