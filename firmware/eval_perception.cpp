@@ -617,6 +617,7 @@ struct Evaluator {
     vision::ObstacleParams op;
     op.parallax_cue = opt.obstacle_parallax;
     op.edge_cue = !opt.obstacle_no_edges;
+    op.standing_low = opt.obstacle_standing_low;
     // The route's curb colour, learned as teaching does (the curb evaluation's sample), which the hue
     // growth keeps off. From a copy of the random stream and with the frame counter put back, so that
     // the obstacle frames are those of an evaluation without it.
@@ -798,6 +799,7 @@ int eval_perception(const EvalPerceptionOptions& o) {
   out["obstacle_parallax"] = o.obstacle_parallax;
   out["curb_face_reach"] = o.curb_face_reach;
   out["obstacle_edges"] = !o.obstacle_no_edges;
+  out["obstacle_standing_low"] = o.obstacle_standing_low;
   out["obstacle_curb_colour"] = !o.obstacle_no_curb_colour;
   std::printf("%s\n", out.dump(2).c_str());
   return 0;

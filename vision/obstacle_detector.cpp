@@ -204,7 +204,8 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
   res.seed_area = seeds;
   long sr = seed.r, sg = seed.g, sb = seed.b;
   const long seed_r = sr, seed_g = sg, seed_b = sb;
-  if (p.standing_cue) res.standing_area = standing_regions(img, rays, lut, p, buf, sr, sg, sb, box);
+  bool mixed = false;
+  if (p.standing_cue) res.standing_area = standing_regions(img, rays, lut, p, buf, sr, sg, sb, box, mixed);
   if (p.edge_cue) {
     SeedSums face;
     res.edge_area = vertical_edge_regions(img, rays, lut, p, buf, PixelWindow{box.c0, box.r0, box.c1 + 1, box.r1 + 1}, face);
@@ -226,7 +227,11 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
   for (int r = std::max(box.r0, 0); r <= box.r1; ++r)
     for (int c = box.c0; c <= box.c1; ++c) area += buf.labels[static_cast<std::size_t>(r) * stride + c] != 0;
   bool grow = false;
-  if (res.sat >= p.min_growth_s) {
+  // Found without stereo seeds, by standing regions of different colours: each region is already a
+  // whole outline of its colour, and their mean colour is neither's, whose growth ran over the grass to
+  // 0.8 m ahead beside a brown box and a green bin (default variant 1007's repeat): no growth.
+  if (seeds == 0 && mixed) {
+  } else if (res.sat >= p.min_growth_s) {
     grow = true;
     HueSatRange hr;
     hr.any_hue = false;

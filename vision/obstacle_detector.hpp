@@ -145,7 +145,10 @@ struct ObstacleParams {
   // parallax Mirror B's coarse pixels blur): a free side vertical over the elevation of
   // standing_low_min_h_m of height at its foot, turning by at most standing_low_max_share of what a flat
   // side there would (at least standing_low_min_flat_deg).
-  bool standing_low = true;
+  // Off in the firmware: in the default worlds' mission evaluation (em45, session 25) it made 1007 and
+  // 1010 stop for good beside a box they had stepped around, reported across the corridor with what
+  // else the frame held (docs/perception.md).
+  bool standing_low = false;
   double standing_low_min_h_m = 0.08;
   double standing_low_max_share = 0.1;
   double standing_low_max_residual_share = 0.06;  // ... and its line fit's largest residual at most this share

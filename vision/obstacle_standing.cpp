@@ -231,7 +231,7 @@ bool low_standing(const VehicleRayTable& rays, const GroundMatchLut& lut, const 
 }  // namespace
 
 int standing_regions(const RgbView& img, const VehicleRayTable& rays, const GroundMatchLut& lut, const ObstacleParams& p, PerceptionBuffers& buf,
-                     long& sr, long& sg, long& sb, Box& marked) {
+                     long& sr, long& sg, long& sb, Box& marked, bool& mixed) {
   const PixelWindow& w = lut.window();
   const int ww = w.width(), wh = w.height(), stride = PerceptionBuffers::kStride;
   const Chroma g = ground_chroma(img, w, lut, p.chroma_min_sum);
@@ -367,6 +367,7 @@ int standing_regions(const RgbView& img, const VehicleRayTable& rays, const Grou
   if (p.standing_low) any |= low_standing(rays, lut, p, buf, cand.data(), n, slot.data(), low.data(), low_ok.data(), Box{bc0, br0, bc1, br1}, take.data());
   if (!any) return 0;
   int area = 0;
+  std::array<std::array<long, 3>, kMaxStanding> own{};  // each region's colour sums, for `mixed`
   for (int r = br0; r <= br1; ++r) {
     const std::uint8_t* q = img.at(w.col0, w.row0 + r);
     for (int c = bc0; c <= bc1; ++c) {
@@ -378,11 +379,26 @@ int standing_regions(const RgbView& img, const VehicleRayTable& rays, const Grou
         sg += q[3 * c + 1];
         sb += q[3 * c + 2];
       }
+      auto& o = own[static_cast<std::size_t>(slot[static_cast<std::size_t>(l)])];
+      o[0] += q[3 * c], o[1] += q[3 * c + 1], o[2] += q[3 * c + 2];
       buf.labels[j] = 1;
       marked.add(c, r);
       ++area;
     }
   }
+  // Regions of different colours (their mean chroma apart by more than the colour cut): their mean
+  // colour is neither's.
+  for (int a = 0; a < n && !mixed; ++a)
+    for (int b = a + 1; b < n && !mixed; ++b) {
+      const auto& x = own[static_cast<std::size_t>(a)];
+      const auto& y = own[static_cast<std::size_t>(b)];
+      if (!take[static_cast<std::size_t>(a)] || !take[static_cast<std::size_t>(b)]) continue;
+      const double sx = static_cast<double>(x[0] + x[1] + x[2]), sy = static_cast<double>(y[0] + y[1] + y[2]);
+      if (sx <= 0 || sy <= 0) continue;
+      const double d = std::abs(static_cast<double>(x[0] - x[1]) / sx - static_cast<double>(y[0] - y[1]) / sy) +
+                       std::abs(static_cast<double>(x[2] - x[1]) / sx - static_cast<double>(y[2] - y[1]) / sy);
+      mixed = d > p.chroma_cut;
+    }
   return area;
 }
 

@@ -29,8 +29,9 @@ struct Box {
 // one side must be free. With p.standing_low also regions below the top of the view that one free side,
 // a vertical edge over 8 cm of height at its foot, makes standing (the low form, in the .cpp). Marks them
 // 1 in buf.labels and returns their pixels; sums their colour into sr, sg, sb (pixels not already seeds)
-// and adds them to `marked`. Uses buf.mask, tmp1, tmp2, mag and the labeler as scratch.
+// and adds them to `marked`; `mixed` (set, never cleared) when two of them differ in chroma by more than
+// the colour cut. Uses buf.mask, tmp1, tmp2, mag and the labeler as scratch.
 int standing_regions(const RgbView& img, const VehicleRayTable& rays, const GroundMatchLut& lut, const ObstacleParams& p, PerceptionBuffers& buf,
-                     long& sr, long& sg, long& sb, Box& marked);
+                     long& sr, long& sg, long& sb, Box& marked, bool& mixed);
 
 }  // namespace gd::vision

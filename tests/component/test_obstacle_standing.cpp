@@ -15,6 +15,7 @@
 #include "omni_optics.hpp"
 #include "renderer.hpp"
 #include "scene.hpp"
+#include "scene_variant.hpp"
 #include "sim_dog.hpp"
 #include "vision/color_kernels.hpp"
 #include "vision/env_window.hpp"
@@ -398,7 +399,9 @@ TEST_F(ObstacleLowStanding, ALowColouredBoxWithoutStereoSeedsIsFoundByItsSide) {
     const vision::ObstacleResult without = run(img, off);
     EXPECT_FALSE(without.status.found) << "seeds " << without.seed_area << " standing " << without.standing_area;
     long allocations = -1;
-    const vision::ObstacleResult r = run(img, vision::ObstacleParams{}, &allocations);
+    vision::ObstacleParams on;
+    on.standing_low = true;
+    const vision::ObstacleResult r = run(img, on, &allocations);
     ASSERT_TRUE(r.status.found) << vision::to_string(r.status.reason);
     EXPECT_EQ(allocations, 0);
     EXPECT_GT(r.standing_area, 0);
@@ -410,10 +413,12 @@ TEST_F(ObstacleLowStanding, ALowColouredBoxWithoutStereoSeedsIsFoundByItsSide) {
 }
 
 TEST_F(ObstacleLowStanding, FlatThingsOfAColourAreNot) {
+  vision::ObstacleParams on;
+  on.standing_low = true;
   // The same footprints 1 cm tall (a mat), at the distances above and beside the way.
   for (const double near_m : {1.05, 1.6, 2.2}) {
     SCOPED_TRACE(near_m);
-    const vision::ObstacleResult r = run(render_box(near_m, 0.01, {0.15f, 0.45f, 0.15f}), vision::ObstacleParams{});
+    const vision::ObstacleResult r = run(render_box(near_m, 0.01, {0.15f, 0.45f, 0.15f}), on);
     EXPECT_FALSE(r.status.found) << "standing " << r.standing_area << " at " << r.nearest_v.transpose();
   }
   // Flush sewer covers (blue discs 0.6 m across) and painted squares 0.4 m wide, at 1.2 to 2.4 m ahead,
@@ -429,13 +434,13 @@ TEST_F(ObstacleLowStanding, FlatThingsOfAColourAreNot) {
       disc.sewers.push_back(sc);
       sim::World w1(disc);
       renderer_->render(w1, {0, 0, 0}, 8.0f, 2, rgb_);
-      const vision::ObstacleResult r1 = run({rgb_.data(), 1600, 1200, 4800}, vision::ObstacleParams{});
+      const vision::ObstacleResult r1 = run({rgb_.data(), 1600, 1200, 4800}, on);
       EXPECT_FALSE(r1.status.found) << "disc: standing " << r1.standing_area << " at " << r1.nearest_v.transpose();
       sim::Scene square = street();
       square.markings.push_back({{ahead_m, lat_m}, {ahead_m + 0.4, lat_m}, 0.4, {0.55f, 0.1f, 0.4f}});
       sim::World w2(square);
       renderer_->render(w2, {0, 0, 0}, 8.0f, 2, rgb_);
-      const vision::ObstacleResult r2 = run({rgb_.data(), 1600, 1200, 4800}, vision::ObstacleParams{});
+      const vision::ObstacleResult r2 = run({rgb_.data(), 1600, 1200, 4800}, on);
       EXPECT_FALSE(r2.status.found) << "square: standing " << r2.standing_area << " at " << r2.nearest_v.transpose();
     }
 }
@@ -445,6 +450,7 @@ TEST_F(ObstacleLowStanding, WithoutTheResidualTestAFlushDiscWouldStand) {
   // residual (its curvature over 8 cm of height) tells it from a vertical edge. With a residual share so
   // wide that any passes, some of the poses above report an obstacle.
   vision::ObstacleParams loose;
+  loose.standing_low = true;
   loose.standing_low_max_residual_share = 10;
   int found = 0;
   for (const double ahead_m : {1.2, 1.6, 2.0, 2.4})
@@ -460,6 +466,30 @@ TEST_F(ObstacleLowStanding, WithoutTheResidualTestAFlushDiscWouldStand) {
       found += run({rgb_.data(), 1600, 1200, 4800}, loose).status.found;
     }
   EXPECT_GT(found, 0);
+}
+
+TEST_F(ObstacleLowStanding, RegionsOfTwoColoursWithoutSeedsAreNotGrownByTheirMeanColour) {
+  // Default variant 1007 as its repeat saw it (the pose and time from its truth.csv, session 25): a
+  // brown box 1.4 m ahead on the left, which the low form finds, and a green bin on the grass 2.6 m ahead
+  // on the right, which the standing cue finds; no stereo seeds. Grown by their mean colour, the growth
+  // ran over the grass to 0.8 m ahead across the corridor (the repeat stopped there for good); each
+  // region is already the whole outline of its colour.
+  sim::Scene s = sim::load_scene(sim::resolve_scene_path("default"));
+  sim::vary_scene(s, 1007);
+  sim::World world(s);
+  world.set_time(881);
+  renderer_->render(world, {52.214, 5.4652, 9.87 * std::numbers::pi / 180}, 10.97f, 2, rgb_);
+  const vision::RgbView img{rgb_.data(), 1600, 1200, 4800};
+  vision::ObstacleParams on;
+  on.standing_low = true;
+  const vision::ObstacleResult r = run(img, on);
+  ASSERT_TRUE(r.status.found) << vision::to_string(r.status.reason);
+  EXPECT_EQ(r.seed_area, 0);
+  EXPECT_GT(r.standing_area, 0);
+  // The box's nearest corner, about 1.4 m ahead and 0.47 m left (its footprint by the scene: 0.40 x 0.48 m
+  // about (53.66, 6.46), yawed 0.31 rad).
+  EXPECT_NEAR(r.nearest_v.x(), 1.43, 0.1);
+  EXPECT_NEAR(r.nearest_v.y(), 0.47, 0.1);
 }
 
 // The vertical-edge cue (obstacle_edges.hpp) on the same street: a light gray box 0.75 m tall, of the
@@ -573,9 +603,9 @@ bool learn_street_curb(sim::Renderer& renderer, std::vector<std::uint8_t>& rgb, 
 }
 
 TEST_F(ObstacleStanding, ABrownBoxBeforeTheRedCurbIsNotGrownIntoTheCurb) {
-  // Turned 15 deg toward the curb (at 10 deg the standing cue's low form takes the box's own region
-  // before the vertical-edge cue's face that touches the curb, and the growth keeps off the curb without
-  // its colour at 1.2-1.5 m; at 15 deg it does not, from 1.0 to 2.4 m).
+  // Turned 15 deg toward the curb (at 10 deg the standing cue's low form, when on, takes the box's own
+  // region before the vertical-edge cue's face that touches the curb, and the growth keeps off the curb
+  // without its colour at 1.2-1.5 m; at 15 deg it does not, from 1.0 to 2.4 m).
   const sim::Pose2 pose{0, 0.05, 15 * std::numbers::pi / 180};
   vision::HueSatRange curb_colour;
   ASSERT_TRUE(learn_street_curb(*renderer_, rgb_, street(), pose, curb_colour));
