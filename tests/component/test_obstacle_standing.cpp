@@ -109,6 +109,19 @@ class ObstacleStanding : public ::testing::Test {
     renderer_->render(world, {0, 0, 0}, 8.0f, 2, rgb_);
     return {rgb_.data(), 1600, 1200, 4800};
   }
+  // The street with a flush sewer cover painted blue (0.6 m across, its chroma not the ground's), its
+  // near edge ahead_m ahead and its centre lat_m left; the view is of the shared frame buffer.
+  static vision::RgbView render_disc(double ahead_m, double lat_m) {
+    sim::Scene s = street();
+    sim::SewerCover sc;
+    sc.pos_gcs = {ahead_m + 0.3, lat_m};
+    sc.handle_height_m = 0.0;
+    sc.color = {0.1f, 0.25f, 0.6f};
+    s.sewers.push_back(sc);
+    sim::World world(s);
+    renderer_->render(world, {0, 0, 0}, 8.0f, 2, rgb_);
+    return {rgb_.data(), 1600, 1200, 4800};
+  }
   static inline std::unique_ptr<sim::OmniOptics> optics_;
   static inline std::unique_ptr<sim::Renderer> renderer_;
   static inline std::vector<std::uint8_t> rgb_;
@@ -426,15 +439,7 @@ TEST_F(ObstacleLowStanding, FlatThingsOfAColourAreNot) {
   for (const double ahead_m : {1.2, 1.6, 2.0, 2.4})
     for (const double lat_m : {-0.3, 0.0, 0.3}) {
       SCOPED_TRACE(::testing::Message() << ahead_m << " m ahead, " << lat_m << " m left");
-      sim::Scene disc = street();
-      sim::SewerCover sc;
-      sc.pos_gcs = {ahead_m + 0.3, lat_m};
-      sc.handle_height_m = 0.0;
-      sc.color = {0.1f, 0.25f, 0.6f};
-      disc.sewers.push_back(sc);
-      sim::World w1(disc);
-      renderer_->render(w1, {0, 0, 0}, 8.0f, 2, rgb_);
-      const vision::ObstacleResult r1 = run({rgb_.data(), 1600, 1200, 4800}, on);
+      const vision::ObstacleResult r1 = run(render_disc(ahead_m, lat_m), on);
       EXPECT_FALSE(r1.status.found) << "disc: standing " << r1.standing_area << " at " << r1.nearest_v.transpose();
       sim::Scene square = street();
       square.markings.push_back({{ahead_m, lat_m}, {ahead_m + 0.4, lat_m}, 0.4, {0.55f, 0.1f, 0.4f}});
@@ -455,15 +460,7 @@ TEST_F(ObstacleLowStanding, WithoutTheResidualTestAFlushDiscWouldStand) {
   int found = 0;
   for (const double ahead_m : {1.2, 1.6, 2.0, 2.4})
     for (const double lat_m : {-0.3, 0.0, 0.3}) {
-      sim::Scene disc = street();
-      sim::SewerCover sc;
-      sc.pos_gcs = {ahead_m + 0.3, lat_m};
-      sc.handle_height_m = 0.0;
-      sc.color = {0.1f, 0.25f, 0.6f};
-      disc.sewers.push_back(sc);
-      sim::World w(disc);
-      renderer_->render(w, {0, 0, 0}, 8.0f, 2, rgb_);
-      found += run({rgb_.data(), 1600, 1200, 4800}, loose).status.found;
+      found += run(render_disc(ahead_m, lat_m), loose).status.found;
     }
   EXPECT_GT(found, 0);
 }
