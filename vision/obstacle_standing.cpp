@@ -170,16 +170,20 @@ bool low_standing(const VehicleRayTable& rays, const GroundMatchLut& lut, const 
       if (psi > b.psi[static_cast<std::size_t>(bin)]) b.psi[static_cast<std::size_t>(bin)] = psi, b.at[static_cast<std::size_t>(bin)] = i;
     }
   const double f_z = rays.focus_v[static_cast<int>(Mirror::a)].z();
-  // A side pixel is free when the region ends there by its colour: no pixel within 3 px lies outside
-  // the window or the ground table's matches (the corridor's edges, Mirror B's rim, the window's own
-  // border, which a region's side would follow).
+  // A side pixel is free when the region ends there by its colour against the ground: no pixel within
+  // 3 px lies outside the window or the ground table's matches (the corridor's edges, Mirror B's rim,
+  // the window's own border, which a region's side would follow), nor in another region. A thing in
+  // front gives what it hides a side of its own outline: a painted stripe across the way behind a brown
+  // box ended at the box's vertical edge and stood (default variant 1010's repeat, session 26).
   const auto free_at = [&](int i) {
     const int c = i % rays.width_px - w.col0, r = i / rays.width_px - w.row0;
     if (c < 3 || r < 3 || c + 3 >= w.width() || r + 3 >= w.height()) return false;
+    const std::uint16_t own = buf.mag[static_cast<std::size_t>(r) * stride + c];
     for (int dr = -3; dr <= 3; ++dr) {
       const std::uint8_t* f = lut.flags_row(r + dr);
+      const std::uint16_t* lab = buf.mag.data() + static_cast<std::size_t>(r + dr) * stride;
       for (int dc = -3; dc <= 3; ++dc)
-        if (!(f[c + dc] & GroundMatchLut::kMatched)) return false;
+        if (!(f[c + dc] & GroundMatchLut::kMatched) || (lab[c + dc] != 0 && lab[c + dc] != own)) return false;
     }
     return true;
   };

@@ -489,6 +489,30 @@ TEST_F(ObstacleLowStanding, RegionsOfTwoColoursWithoutSeedsAreNotGrownByTheirMea
   EXPECT_NEAR(r.nearest_v.y(), 0.47, 0.1);
 }
 
+TEST_F(ObstacleLowStanding, AStripeBehindABoxDoesNotStandByTheBoxsEdge) {
+  // A painted stripe across the way behind a box ends, in the image, at the box's vertical edge: a side
+  // that keeps its bearing, but it is the box's. Default variant 1010's repeat (the pose and time from
+  // its truth.csv, session 26): a yellow stripe across the sidewalk 2.6 m ahead behind a brown box on
+  // the left; the stripe stood, and the box's extent went on across the whole corridor, so that the dog
+  // waited before it for good.
+  vision::ObstacleParams on;
+  on.standing_low = true;
+  sim::Scene s = sim::load_scene(sim::resolve_scene_path("default"));
+  sim::vary_scene(s, 1010);
+  sim::World world(s);
+  world.set_time(899);
+  renderer_->render(world, {13.2442, -0.485744, -0.0197797}, 11.8567f, 2, rgb_);
+  long allocations = -1;
+  const vision::ObstacleResult r = run({rgb_.data(), 1600, 1200, 4800}, on, &allocations);
+  EXPECT_EQ(allocations, 0);
+  ASSERT_TRUE(r.status.found) << vision::to_string(r.status.reason);
+  // The box's near face by the scene: 1.59 to 1.62 m ahead, from 0.35 m left to beyond the corridor
+  // (the vertical-edge cue's face reaches 8 cm nearer the axis). Without the rule: -0.39 to 0.78 m.
+  EXPECT_NEAR(r.nearest_v.x(), 1.6, 0.1);
+  EXPECT_GT(r.right_v.y(), 0.2) << "the stripe behind the box is in the obstacle";
+  EXPECT_EQ(r.standing_area, 0) << "the stripe stood";
+}
+
 // The vertical-edge cue (obstacle_edges.hpp) on the same street: a light gray box 0.75 m tall, of the
 // ground's chroma and about its brightness, its top above Mirror A's view: with the sun at azimuth 0 or
 // 330 deg neither the stereo difference nor the standing-outline cue sees it (seed 1 of `eval perception
