@@ -239,7 +239,9 @@ struct Evaluator {
     ss.renderer.render(world, pose, exposure, ss.frame++, ss.rgb, nullptr, roi);
   }
   vision::RgbView view() const { return {ss.rgb.data(), 1600, 1200, 4800}; }
-  // GUIDEDOG_EVAL_DUMP=<kind>:<frame> writes that frame's render region as eval_<kind>_<frame>.png.
+  // GUIDEDOG_EVAL_DUMP=<kind>:<frame> writes that frame's render region as eval_<kind>_<frame>.png, and
+  // the whole frame as raw RGB (1600 x 1200 x 3 bytes, row-major; outside the region: earlier frames'
+  // pixels) in eval_<kind>_<frame>.rgb, for a probe to run a detector on.
   void dump(const char* kind, int k, const sim::Roi& roi) const {
     const char* env = std::getenv("GUIDEDOG_EVAL_DUMP");
     if (!env) return;
@@ -250,6 +252,10 @@ struct Evaluator {
     cv::Mat bgr;
     cv::cvtColor(img(cv::Rect(roi.col0, roi.row0, std::min(1600, roi.col1) - roi.col0, std::min(1200, roi.row1) - roi.row0)), bgr, cv::COLOR_RGB2BGR);
     cv::imwrite(std::string("eval_") + kind + "_" + std::to_string(k) + ".png", bgr);
+    if (FILE* f = std::fopen((std::string("eval_") + kind + "_" + std::to_string(k) + ".rgb").c_str(), "wb")) {
+      std::fwrite(ss.rgb.data(), 1, ss.rgb.size(), f);
+      std::fclose(f);
+    }
   }
 
   // A landmark somewhere 1-3 m from the dog where both mirrors see it from 0.1 to 1.2 m high (Mirror A

@@ -114,7 +114,11 @@ GD_VEC_CLONES void chroma_row(const std::uint8_t* __restrict q, const std::uint8
 constexpr int kMaxStanding = 16;
 // The low form of the standing-outline cue, for a region that does not reach the top of Mirror A's view
 // (a box lower than that view, its top edge's parallax band inside one of Mirror B's coarse pixels, so that
-// the stereo difference misses it): a region is standing when one of its free sides keeps its bearing
+// the stereo difference misses it), or reaches it but not by its near edges (a box about as tall as the
+// camera 1 m ahead: its top's near edge is on rays that meet the ground beyond the table's far end, so
+// no stereo, and the view's top cuts its top face and far edges, whose bearings are not the near
+// edges' at its foot; `eval perception --only obstacle` seed 7 frame 78 so missed a black box 0.66 m
+// tall 1 m ahead, session 26): a region is standing when one of its free sides keeps its bearing
 // over the elevation that a thing standing at that side's foot would span over standing_low_min_h_m of
 // height, where a flat side at the same bearing and range would turn by at least standing_low_min_flat_deg
 // (a side parallel to the way: atan(y / R) shrinks with R): a line fitted there turns by at most
@@ -139,12 +143,11 @@ bool low_standing(const VehicleRayTable& rays, const GroundMatchLut& lut, const 
   std::array<int, kMaxLow> which{};
   int m = 0;
   for (int j = 0; j < n && m < kMaxLow; ++j) {
-    const Cand& k = cand[j];
     const Eigen::Vector2d& q = low[j];
     // Its foot in view: a region cut by the corridor's near edge (a box beside the dog as it comes
     // back from a detour) has there the bearing of its far top corner, not a foot, and its extent
     // would come out toward the dog (default variant 1004 so stopped beside its box for good).
-    if (take[j] || k.top >= 3 || !low_ok[j] || q.x() < gr.near_m + 0.05 || q.x() > gr.far_m || std::abs(q.y()) > gr.half_width_m - 0.05) continue;
+    if (take[j] || !low_ok[j] || q.x() < gr.near_m + 0.05 || q.x() > gr.far_m || std::abs(q.y()) > gr.half_width_m - 0.05) continue;
     low_slot[static_cast<std::size_t>(j)] = static_cast<std::int8_t>(m);
     which[static_cast<std::size_t>(m++)] = j;
   }
