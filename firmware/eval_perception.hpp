@@ -4,6 +4,7 @@
 #include <string>
 
 #include "vision/curb_detector.hpp"
+#include "vision/obstacle_detector.hpp"
 
 namespace gd::firmware {
 
@@ -16,7 +17,7 @@ struct EvalPerceptionOptions {
   bool verbose = false;           // one line per frame on stderr
   bool obstacle_parallax = false; // the obstacle detector's parallax cue on (off by default in the firmware)
   bool obstacle_no_edges = false;  // the obstacle detector's vertical-edge cue off (on in the firmware)
-  bool obstacle_standing_low = false;  // the standing cue's low form on (off in the firmware)
+  bool obstacle_standing_low = vision::ObstacleParams{}.standing_low;  // the standing cue's low form (the firmware's unless set)
   bool obstacle_no_curb_colour = false;  // the obstacle's hue growth may take the curb's colour (kept off it in the firmware)
   double curb_face_reach = vision::CurbParams{}.face_reach;  // a gray curb's face in shade (the firmware's CurbParams::face_reach unless set)
 };

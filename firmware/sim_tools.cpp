@@ -136,7 +136,8 @@ void add_board_tools(CLI::App& app, std::vector<std::pair<CLI::App*, CommandFn>>
     sub->add_flag("--verbose", opt->verbose, "one line per frame on stderr");
     sub->add_flag("--obstacle-parallax", opt->obstacle_parallax, "the obstacle detector's parallax cue on (off in the firmware)");
     sub->add_flag("--obstacle-no-edges", opt->obstacle_no_edges, "the obstacle detector's vertical-edge cue off (on in the firmware)");
-    sub->add_flag("--obstacle-standing-low", opt->obstacle_standing_low, "the standing cue's low form on (a low coloured box by one vertical side; off in the firmware)");
+    sub->add_flag("--obstacle-standing-low,!--no-obstacle-standing-low", opt->obstacle_standing_low,
+                  "the standing cue's low form on or off (a low coloured box by one vertical side; the default is the firmware's)");
     sub->add_flag("--obstacle-no-curb-colour", opt->obstacle_no_curb_colour, "the obstacle's hue growth may take the curb's learned colour (kept off it in the firmware)");
     sub->add_option("--curb-face-reach", opt->curb_face_reach, "a gray curb's face in shade taken when its lit top follows within this share of its distance (0: off; the default is the firmware's)")->capture_default_str();
     out.emplace_back(sub, [opt]() { return eval_perception(*opt); });

@@ -142,13 +142,12 @@ struct ObstacleParams {
   double standing_side_tol_deg = 0.8;  // a side's bearing at the top of the view against its widest
   double standing_min_width_deg = 1.5;
   // ... and its low form (a region below the top of that view: a low box at 2 m whose top edge's
-  // parallax Mirror B's coarse pixels blur): a free side vertical over the elevation of
-  // standing_low_min_h_m of height at its foot, turning by at most standing_low_max_share of what a flat
-  // side there would (at least standing_low_min_flat_deg).
-  // Off in the firmware: in the default worlds' mission evaluation (em45, session 25) it made 1007 and
-  // 1010 stop for good beside a box they had stepped around, reported across the corridor with what
-  // else the frame held (docs/perception.md).
-  bool standing_low = false;
+  // parallax Mirror B's coarse pixels blur; or one that reaches it by its top face, not its near edges):
+  // a free side vertical over the elevation of standing_low_min_h_m of height at its foot, turning by at
+  // most standing_low_max_share of what a flat side there would (at least standing_low_min_flat_deg).
+  // On since session 26: the default worlds' mission evaluation with it (em47) repeated every world as
+  // without it (docs/perception.md).
+  bool standing_low = true;
   double standing_low_min_h_m = 0.08;
   double standing_low_max_share = 0.1;
   double standing_low_max_residual_share = 0.06;  // ... and its line fit's largest residual at most this share

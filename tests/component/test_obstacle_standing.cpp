@@ -290,7 +290,10 @@ TEST_F(ObstacleStanding, ABoxAgainstAStripeOfAnotherColourIsCutFromIt) {
   ASSERT_TRUE(cut.status.found) << vision::to_string(cut.status.reason);
   EXPECT_GT(cut.standing_area, 0);
   EXPECT_NEAR(cut.nearest_v.x(), 2.0, 0.1);
+  // Merged, the region's left side fails the side test (the low form, which asks for one vertical side
+  // at the foot, would take it by its right one: off here).
   p.chroma_cut = 0;
+  p.standing_low = false;
   const vision::ObstacleResult merged = run(img, p);
   EXPECT_EQ(merged.standing_area, 0);
 }
