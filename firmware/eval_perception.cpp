@@ -251,8 +251,9 @@ struct Evaluator {
     cv::Mat img(1200, 1600, CV_8UC3, const_cast<std::uint8_t*>(ss.rgb.data()));
     cv::Mat bgr;
     cv::cvtColor(img(cv::Rect(roi.col0, roi.row0, std::min(1600, roi.col1) - roi.col0, std::min(1200, roi.row1) - roi.row0)), bgr, cv::COLOR_RGB2BGR);
-    cv::imwrite(std::string("eval_") + kind + "_" + std::to_string(k) + ".png", bgr);
-    if (FILE* f = std::fopen((std::string("eval_") + kind + "_" + std::to_string(k) + ".rgb").c_str(), "wb")) {
+    const std::string base = std::string("eval_") + kind + "_" + std::to_string(k);
+    cv::imwrite(base + ".png", bgr);
+    if (FILE* f = std::fopen((base + ".rgb").c_str(), "wb")) {
       std::fwrite(ss.rgb.data(), 1, ss.rgb.size(), f);
       std::fclose(f);
     }
