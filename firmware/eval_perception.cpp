@@ -239,15 +239,22 @@ struct Evaluator {
     ss.renderer.render(world, pose, exposure, ss.frame++, ss.rgb, nullptr, roi);
   }
   vision::RgbView view() const { return {ss.rgb.data(), 1600, 1200, 4800}; }
-  // GUIDEDOG_EVAL_DUMP=<kind>:<frame> writes that frame's render region as eval_<kind>_<frame>.png, and
+  // GUIDEDOG_EVAL_DUMP=<kind>:<frame>[,<frame>...] writes each such frame's render region as eval_<kind>_<frame>.png, and
   // the whole frame as raw RGB (1600 x 1200 x 3 bytes, row-major; outside the region: earlier frames'
   // pixels) in eval_<kind>_<frame>.rgb, for a probe to run a detector on.
   void dump(const char* kind, int k, const sim::Roi& roi) const {
     const char* env = std::getenv("GUIDEDOG_EVAL_DUMP");
     if (!env) return;
-    char want[64];
-    std::snprintf(want, sizeof want, "%s:%d", kind, k);
-    if (std::string(env) != want) return;
+    // <kind>:<frame>[,<frame>...]
+    const std::string e(env), prefix = std::string(kind) + ":";
+    if (e.rfind(prefix, 0) != 0) return;
+    bool wanted = false;
+    for (std::size_t at = prefix.size(); at < e.size() && !wanted;) {
+      const std::size_t comma = std::min(e.find(',', at), e.size());
+      wanted = e.substr(at, comma - at) == std::to_string(k);
+      at = comma + 1;
+    }
+    if (!wanted) return;
     cv::Mat img(1200, 1600, CV_8UC3, const_cast<std::uint8_t*>(ss.rgb.data()));
     cv::Mat bgr;
     cv::cvtColor(img(cv::Rect(roi.col0, roi.row0, std::min(1600, roi.col1) - roi.col0, std::min(1200, roi.row1) - roi.row0)), bgr, cv::COLOR_RGB2BGR);
