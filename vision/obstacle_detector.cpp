@@ -206,9 +206,11 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
   const long seed_r = sr, seed_g = sg, seed_b = sb;
   bool mixed = false;
   if (p.standing_cue) res.standing_area = standing_regions(img, rays, lut, p, buf, sr, sg, sb, box, mixed);
+  bool edge_paired = false;
   if (p.edge_cue) {
     SeedSums face;
-    res.edge_area = vertical_edge_regions(img, rays, lut, p, buf, PixelWindow{box.c0, box.r0, box.c1 + 1, box.r1 + 1}, face);
+    res.edge_area = vertical_edge_regions(img, rays, lut, p, buf, PixelWindow{box.c0, box.r0, box.c1 + 1, box.r1 + 1},
+                                          seeds > 0 && res.standing_area == 0, face, edge_paired);
     if (res.edge_area > 0) sr += face.r, sg += face.g, sb += face.b, box.add(face.c0, face.r0), box.add(face.c1, face.r1);
   }
   if (seeds == 0 && res.standing_area == 0 && res.edge_area == 0) { res.status = DetectionStatus::fail(Reason::too_few_points); return res; }
@@ -241,7 +243,7 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
     hr.s_max = 1.0f;
     const HueSatTest test(hr);
     hue_sat_threshold(img, w, test, buf.tmp1, stride);
-  } else if (seeds > 0 && p.gray_growth_tol > 0 && res.edge_area == 0) {
+  } else if (seeds > 0 && p.gray_growth_tol > 0 && !edge_paired) {
     // Gray, no hue to grow by: the stereo seeds lie on the upper part of the face (its top edge), whose
     // rays meet the ground far behind it, so the bottom would be placed there. Grown down the face by
     // brightness within the seeds' bearings (a face keeps its bearings from top to bottom), the bottom

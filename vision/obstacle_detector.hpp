@@ -167,6 +167,8 @@ struct ObstacleParams {
   double edge_max_busy = 0.3;  // share of the cells between two sides with a step in any direction
   double edge_max_drift = 0.03;  // slope of a side's vertical part, bearing cells per elevation cell
   double edge_min_turn = 0.15;   // ... and of what goes on below its foot, at least
+  bool edge_seed_side = true;    // one side running down beside the stereo seeds makes a face with them
+  int edge_top_gap_cells = 2;    // missed cells in a row that end a side within its first edge_min_len_deg (1 after)
 };
 
 struct ObstacleResult {

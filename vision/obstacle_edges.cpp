@@ -23,6 +23,7 @@ struct Side {
   int start_e = 0, foot_e = 0;  // the highest and lowest elevation cells of its vertical part
   int sign = 0;
   double foot_range_m = 0;
+  bool from_marked = false;  // started below what the other cues marked, not at the top of the view
 };
 struct Tally {
   const std::uint8_t* mine;   // the counts of steps of the side's sign per cell
@@ -44,7 +45,7 @@ struct Fit {
 // view's bottom, of slope at most edge_max_drift. A flat line through near the dog's foot point looks so,
 // but goes on below with the same slight slope; what goes on below a vertical edge's foot (its shadow's
 // edge) turns away at least edge_min_turn.
-bool track_side(const Tally& t_, int b, int t, int bottom, const ObstacleParams& p, Side& out) {
+bool track_side(const Tally& t_, int b, int t, int bottom, bool from_view_top, const ObstacleParams& p, Side& out) {
   const auto k_of = [](int e, int c) { return static_cast<std::size_t>(e) * kN + static_cast<std::size_t>(c); };
   const auto pair_holds = [&](int e) {
     const int a = t_.mine[k_of(e, b)] + t_.mine[k_of(e, b + 1)], o = t_.other[k_of(e, b)] + t_.other[k_of(e, b + 1)];
@@ -54,6 +55,7 @@ bool track_side(const Tally& t_, int b, int t, int bottom, const ObstacleParams&
   for (int e = t; e >= std::max(t - 2, bottom) && start < 0; --e)
     if (pair_holds(e)) start = e;
   if (start < 0) return false;
+  const int min_len = static_cast<int>(std::lround(p.edge_min_len_deg * 100 / kCellQ)), early_cells = from_view_top ? min_len : 0;
   std::array<float, kN> pos_at;  // by cells below start; NaN where missed
   double pos = b + 1.0;          // the pair's middle
   int n = 0, n_last = -1, miss = 0;
@@ -71,7 +73,10 @@ bool track_side(const Tally& t_, int b, int t, int bottom, const ObstacleParams&
       n_last = n, miss = 0;
     } else {
       pos_at[static_cast<std::size_t>(n)] = std::numeric_limits<float>::quiet_NaN();
-      if (++miss > 1) { ++n; break; }
+      // A seam or a shadow's edge crossing the side near the top of the view may take two cells; near
+      // its foot (and below what is marked, which may be a foot) a gap that long would let it run on
+      // along its shadow's edge.
+      if (++miss > (n < early_cells ? p.edge_top_gap_cells : 1)) { ++n; break; }
     }
   }
   // Its bearing at the top: the mean of the first (up to) six held cells.
@@ -90,7 +95,6 @@ bool track_side(const Tally& t_, int b, int t, int bottom, const ObstacleParams&
     up.add(k, v);
   }
   const int len = foot_k + 1, foot_e = start - foot_k;
-  const int min_len = static_cast<int>(std::lround(p.edge_min_len_deg * 100 / kCellQ));
   if (foot_e - bottom < 3 || len < min_len || hits < p.edge_fill * len || std::abs(up.slope()) > p.edge_max_drift) return false;
   Fit below;
   below.add(foot_k, pos_at[static_cast<std::size_t>(foot_k)]);
@@ -149,7 +153,8 @@ void GroundMatchLut::build_edge_cells(const VehicleRayTable& rays) {
 }
 
 int vertical_edge_regions(const RgbView& img, const VehicleRayTable& rays, const GroundMatchLut& lut, const ObstacleParams& p,
-                          PerceptionBuffers& buf, const PixelWindow& marked, SeedSums& sums) {
+                          PerceptionBuffers& buf, const PixelWindow& marked, bool marked_by_seeds, SeedSums& sums, bool& paired) {
+  paired = false;
   const PixelWindow& w = lut.window();
   const int ww = w.width(), wh = w.height(), S = PerceptionBuffers::kStride;
   if (ww < 8 || wh < 8) return 0;
@@ -211,12 +216,13 @@ int vertical_edge_regions(const RgbView& img, const VehicleRayTable& rays, const
       for (int sign = 0; sign < 2 && ns < kMaxSides; ++sign) {
         const Tally tally{sign ? buf.cell_neg.data() : buf.cell_pos.data(), sign ? buf.cell_pos.data() : buf.cell_neg.data()};
         Side side;
-        if (!track_side(tally, b, t, bottom, p, side)) continue;
+        if (!track_side(tally, b, t, bottom, from == 0, p, side)) continue;
         // The same edge from the neighbouring pair of cells is one side.
         bool seen = false;
         for (int k = 0; k < ns && !seen; ++k) seen = sides[static_cast<std::size_t>(k)].sign == sign && std::abs(sides[static_cast<std::size_t>(k)].pos - side.pos) < 1;
         if (seen) continue;
         side.sign = sign;
+        side.from_marked = from == 1;
         const double eps_rad = ((side.foot_e - 180) * kCellQ + kCellQ / 2) * kRayUnitRad;  // the foot cell's middle
         side.foot_range_m = f_z / std::tan(-eps_rad);
         sides[static_cast<std::size_t>(ns++)] = side;
@@ -253,6 +259,51 @@ int vertical_edge_regions(const RgbView& img, const VehicleRayTable& rays, const
       if (busy > p.edge_max_busy * cells) continue;
       for (int b = b0; b <= b1; ++b)
         face_from[static_cast<std::size_t>(b)] = static_cast<std::int16_t>(std::min<int>(face_from[static_cast<std::size_t>(b)], nearer.foot_e));
+      any = paired = true;
+    }
+  // A side that runs down from the stereo seeds (a gray face's top edge) beside them, the other side not
+  // found (against ground as bright, or beyond the seeds' bearings): the seeds say that something stands
+  // there, the side where its foot is. The face spans the side and the seeds' bearings next to it. Not
+  // below a standing region: that reaches its thing's foot already, and a side below it is on the ground.
+  if (p.edge_seed_side && marked_by_seeds)
+    for (int i = 0; i < ns; ++i) {
+      const Side& a = sides[static_cast<std::size_t>(i)];
+      if (!a.from_marked) continue;
+      const int b_side = static_cast<int>(std::floor(a.pos));
+      // The marked bearings next to the side, on whichever side holds more of them.
+      int run_hi = 0, run_lo = 0;
+      for (int b = b_side + 1; b < kN && anchor[static_cast<std::size_t>(b)] < kN; ++b) ++run_hi;
+      for (int b = b_side - 1; b >= 0 && anchor[static_cast<std::size_t>(b)] < kN; --b) ++run_lo;
+      const bool hi = run_hi >= run_lo;
+      const int run = hi ? run_hi : run_lo;
+      if (run < min_w) continue;
+      int b0 = hi ? b_side : b_side - run, b1 = hi ? b_side + run : b_side;
+      // The seeds need not span the face (its top edge beyond them may lie outside the corridor's
+      // matches): on the far end it goes on while the cells above the foot stay uniform (the ground
+      // beside has its grain even where it is as bright as the face), at most as far again.
+      const auto uniform = [&](int b) {
+        int n = 0, k = 0;
+        for (int e = a.foot_e + 1; e <= std::min<int>(a.start_e, top[static_cast<std::size_t>(b)]); ++e, ++n)
+          k += buf.cell_any[static_cast<std::size_t>(e) * kN + static_cast<std::size_t>(b)] >= 1;
+        return n >= 3 && k <= p.edge_max_busy * n;
+      };
+      for (int step = 0; step < run; ++step) {
+        const int b = hi ? b1 + 1 : b0 - 1;
+        if (b < 0 || b >= kN || !uniform(b)) break;
+        (hi ? b1 : b0) = b;
+      }
+      const double psi_mid = ((0.5 * (b0 + b1 + 1) + lut.edge_bearing0()) * kCellQ - 18000) * kRayUnitRad;
+      const double x = a.foot_range_m * std::cos(psi_mid), y = a.foot_range_m * std::sin(psi_mid);
+      if (x < gr.near_m || x > gr.far_m || std::abs(y) > gr.half_width_m - 0.05) continue;
+      int cells = 0, busy = 0;
+      for (int b = b0 + 2; b <= b1 - 2; ++b)
+        for (int e = a.foot_e + 1; e < anchor[static_cast<std::size_t>(b)]; ++e) {
+          ++cells;
+          busy += buf.cell_any[static_cast<std::size_t>(e) * kN + static_cast<std::size_t>(b)] >= 1;
+        }
+      if (cells == 0 || busy > p.edge_max_busy * cells) continue;
+      for (int b = b0; b <= b1; ++b)
+        face_from[static_cast<std::size_t>(b)] = static_cast<std::int16_t>(std::min<int>(face_from[static_cast<std::size_t>(b)], a.foot_e));
       any = true;
     }
   // The tallies go back to zero for the next frame (the elevation rows this window can touch).

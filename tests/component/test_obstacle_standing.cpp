@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <memory>
 #include <numbers>
+#include <utility>
 #include <vector>
 
 #include "omni_optics.hpp"
@@ -139,9 +140,16 @@ TEST_F(ObstacleStanding, ATallBoxBeyondWhatTheStereoSeesIsFoundByItsOutline) {
   b.height_m = 0.75;  // above Mirror A's view at 2.1 m (about 0.9 - 0.2 * 2.1 = 0.48 m straight ahead)
   b.pos_gcs = {2.1 + 0.2, 0.05};
   s.boxes.push_back(b);
-  // The stereo difference alone does not see it: this is the case the cue is for.
-  const vision::ObstacleResult stereo = detect(s, false);
-  EXPECT_FALSE(stereo.status.found) << "seeds " << stereo.seed_area;
+  // The stereo difference alone does not see it: this is the case the cue is for (the vertical-edge cue,
+  // off here, finds it by its sides since session 27).
+  {
+    sim::World world(s);
+    renderer_->render(world, {0, 0, 0}, 8.0f, 2, rgb_);
+    vision::ObstacleParams p;
+    p.standing_cue = p.standing_low = p.edge_cue = false;
+    const vision::ObstacleResult stereo = run({rgb_.data(), 1600, 1200, 4800}, p);
+    EXPECT_FALSE(stereo.status.found) << "seeds " << stereo.seed_area;
+  }
   long allocations = -1;
   const vision::ObstacleResult r = detect(s, true, &allocations);
   ASSERT_TRUE(r.status.found) << vision::to_string(r.status.reason);
@@ -635,6 +643,48 @@ TEST_F(ObstacleEdges, AGrayBoxWhoseTopEdgeIsInViewIsPlacedAtItsFootBySides) {
       EXPECT_LT(r.right_v.y(), -0.15 + 0.05);
       EXPECT_GT(r.right_v.y(), -0.15 - 0.15);
     }
+}
+
+TEST_F(ObstacleEdges, AGrayBoxWithOneSideFoundIsPlacedByThatSideAndItsSeeds) {
+  // A light gray box 0.52 m tall to the left of the way (near face 1.35 m ahead, 0.22-0.49 m left), its
+  // sunlit top bright, its face in shade (seed 1 frame 28 of `eval perception --only obstacle`): the
+  // stereo seeds cover the top only as far as the corridor's matches reach, so its outer side does not
+  // start below them, and the face alone is not taken. Without the rule it is placed where the seeds'
+  // rays meet the ground, 1.4 m behind it; with it by its inner side, across the seeds' bearings and on
+  // while the face stays uniform.
+  for (const auto& [el_deg, az_deg] : {std::pair{25.0, 330.0}, std::pair{40.0, 300.0}}) {
+    SCOPED_TRACE(testing::Message() << "sun " << el_deg << " deg up at " << az_deg << " deg");
+    sim::Scene s = street();
+    s.light.sun_elevation_deg = el_deg;
+    s.light.sun_azimuth_deg = az_deg;
+    sim::Box b;
+    b.length_m = 0.3;
+    b.width_m = 0.27;
+    b.height_m = 0.52;
+    b.color = {0.7f, 0.7f, 0.65f};
+    b.pos_gcs = {1.35 + 0.15, 0.355};
+    s.boxes.push_back(b);
+    sim::World world(s);
+    renderer_->render(world, {0, 0, 0}, 8.0f, 2, rgb_);
+    const vision::RgbView img{rgb_.data(), 1600, 1200, 4800};
+    vision::ObstacleParams p;
+    p.edge_seed_side = false;
+    const vision::ObstacleResult without = run(img, p);
+    ASSERT_TRUE(without.status.found);
+    EXPECT_GT(without.nearest_v.x(), 1.35 + 0.3 + 0.3);
+    long allocations = -1;
+    p.edge_seed_side = true;
+    const vision::ObstacleResult r = run(img, p, &allocations);
+    ASSERT_TRUE(r.status.found) << vision::to_string(r.status.reason);
+    EXPECT_EQ(allocations, 0);
+    EXPECT_GT(r.seed_area, 0);
+    EXPECT_GT(r.edge_area, 0);
+    EXPECT_NEAR(r.nearest_v.x(), 1.35, 0.1);
+    EXPECT_GT(r.left_v.y(), 0.49 - 0.05);
+    EXPECT_LT(r.left_v.y(), 0.49 + 0.15);
+    EXPECT_LT(r.right_v.y(), 0.22 + 0.05);
+    EXPECT_GT(r.right_v.y(), 0.22 - 0.15);
+  }
 }
 
 // A brown box before the red curb: brown's hue range (24 +- 25 deg) holds the red curb's hue, and where
