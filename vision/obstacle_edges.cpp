@@ -297,11 +297,43 @@ int vertical_edge_regions(const RgbView& img, const VehicleRayTable& rays, const
       if (x < gr.near_m || x > gr.far_m || std::abs(y) > gr.half_width_m - 0.05) continue;
       int cells = 0, busy = 0;
       for (int b = b0 + 2; b <= b1 - 2; ++b)
-        for (int e = a.foot_e + 1; e < anchor[static_cast<std::size_t>(b)]; ++e) {
+        for (int e = a.foot_e + 1; e < std::min<int>(anchor[static_cast<std::size_t>(b)], top[static_cast<std::size_t>(b)] + 1); ++e) {
           ++cells;
           busy += buf.cell_any[static_cast<std::size_t>(e) * kN + static_cast<std::size_t>(b)] >= 1;
         }
       if (cells == 0 || busy > p.edge_max_busy * cells) continue;
+      for (int b = b0; b <= b1; ++b)
+        face_from[static_cast<std::size_t>(b)] = static_cast<std::int16_t>(std::min<int>(face_from[static_cast<std::size_t>(b)], a.foot_e));
+      any = true;
+    }
+  // A side from the top of the view with a uniform face on one side of it and the ground's grain on the
+  // other: the face's other side against ground as bright (no step), or in its own shadow.
+  const int min_len = static_cast<int>(std::lround(p.edge_min_len_deg * 100 / kCellQ));
+  if (p.edge_one_side)
+    for (int i = 0; i < ns; ++i) {
+      const Side& a = sides[static_cast<std::size_t>(i)];
+      if (a.from_marked) continue;
+      const int b_side = static_cast<int>(std::floor(a.pos));
+      const auto uniform = [&](int b) {
+        int n = 0, k = 0;
+        for (int e = a.foot_e + 1; e <= std::min<int>(a.start_e, top[static_cast<std::size_t>(b)]); ++e, ++n)
+          k += buf.cell_any[static_cast<std::size_t>(e) * kN + static_cast<std::size_t>(b)] >= 1;
+        return 2 * n >= min_len && k <= p.edge_one_side_max_busy * n;
+      };
+      // At least as wide as a thing of edge_one_side_min_width_m at the foot, at most of _max_width_m.
+      const double cell_rad = kCellQ * kRayUnitRad;
+      const int cap = static_cast<int>(std::atan(p.edge_one_side_max_width_m / a.foot_range_m) / cell_rad);
+      const double min_w1 = std::max(min_w, std::atan(p.edge_one_side_min_width_m / a.foot_range_m) / cell_rad);
+      int hi_n = 0, lo_n = 0;
+      for (int b = b_side + 2; b < kN && hi_n < cap && uniform(b); ++b) ++hi_n;
+      for (int b = b_side - 1; b >= 0 && lo_n < cap && uniform(b); --b) ++lo_n;
+      // Uniform on one side only: between two uniform regions the line is no face's outline.
+      if ((hi_n >= min_w1) == (lo_n >= min_w1)) continue;
+      const bool hi = hi_n >= min_w1;
+      const int b0 = hi ? b_side : b_side - lo_n, b1 = hi ? b_side + 1 + hi_n : b_side + 1;
+      const double psi_mid = ((0.5 * (b0 + b1 + 1) + lut.edge_bearing0()) * kCellQ - 18000) * kRayUnitRad;
+      const double x = a.foot_range_m * std::cos(psi_mid), y = a.foot_range_m * std::sin(psi_mid);
+      if (x < gr.near_m || x > gr.far_m || std::abs(y) > gr.half_width_m - 0.05) continue;
       for (int b = b0; b <= b1; ++b)
         face_from[static_cast<std::size_t>(b)] = static_cast<std::int16_t>(std::min<int>(face_from[static_cast<std::size_t>(b)], a.foot_e));
       any = true;

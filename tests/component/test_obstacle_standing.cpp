@@ -687,6 +687,43 @@ TEST_F(ObstacleEdges, AGrayBoxWithOneSideFoundIsPlacedByThatSideAndItsSeeds) {
   }
 }
 
+TEST_F(ObstacleEdges, ATallGrayBoxWithOneSideSeenIsFoundByItAndItsUniformFace) {
+  // A light gray box 0.75 m tall, 2 m ahead, taller than Mirror A's view there: no stereo seeds, the
+  // ground's chroma, and one of its sides against ground as bright or its own shadow (no step). Not found
+  // without the rule; with it, by the side it shows and the uniform face beside it (the ground beyond
+  // the face has its grain).
+  struct Case { double sun_az_deg, lat_m; };
+  for (const Case k : {Case{180.0, -0.3}, Case{210.0, 0.35}}) {
+    SCOPED_TRACE(testing::Message() << "sun at " << k.sun_az_deg << " deg, box centre " << k.lat_m << " m left");
+    sim::Scene s = street();
+    s.light.sun_elevation_deg = 40;
+    s.light.sun_azimuth_deg = k.sun_az_deg;
+    sim::Box b;
+    b.length_m = 0.4;
+    b.width_m = 0.35;
+    b.height_m = 0.75;
+    b.color = {0.7f, 0.7f, 0.65f};
+    b.pos_gcs = {2.0 + 0.2, k.lat_m};
+    s.boxes.push_back(b);
+    sim::World world(s);
+    renderer_->render(world, {0, 0, 0}, 8.0f, 2, rgb_);
+    const vision::RgbView img{rgb_.data(), 1600, 1200, 4800};
+    vision::ObstacleParams p;
+    p.edge_one_side = false;
+    EXPECT_FALSE(run(img, p).status.found);
+    long allocations = -1;
+    p.edge_one_side = true;
+    const vision::ObstacleResult r = run(img, p, &allocations);
+    ASSERT_TRUE(r.status.found) << vision::to_string(r.status.reason);
+    EXPECT_EQ(allocations, 0);
+    EXPECT_EQ(r.seed_area, 0);
+    EXPECT_GT(r.edge_area, 0);
+    EXPECT_NEAR(r.nearest_v.x(), 2.0, 0.1);
+    EXPECT_NEAR(r.left_v.y(), k.lat_m + 0.175, 0.08);
+    EXPECT_NEAR(r.right_v.y(), k.lat_m - 0.175, 0.08);
+  }
+}
+
 // A brown box before the red curb: brown's hue range (24 +- 25 deg) holds the red curb's hue, and where
 // the box stands before the curb in the image the hue growth ran on into the curb, whose pixels in the
 // corridor (the dog turned 10 deg toward it) made the nearest point the corridor's edge (`eval perception
