@@ -168,9 +168,9 @@ struct ObstacleParams {
   double edge_max_drift = 0.03;  // slope of a side's vertical part, bearing cells per elevation cell
   double edge_min_turn = 0.15;   // ... and of what goes on below its foot, at least
   bool edge_seed_side = true;    // one side running down beside the stereo seeds makes a face with them
-  bool edge_one_side = true;     // one side from the top of the view with a uniform face beside it
-  double edge_one_side_min_width_m = 0.15, edge_one_side_max_width_m = 0.8;
-  double edge_one_side_max_busy = 0.15;
+  bool edge_one_side = true;     // one side from the top of the view with a uniform face beside it,
+  double edge_one_side_min_width_m = 0.15, edge_one_side_max_width_m = 0.8;  // ... so wide at its foot,
+  double edge_one_side_max_busy = 0.15;  // ... its cells above the foot with a step in any direction at most
   int edge_top_gap_cells = 2;    // missed cells in a row that end a side within its first edge_min_len_deg (1 after)
 };
 

@@ -18,10 +18,11 @@ namespace gd::vision {
 // marked yet, and adds them to `sums`. A side also starts below what is already marked in buf.labels
 // within `marked` (window coordinates, end exclusive): a gray face's stereo seeds lie along its top edge.
 // When what is marked is only stereo seeds (`marked_by_seeds`), one such side beside them makes a face
-// with their bearings.
+// with their bearings; and one side from the top of the view makes a face with the uniform cells on one
+// side of it (the ground on the other has its grain).
 // Needs buf.gray (Mirror A's intensity over the window); uses buf.mask, cell_pos, cell_neg and cell_any
 // (the cells left zeroed). Returns the pixels added; `paired` says whether a face between two sides was
-// among them (not only faces of one side beside the stereo seeds).
+// among them (not only faces of one side).
 int vertical_edge_regions(const RgbView& img, const VehicleRayTable& rays, const GroundMatchLut& lut, const ObstacleParams& p,
                           PerceptionBuffers& buf, const PixelWindow& marked, bool marked_by_seeds, SeedSums& sums, bool& paired);
 
