@@ -261,6 +261,12 @@ int vertical_edge_regions(const RgbView& img, const VehicleRayTable& rays, const
         face_from[static_cast<std::size_t>(b)] = static_cast<std::int16_t>(std::min<int>(face_from[static_cast<std::size_t>(b)], nearer.foot_e));
       any = paired = true;
     }
+  // The cells of bearing column b from just above side a's foot to its top (or the view's): how many, and
+  // how many with a step in any direction (a face's have none; the ground has its grain, also in shade).
+  const auto column_steps = [&](const Side& a, int b, int& n, int& busy) {
+    for (int e = a.foot_e + 1; e <= std::min<int>(a.start_e, top[static_cast<std::size_t>(b)]); ++e, ++n)
+      busy += buf.cell_any[static_cast<std::size_t>(e) * kN + static_cast<std::size_t>(b)] >= 1;
+  };
   // A side that runs down from the stereo seeds (a gray face's top edge) beside them, the other side not
   // found (against ground as bright, or beyond the seeds' bearings): the seeds say that something stands
   // there, the side where its foot is. The face spans the side and the seeds' bearings next to it. Not
@@ -283,8 +289,7 @@ int vertical_edge_regions(const RgbView& img, const VehicleRayTable& rays, const
       // beside has its grain even where it is as bright as the face), at most as far again.
       const auto uniform = [&](int b) {
         int n = 0, k = 0;
-        for (int e = a.foot_e + 1; e <= std::min<int>(a.start_e, top[static_cast<std::size_t>(b)]); ++e, ++n)
-          k += buf.cell_any[static_cast<std::size_t>(e) * kN + static_cast<std::size_t>(b)] >= 1;
+        column_steps(a, b, n, k);
         return n >= 3 && k <= p.edge_max_busy * n;
       };
       for (int step = 0; step < run; ++step) {
@@ -316,8 +321,7 @@ int vertical_edge_regions(const RgbView& img, const VehicleRayTable& rays, const
       const int b_side = static_cast<int>(std::floor(a.pos));
       const auto uniform = [&](int b) {
         int n = 0, k = 0;
-        for (int e = a.foot_e + 1; e <= std::min<int>(a.start_e, top[static_cast<std::size_t>(b)]); ++e, ++n)
-          k += buf.cell_any[static_cast<std::size_t>(e) * kN + static_cast<std::size_t>(b)] >= 1;
+        column_steps(a, b, n, k);
         return 2 * n >= min_len && k <= p.edge_one_side_max_busy * n;
       };
       // At least as wide as a thing of edge_one_side_min_width_m at the foot, at most of _max_width_m.

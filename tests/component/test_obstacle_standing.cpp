@@ -111,6 +111,17 @@ class ObstacleStanding : public ::testing::Test {
     renderer_->render(world, {0, 0, 0}, 8.0f, 2, rgb_);
     return {rgb_.data(), 1600, 1200, 4800};
   }
+  // The street with one box `b` and the sun `sun_el_deg` up at azimuth `sun_az_deg`; the view is of the
+  // shared frame buffer.
+  static vision::RgbView render_street_box(const sim::Box& b, double sun_el_deg, double sun_az_deg) {
+    sim::Scene s = street();
+    s.light.sun_elevation_deg = sun_el_deg;
+    s.light.sun_azimuth_deg = sun_az_deg;
+    s.boxes.push_back(b);
+    sim::World world(s);
+    renderer_->render(world, {0, 0, 0}, 8.0f, 2, rgb_);
+    return {rgb_.data(), 1600, 1200, 4800};
+  }
   // The street with a flush sewer cover painted blue (0.6 m across, its chroma not the ground's), its
   // near edge ahead_m ahead and its centre lat_m left; the view is of the shared frame buffer.
   static vision::RgbView render_disc(double ahead_m, double lat_m) {
@@ -654,19 +665,13 @@ TEST_F(ObstacleEdges, AGrayBoxWithOneSideFoundIsPlacedByThatSideAndItsSeeds) {
   // while the face stays uniform.
   for (const auto& [el_deg, az_deg] : {std::pair{25.0, 330.0}, std::pair{40.0, 300.0}}) {
     SCOPED_TRACE(testing::Message() << "sun " << el_deg << " deg up at " << az_deg << " deg");
-    sim::Scene s = street();
-    s.light.sun_elevation_deg = el_deg;
-    s.light.sun_azimuth_deg = az_deg;
     sim::Box b;
     b.length_m = 0.3;
     b.width_m = 0.27;
     b.height_m = 0.52;
     b.color = {0.7f, 0.7f, 0.65f};
     b.pos_gcs = {1.35 + 0.15, 0.355};
-    s.boxes.push_back(b);
-    sim::World world(s);
-    renderer_->render(world, {0, 0, 0}, 8.0f, 2, rgb_);
-    const vision::RgbView img{rgb_.data(), 1600, 1200, 4800};
+    const vision::RgbView img = render_street_box(b, el_deg, az_deg);
     vision::ObstacleParams p;
     p.edge_seed_side = false;
     const vision::ObstacleResult without = run(img, p);
@@ -695,19 +700,13 @@ TEST_F(ObstacleEdges, ATallGrayBoxWithOneSideSeenIsFoundByItAndItsUniformFace) {
   struct Case { double sun_az_deg, lat_m; };
   for (const Case k : {Case{180.0, -0.3}, Case{210.0, 0.35}}) {
     SCOPED_TRACE(testing::Message() << "sun at " << k.sun_az_deg << " deg, box centre " << k.lat_m << " m left");
-    sim::Scene s = street();
-    s.light.sun_elevation_deg = 40;
-    s.light.sun_azimuth_deg = k.sun_az_deg;
     sim::Box b;
     b.length_m = 0.4;
     b.width_m = 0.35;
     b.height_m = 0.75;
     b.color = {0.7f, 0.7f, 0.65f};
     b.pos_gcs = {2.0 + 0.2, k.lat_m};
-    s.boxes.push_back(b);
-    sim::World world(s);
-    renderer_->render(world, {0, 0, 0}, 8.0f, 2, rgb_);
-    const vision::RgbView img{rgb_.data(), 1600, 1200, 4800};
+    const vision::RgbView img = render_street_box(b, 40, k.sun_az_deg);
     vision::ObstacleParams p;
     p.edge_one_side = false;
     EXPECT_FALSE(run(img, p).status.found);
