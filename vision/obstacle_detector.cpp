@@ -11,6 +11,7 @@
 #include "obstacle_edges.hpp"
 #include "obstacle_parallax.hpp"
 #include "obstacle_standing.hpp"
+#include "obstacle_triangulate.hpp"
 #include "vec_clones.hpp"
 
 namespace gd::vision {
@@ -96,6 +97,76 @@ void stereo_row(const std::uint8_t* __restrict a_lo, const std::uint8_t* __restr
     const int d = std::max({0, lo - b_hi, b_lo - hi});
     m[c] = static_cast<std::uint8_t>((flags[c] & GroundMatchLut::kMatched) & (d > thr_of[std::max(hi, b_hi)]));
   }
+}
+// The stereo seeds' top edge triangulated (obstacle_triangulate.hpp) in each bearing cell that has
+// seeds: where that stands nearer than the cell's bottom (the ground point of its lowest pixel), the
+// bottom moves in along its bearing to it; with at least top_edge_min_bins such cells, the cells
+// without one are kept within top_edge_tol_m beyond the farthest (one thing, seen by its top). Only
+// ever nearer. True when a bottom moved.
+bool place_by_top_edge(const RgbView& img, const VehicleRayTable& rays, const GroundMatchLut& lut, const ObstacleParams& p,
+                       const std::array<int, kBearingCells>& seed_px, const std::array<int, kBearingCells>& bin_i,
+                       std::array<Eigen::Vector2d, kBearingCells>& bottom, std::array<bool, kBearingCells>& has_bottom,
+                       std::array<bool, kBearingCells>& moved_bin) {
+  const PixelWindow& w = lut.window();
+  const int stride = PerceptionBuffers::kStride;
+  const Eigen::Vector3d& fa = rays.focus_v[static_cast<int>(Mirror::a)];
+  std::array<float, kBearingCells> tri{};
+  std::array<Eigen::Vector2d, kBearingCells> at;
+  tri.fill(-1.0f);
+  int n = 0;
+  double d_max = 0;
+  for (std::size_t b = 0; b < seed_px.size(); ++b) {
+    if (seed_px[b] < 0) continue;
+    const int c = seed_px[b] % stride, r = seed_px[b] / stride;
+    const GroundMatchLut::Entry& e = lut.at(c, r);
+    Eigen::Vector2d g;
+    if (e.index < 0 || !rays.ground_point(rays.index(w.col0 + c, w.row0 + r), g)) continue;
+    const double rho = std::hypot(g.x() - fa.x(), g.y() - fa.y());
+    TriangulatedStep t;
+    if (!triangulate_step(img, rays, w.col0 + c, w.row0 + r, e.index % rays.width_px, e.index / rays.width_px, p.top_edge_min_h_m, p.top_edge_max_h_m,
+                          rho + 0.05, t))
+      continue;
+    tri[b] = static_cast<float>(t.range_m);
+    at[b] = t.point_v.head<2>();
+  }
+  // An edge runs on across bearings: a cell's step counts with two more within top_edge_support_m of
+  // its range in the cells within top_edge_support_cells (a weak step on the face paired with the
+  // wrong one in B stands alone: 0.47 m nearer than the box's edge in the component test's sun).
+  std::array<bool, kBearingCells> supported{};
+  const int span = p.top_edge_support_cells;
+  for (int b = 0; b < kBearingCells; ++b) {
+    if (tri[static_cast<std::size_t>(b)] < 0) continue;
+    int k = 0;
+    for (int o = std::max(0, b - span); o <= std::min(kBearingCells - 1, b + span); ++o)
+      k += o != b && tri[static_cast<std::size_t>(o)] >= 0 &&
+           std::abs(tri[static_cast<std::size_t>(o)] - tri[static_cast<std::size_t>(b)]) <= p.top_edge_support_m;
+    supported[static_cast<std::size_t>(b)] = k >= 2;
+  }
+  for (std::size_t b = 0; b < tri.size(); ++b) {
+    if (!supported[b]) { tri[b] = -1.0f; continue; }
+    d_max = std::max(d_max, static_cast<double>(tri[b]));
+    ++n;
+  }
+  if (n < p.top_edge_min_bins) return false;
+  bool moved = false;
+  for (std::size_t b = 0; b < bin_i.size(); ++b) {
+    if (!has_bottom[b]) continue;
+    const double psi = rays.psi_rad(bin_i[b]);
+    const double rho = std::hypot(bottom[b].x() - fa.x(), bottom[b].y() - fa.y());
+    if (tri[b] >= 0) {
+      // Where it was seen: its place, straight below the step.
+      if (rho <= tri[b] + p.top_edge_min_move_m) continue;
+      bottom[b] = at[b];
+      moved_bin[b] = true;
+    } else {
+      // Elsewhere along its own bearing from F_a's foot, no farther than the farthest step and the tolerance.
+      const double to = d_max + p.top_edge_tol_m;
+      if (rho <= to) continue;
+      bottom[b] = {fa.x() + to * std::cos(psi), fa.y() + to * std::sin(psi)};
+    }
+    moved = true;
+  }
+  return moved;
 }
 }  // namespace
 
@@ -188,6 +259,11 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
     if (st.area >= p.min_area) box.add(st.col0, st.row0), box.add(st.col1, st.row1);
   }
   SeedSums seed;
+  // Per bearing cell the lowest stereo seed (window pixel, r * stride + c): where the top edge is
+  // triangulated (obstacle_triangulate.hpp).
+  std::array<int, kBearingCells> seed_bin_eps, seed_bin_px;
+  seed_bin_eps.fill(1 << 30);
+  seed_bin_px.fill(-1);
   for (int r = std::max(all.r0, 0); r <= all.r1; ++r) {
     std::uint16_t* l = buf.labels.data() + static_cast<std::size_t>(r) * stride;
     const std::uint8_t* q = img.at(w.col0, w.row0 + r);
@@ -195,7 +271,10 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
       if (!l[c]) continue;
       if (buf.labeler.stats(l[c]).area < p.min_area) { l[c] = 0; continue; }
       l[c] = 1;
-      seed.add(q + 3 * c, buf.gray[static_cast<std::size_t>(r) * stride + c], rays.psi_q[rays.index(w.col0 + c, w.row0 + r)], c, r);
+      const int i = rays.index(w.col0 + c, w.row0 + r);
+      seed.add(q + 3 * c, buf.gray[static_cast<std::size_t>(r) * stride + c], rays.psi_q[i], c, r);
+      const auto b = static_cast<std::size_t>(bearing_cell(rays.psi_q[i]));
+      if (rays.eps_q[i] < seed_bin_eps[b]) seed_bin_eps[b] = rays.eps_q[i], seed_bin_px[b] = r * stride + c;
     }
   }
   // The parallax cue's seeds join the stereo difference's (a low thing's top edge).
@@ -347,16 +426,27 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
   const GroundRect& gr = lut.rect();
   int best_eps = 1 << 30, bins = 0;
   std::array<Eigen::Vector2d, kBearingCells> bottom;
-  std::array<bool, kBearingCells> in_corridor{};
+  std::array<bool, kBearingCells> has_bottom{}, in_corridor{}, moved_bin{};
+  for (std::size_t b = 0; b < bin_i.size(); ++b)
+    if (bin_i[b] >= 0) has_bottom[b] = rays.ground_point(bin_i[b], bottom[b]);
+  // Only for what the stereo seeds alone found on a gray thing: a coloured or dark region, a standing
+  // outline or a face by its sides has its own bottom, the face's foot; a gray thing's seeds lie on its
+  // top, and the growth by brightness stops at a face darker than the top.
+  const bool seeds_alone = seeds > 0 && res.standing_area == 0 && res.edge_area == 0 && res.sat < p.min_growth_s;
+  const bool moved = p.top_edge_fix && seeds_alone && place_by_top_edge(img, rays, lut, p, seed_bin_px, bin_i, bottom, has_bottom, moved_bin);
   for (std::size_t b = 0; b < bin_i.size(); ++b) {
-    if (bin_i[b] < 0) continue;
+    if (!has_bottom[b]) continue;
     // The bottom must stand in the corridor itself (near..far, +-half width), not in its wedge beyond:
     // a bin whose lowest pixel meets the ground beyond it sees only the obstacle's upper part.
-    Eigen::Vector2d& q = bottom[b];
-    if (!rays.ground_point(bin_i[b], q) || q.x() < gr.near_m || q.x() > gr.far_m || std::abs(q.y()) > gr.half_width_m) continue;
+    const Eigen::Vector2d& q = bottom[b];
+    // A bottom placed by its triangulated top edge may stand nearer than the corridor's start (the
+    // ground matching begins there; the thing is where it was seen).
+    if (q.x() < (moved_bin[b] ? p.min_range_m : gr.near_m) || q.x() > gr.far_m || std::abs(q.y()) > gr.half_width_m) continue;
     in_corridor[b] = true;
-    if (bin_eps[b] < best_eps) {
-      best_eps = bin_eps[b];
+    // The lowest ray's ground point is the nearest; once a top edge moved some, the nearest by range.
+    const int key = moved ? static_cast<int>(std::lround(1e4 * q.norm())) : bin_eps[b];
+    if (key < best_eps) {
+      best_eps = key;
       res.nearest_v = q;
     }
     ++bins;

@@ -172,6 +172,17 @@ struct ObstacleParams {
   double edge_one_side_min_width_m = 0.15, edge_one_side_max_width_m = 0.8;  // ... so wide at its foot,
   double edge_one_side_max_busy = 0.15;  // ... its cells above the foot with a step in any direction at most
   int edge_top_gap_cells = 2;    // missed cells in a row that end a side within its first edge_min_len_deg (1 after)
+  // The top edge triangulated (obstacle_triangulate.hpp): where the stereo seeds' lowest pixel in a
+  // bearing cell has a step that both mirrors see, between top_edge_min_h_m and top_edge_max_h_m up,
+  // the cell's bottom moves in to it when it is nearer by top_edge_min_move_m; with top_edge_min_bins
+  // such cells, the others are kept within top_edge_tol_m beyond the farthest of them.
+  bool top_edge_fix = true;
+  double top_edge_min_h_m = 0.05, top_edge_max_h_m = 1.2;
+  double top_edge_min_move_m = 0.10;
+  int top_edge_min_bins = 3;
+  double top_edge_tol_m = 0.15;
+  int top_edge_support_cells = 10;   // ... each with two more within this many cells (0.5 deg each)
+  double top_edge_support_m = 0.10;  // ... and this much of its range
 };
 
 struct ObstacleResult {

@@ -51,3 +51,6 @@ target_compile_options(component_obstacle_standing PRIVATE -Wno-mismatched-new-d
 gd_test(component_perception_task component test_perception_task.cpp)
 target_link_libraries(component_perception_task PRIVATE gd_firmware gd_sim gd_vision gd_mission)
 target_include_directories(component_perception_task PRIVATE ${PROJECT_SOURCE_DIR})
+gd_test(component_obstacle_triangulate component test_obstacle_triangulate.cpp)
+target_link_libraries(component_obstacle_triangulate PRIVATE gd_sim gd_vision)
+target_compile_options(component_obstacle_triangulate PRIVATE -Wno-mismatched-new-delete)
