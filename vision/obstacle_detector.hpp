@@ -137,6 +137,10 @@ struct ObstacleParams {
   // (`eval perception --only obstacle`, seeds 1-6, session 17; docs/perception.md), and a black face in
   // the sun found (component test); neither gave a false alarm.
   double dark_ratio = 0.15;
+  // ... of the lit ground's R+G+B, which is the brightest peak of the ground's chroma with at least
+  // dark_lit_share of the largest peak's count, when that largest is below dark_lit_ratio of it (a black
+  // face filling the window, not a shadow; obstacle_standing.cpp, ground_chroma).
+  double dark_lit_share = 0.25, dark_lit_ratio = 0.2;
   double chroma_cut = 0.2;         // neighbours whose chroma differs by more are cut apart (0: no cut)
   int standing_min_area = 200;     // pixels of the region after opening
   double standing_side_tol_deg = 0.8;  // a side's bearing at the top of the view against its widest

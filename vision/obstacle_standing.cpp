@@ -17,7 +17,8 @@ namespace {
 // of the ground keeps it. ok is false when no colour holds a fifth of the corridor.
 struct Chroma {
   double u = 0, v = 0;
-  int sum_mode = 0;  // the most common R+G+B among the ground's chroma (the sunlit ground, mostly), bins of 8
+  int sum_mode = 0;  // the most common R+G+B among the ground's chroma (the sunlit ground, mostly), bins of 8;
+                     // the lit ground's when the mode is a black face's (ground_chroma)
   bool ok = false;
 };
 constexpr int kChromaBins = 32;
@@ -49,7 +50,7 @@ void for_each_chroma_sample(const RgbView& img, const PixelWindow& w, const Grou
     }
   }
 }
-Chroma ground_chroma(const RgbView& img, const PixelWindow& w, const GroundMatchLut& lut, int min_sum) {
+Chroma ground_chroma(const RgbView& img, const PixelWindow& w, const GroundMatchLut& lut, int min_sum, double lit_share, double lit_ratio) {
   std::array<std::uint32_t, kChromaBins * kChromaBins> count{};
   std::array<std::int64_t, kChromaBins * kChromaBins> sum_u{}, sum_v{}, sum_s{};
   std::uint32_t total = 0;
@@ -85,6 +86,24 @@ Chroma ground_chroma(const RgbView& img, const PixelWindow& w, const GroundMatch
     if (std::abs(bu - mu) <= 1 && std::abs(bv - mv) <= 1) ++by_sum[static_cast<std::size_t>(sum / 8)];
   });
   g.sum_mode = 8 * static_cast<int>(std::max_element(by_sum.begin(), by_sum.end()) - by_sum.begin()) + 4;
+  // A black face of the ground's (neutral) chroma that fills much of the window is that mode itself
+  // (seed 5 frame 342 of `eval perception --only obstacle`: a black box 0.8 m tall 1.37 m ahead, the
+  // mode at R+G+B 60 against the sunlit ground's 380, so nothing was darker than 0.15 of it). The lit
+  // ground is the brightest peak with at least lit_share of the largest's count (counts over three
+  // bins); it is taken when the mode is below lit_ratio of it, darker than any shadow (the ground's
+  // shadows here are 0.25-0.35 of its sunlit brightness: a shadow's mode stays the ground's).
+  std::array<std::uint32_t, kMaxSum / 8 + 1> smooth{};
+  for (std::size_t k = 0; k < by_sum.size(); ++k)
+    smooth[k] = by_sum[k] + (k > 0 ? by_sum[k - 1] : 0) + (k + 1 < by_sum.size() ? by_sum[k + 1] : 0);
+  const std::uint32_t peak = *std::max_element(smooth.begin(), smooth.end());
+  for (std::size_t k = smooth.size(); k-- > 0;) {
+    if (static_cast<double>(smooth[k]) < lit_share * peak) continue;
+    std::size_t j = k;
+    while (j > 0 && smooth[j - 1] > smooth[j]) --j;  // up the slope to the peak at or below k
+    const int lit = 8 * static_cast<int>(j) + 4;
+    if (g.sum_mode < lit_ratio * lit) g.sum_mode = lit;
+    break;
+  }
   g.ok = true;
   return g;
 }
@@ -241,7 +260,7 @@ int standing_regions(const RgbView& img, const VehicleRayTable& rays, const Grou
                      long& sr, long& sg, long& sb, Box& marked, bool& mixed) {
   const PixelWindow& w = lut.window();
   const int ww = w.width(), wh = w.height(), stride = PerceptionBuffers::kStride;
-  const Chroma g = ground_chroma(img, w, lut, p.chroma_min_sum);
+  const Chroma g = ground_chroma(img, w, lut, p.chroma_min_sum, p.dark_lit_share, p.dark_lit_ratio);
   if (!g.ok) return 0;
   const auto q15 = [](double x) { return static_cast<std::int16_t>(std::lround(std::clamp(x, -1.0, 1.0) * 32767)); };
   const int dark_sum = static_cast<int>(std::lround(std::clamp(p.dark_ratio * g.sum_mode, 0.0, 765.0)));

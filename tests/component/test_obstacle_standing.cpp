@@ -69,6 +69,45 @@ TEST_F(ObstacleStanding, ABlackTallBoxIsFoundByItsDarkness) {
   }
 }
 
+TEST_F(ObstacleStanding, ABlackBoxThatFillsTheWindowIsDarkAgainstTheLitGroundNotItself) {
+  // A black box 0.8 m tall and 1 m wide 1.37 m ahead fills so much of the window that its face, of the
+  // ground's neutral chroma, is the mode of the ground's brightness: nothing is far darker than itself,
+  // and it is not found at all (seed 5 frame 342 of `eval perception --only obstacle`, a box 0.47 m
+  // wide, in that frame's light). Its darkness is measured against the lit ground (dark_lit_ratio). The
+  // vertical-edge cue is off (it may find such a box by its sides). With the sun at 30 deg it is found
+  // either way (the lit ground's share is larger).
+  int shown = 0;
+  for (const double sun_az_deg : {30.0, 150.0, 210.0}) {
+    SCOPED_TRACE(testing::Message() << "sun at " << sun_az_deg << " deg");
+    sim::Box b;
+    b.length_m = 0.4;
+    b.width_m = 1.0;
+    b.height_m = 0.8;
+    b.color = {0.08f, 0.08f, 0.09f};
+    b.pos_gcs = {1.37 + 0.2, 0.145};
+    const vision::RgbView img = render_street_box(b, 40, sun_az_deg);
+    vision::ObstacleParams p;
+    p.edge_cue = false;
+    p.dark_lit_ratio = 0;  // the mode as it is
+    const vision::ObstacleResult without = run(img, p);
+    p.dark_lit_ratio = vision::ObstacleParams{}.dark_lit_ratio;
+    long allocations = -1;
+    const vision::ObstacleResult r = run(img, p, &allocations);
+    std::printf("sun %.0f deg: without found %d standing %d near %.2f; with found %d standing %d near (%.2f, %.2f) left %.2f right %.2f\n", sun_az_deg,
+                without.status.found, without.standing_area, without.nearest_v.x(), r.status.found, r.standing_area, r.nearest_v.x(), r.nearest_v.y(),
+                r.left_v.y(), r.right_v.y());
+    EXPECT_EQ(allocations, 0);
+    ASSERT_TRUE(r.status.found) << vision::to_string(r.status.reason);
+    EXPECT_GT(r.standing_area, 0);
+    // Its near face 1.37 m ahead, from 0.355 m right to 0.645 m left.
+    EXPECT_NEAR(r.nearest_v.x(), 1.37, 0.1);
+    EXPECT_NEAR(r.left_v.y(), 0.645, 0.08);
+    EXPECT_NEAR(r.right_v.y(), -0.355, 0.08);
+    shown += !without.status.found;
+  }
+  EXPECT_GT(shown, 0) << "found in every sun with the mode as it is: the test does not show what the lit ground is for";
+}
+
 TEST_F(ObstacleStanding, ABlackStripeAlongTheWayAndADeepShadowAreNotObstacles) {
   // Flat black paint along the way is as dark as the black box, and its region reaches the top of
   // Mirror A's view, but its sides turn with distance. A wall's shadow across the way with little sky
