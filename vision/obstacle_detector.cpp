@@ -98,6 +98,18 @@ void stereo_row(const std::uint8_t* __restrict a_lo, const std::uint8_t* __restr
     m[c] = static_cast<std::uint8_t>((flags[c] & GroundMatchLut::kMatched) & (d > thr_of[std::max(hi, b_hi)]));
   }
 }
+// Per bearing cell, the lowest ray (least elevation) of the pixels added and what the caller tags it
+// with (an image or a window index): the bottom boundary's radial scan (Alg 6.5), for the obstacle's
+// pixels and for its stereo seeds alone.
+struct LowestByBearing {
+  std::array<int, kBearingCells> eps, at;
+  LowestByBearing() { eps.fill(1 << 30), at.fill(-1); }
+  void add(int psi_q, int eps_q, int tag) {
+    const auto b = static_cast<std::size_t>(bearing_cell(psi_q));
+    if (eps_q < eps[b]) eps[b] = eps_q, at[b] = tag;
+  }
+};
+
 // The stereo seeds' top edge triangulated (obstacle_triangulate.hpp) in each bearing cell that has
 // seeds: where that stands nearer than the cell's bottom (the ground point of its lowest pixel), the
 // bottom moves in along its bearing to it; with at least top_edge_min_bins such cells, the cells
@@ -261,9 +273,7 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
   SeedSums seed;
   // Per bearing cell the lowest stereo seed (window pixel, r * stride + c): where the top edge is
   // triangulated (obstacle_triangulate.hpp).
-  std::array<int, kBearingCells> seed_bin_eps, seed_bin_px;
-  seed_bin_eps.fill(1 << 30);
-  seed_bin_px.fill(-1);
+  LowestByBearing seed_low;
   for (int r = std::max(all.r0, 0); r <= all.r1; ++r) {
     std::uint16_t* l = buf.labels.data() + static_cast<std::size_t>(r) * stride;
     const std::uint8_t* q = img.at(w.col0, w.row0 + r);
@@ -273,8 +283,7 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
       l[c] = 1;
       const int i = rays.index(w.col0 + c, w.row0 + r);
       seed.add(q + 3 * c, buf.gray[static_cast<std::size_t>(r) * stride + c], rays.psi_q[i], c, r);
-      const auto b = static_cast<std::size_t>(bearing_cell(rays.psi_q[i]));
-      if (rays.eps_q[i] < seed_bin_eps[b]) seed_bin_eps[b] = rays.eps_q[i], seed_bin_px[b] = r * stride + c;
+      seed_low.add(rays.psi_q[i], rays.eps_q[i], r * stride + c);
     }
   }
   // The parallax cue's seeds join the stereo difference's (a low thing's top edge).
@@ -407,9 +416,7 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
   // steepest ray down that still sees it). Over the bins: the nearest ground point, and the bottom points
   // farthest left and right, which say how far the obstacle reaches across the way (a detour needs its
   // edges, not only its nearest point).
-  std::array<int, kBearingCells> bin_eps, bin_i;
-  bin_eps.fill(1 << 30);
-  bin_i.fill(-1);
+  LowestByBearing low;  // tagged with the image index
   for (int r = std::max(box.r0, 0); r <= box.r1; ++r)
     for (int c = box.c0; c <= box.c1; ++c) {
       // Only pixels whose ray meets the ground in the corridor or its wedge (those the table matches):
@@ -417,14 +424,11 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
       if (!buf.labels[static_cast<std::size_t>(r) * stride + c] || !(lut.flags_row(r)[c] & GroundMatchLut::kMatched)) continue;
       const int i = rays.index(w.col0 + c, w.row0 + r);
       if (rays.mirror[i] != static_cast<std::uint8_t>(Mirror::a)) continue;
-      const int b = bearing_cell(rays.psi_q[i]);
-      if (rays.eps_q[i] < bin_eps[static_cast<std::size_t>(b)]) {
-        bin_eps[static_cast<std::size_t>(b)] = rays.eps_q[i];
-        bin_i[static_cast<std::size_t>(b)] = i;
-      }
+      low.add(rays.psi_q[i], rays.eps_q[i], i);
     }
+  const std::array<int, kBearingCells>& bin_i = low.at;
   const GroundRect& gr = lut.rect();
-  int best_eps = 1 << 30, bins = 0;
+  int best_key = 1 << 30, bins = 0;
   std::array<Eigen::Vector2d, kBearingCells> bottom;
   std::array<bool, kBearingCells> has_bottom{}, in_corridor{}, moved_bin{};
   for (std::size_t b = 0; b < bin_i.size(); ++b)
@@ -433,7 +437,7 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
   // outline or a face by its sides has its own bottom, the face's foot; a gray thing's seeds lie on its
   // top, and the growth by brightness stops at a face darker than the top.
   const bool seeds_alone = seeds > 0 && res.standing_area == 0 && res.edge_area == 0 && res.sat < p.min_growth_s;
-  const bool moved = p.top_edge_fix && seeds_alone && place_by_top_edge(img, rays, lut, p, seed_bin_px, bin_i, bottom, has_bottom, moved_bin);
+  const bool moved = p.top_edge_fix && seeds_alone && place_by_top_edge(img, rays, lut, p, seed_low.at, bin_i, bottom, has_bottom, moved_bin);
   for (std::size_t b = 0; b < bin_i.size(); ++b) {
     if (!has_bottom[b]) continue;
     // The bottom must stand in the corridor itself (near..far, +-half width), not in its wedge beyond:
@@ -444,9 +448,9 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
     if (q.x() < (moved_bin[b] ? p.min_range_m : gr.near_m) || q.x() > gr.far_m || std::abs(q.y()) > gr.half_width_m) continue;
     in_corridor[b] = true;
     // The lowest ray's ground point is the nearest; once a top edge moved some, the nearest by range.
-    const int key = moved ? static_cast<int>(std::lround(1e4 * q.norm())) : bin_eps[b];
-    if (key < best_eps) {
-      best_eps = key;
+    const int key = moved ? static_cast<int>(std::lround(1e4 * q.norm())) : low.eps[b];
+    if (key < best_key) {
+      best_key = key;
       res.nearest_v = q;
     }
     ++bins;

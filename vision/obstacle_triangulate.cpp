@@ -72,7 +72,6 @@ void sample(const RgbView& img, const VehicleRayTable& rays, Mirror m, int col, 
 }
 
 struct Step {
-  int k = 0;
   float step = 0, hi = 0, lo = 0;  // toward higher elevation: hi - lo
   double eps = 0, psi = 0;         // the ray at the step, interpolated between samples
   double pos = 0;                  // the step's place, in samples
@@ -130,7 +129,7 @@ int steps_of(const Profile& pr, float min_abs, std::array<Step, kMaxCandidates>&
     const double f = pos - j0;
     const auto s0 = static_cast<std::size_t>(j0), s1 = static_cast<std::size_t>(std::min(j0 + 1, pr.n - 1));
     const double eps = pr.eps[s0] + f * (pr.eps[s1] - pr.eps[s0]), psi = pr.psi[s0] + f * (pr.psi[s1] - pr.psi[s0]);
-    Step st{k, hi[sk] - lo[sk], hi[sk], lo[sk], eps, psi, pos};
+    Step st{hi[sk] - lo[sk], hi[sk], lo[sk], eps, psi, pos};
     if (n < kMaxCandidates) {
       out[static_cast<std::size_t>(n++)] = st;
     } else {

@@ -98,13 +98,7 @@ class ObstacleStanding : public ::testing::Test {
   static vision::RgbView render_box(double near_m, double height_m, sim::Rgb colour, double sun_azimuth_deg = 150) {
     sim::Scene s = street();
     s.light.sun_azimuth_deg = sun_azimuth_deg;
-    sim::Box b;
-    b.length_m = 0.4;
-    b.width_m = 0.4;
-    b.height_m = height_m;
-    b.color = colour;
-    b.pos_gcs = {near_m + 0.2, 0.05};
-    s.boxes.push_back(b);
+    s.boxes.push_back(test::box_ahead({0, 0, 0}, near_m, 0.4, 0.4, height_m, colour, 0.05));
     sim::World world(s);
     renderer_->render(world, {0, 0, 0}, 8.0f, 2, rgb_);
     return {rgb_.data(), 1600, 1200, 4800};

@@ -79,12 +79,7 @@ TEST_F(ObstacleStanding, ABlackBoxThatFillsTheWindowIsDarkAgainstTheLitGroundNot
   int shown = 0;
   for (const double sun_az_deg : {30.0, 150.0, 210.0}) {
     SCOPED_TRACE(testing::Message() << "sun at " << sun_az_deg << " deg");
-    sim::Box b;
-    b.length_m = 0.4;
-    b.width_m = 1.0;
-    b.height_m = 0.8;
-    b.color = {0.08f, 0.08f, 0.09f};
-    b.pos_gcs = {1.37 + 0.2, 0.145};
+    const sim::Box b = test::box_ahead({0, 0, 0}, 1.37, 0.4, 1.0, 0.8, {0.08f, 0.08f, 0.09f}, 0.145);
     const vision::RgbView img = render_street_box(b, 40, sun_az_deg);
     vision::ObstacleParams p;
     p.edge_cue = false;
@@ -160,13 +155,7 @@ TEST_F(ObstacleStanding, ShortBoxesAreFoundByTheirThinTopEdges) {
   struct Case { double near_m, height_m; };
   for (const Case& c : {Case{1.2, 0.2}, Case{2.1, 0.3}}) {
     sim::Scene s = street();
-    sim::Box b;
-    b.length_m = 0.4;
-    b.width_m = 0.5;
-    b.height_m = c.height_m;
-    b.color = {0.15f, 0.45f, 0.15f};
-    b.pos_gcs = {c.near_m + 0.2, 0.05};
-    s.boxes.push_back(b);
+    s.boxes.push_back(test::box_ahead({0, 0, 0}, c.near_m, 0.4, 0.5, c.height_m, {0.15f, 0.45f, 0.15f}, 0.05));
     const vision::ObstacleResult r = detect(s, false);
     ASSERT_TRUE(r.status.found) << c.near_m << " m: " << vision::to_string(r.status.reason) << ", seeds " << r.seed_area;
     // Its near face from 0.2 m right to 0.3 m left: the reported point lies on or behind it.
@@ -460,13 +449,7 @@ TEST_F(ObstacleLowStanding, ABlackBoxAsTallAsTheViewsTopIsFoundByItsFootNotItsTo
     sim::Scene s = street();
     s.light.sun_azimuth_deg = sun_deg;
     s.light.sun_elevation_deg = 40;
-    sim::Box b;
-    b.length_m = 0.3;
-    b.width_m = 0.2;
-    b.height_m = 0.66;
-    b.color = {0.08f, 0.08f, 0.09f};
-    b.pos_gcs = {1.0 + 0.15, 0.2};
-    s.boxes.push_back(b);
+    s.boxes.push_back(test::box_ahead({0, 0, 0}, 1.0, 0.3, 0.2, 0.66, {0.08f, 0.08f, 0.09f}, 0.2));
     // A wall 3 m toward the sun, 1.2 m wide, 8 m tall.
     const double az = sun_deg * std::numbers::pi / 180, cx = 1.15 + 3.0 * std::cos(az), cy = 0.2 + 3.0 * std::sin(az);
     s.walls.push_back({{cx + 0.6 * std::sin(az), cy - 0.6 * std::cos(az)}, {cx - 0.6 * std::sin(az), cy + 0.6 * std::cos(az)}, 8.0, 0.2, {0.5f, 0.5f, 0.5f}});
@@ -579,12 +562,7 @@ TEST_F(ObstacleEdges, AGrayBoxWithOneSideFoundIsPlacedByThatSideAndItsSeeds) {
   // while the face stays uniform.
   for (const auto& [el_deg, az_deg] : {std::pair{25.0, 330.0}, std::pair{40.0, 300.0}}) {
     SCOPED_TRACE(testing::Message() << "sun " << el_deg << " deg up at " << az_deg << " deg");
-    sim::Box b;
-    b.length_m = 0.3;
-    b.width_m = 0.27;
-    b.height_m = 0.52;
-    b.color = {0.7f, 0.7f, 0.65f};
-    b.pos_gcs = {1.35 + 0.15, 0.355};
+    const sim::Box b = test::box_ahead({0, 0, 0}, 1.35, 0.3, 0.27, 0.52, {0.7f, 0.7f, 0.65f}, 0.355);
     const vision::RgbView img = render_street_box(b, el_deg, az_deg);
     vision::ObstacleParams p;
     p.edge_seed_side = false;
@@ -615,12 +593,7 @@ TEST_F(ObstacleEdges, ATallGrayBoxWithOneSideSeenIsFoundByItAndItsUniformFace) {
   struct Case { double sun_az_deg, lat_m; };
   for (const Case k : {Case{180.0, -0.3}, Case{210.0, 0.35}}) {
     SCOPED_TRACE(testing::Message() << "sun at " << k.sun_az_deg << " deg, box centre " << k.lat_m << " m left");
-    sim::Box b;
-    b.length_m = 0.4;
-    b.width_m = 0.35;
-    b.height_m = 0.75;
-    b.color = {0.7f, 0.7f, 0.65f};
-    b.pos_gcs = {2.0 + 0.2, k.lat_m};
+    const sim::Box b = test::box_ahead({0, 0, 0}, 2.0, 0.4, 0.35, 0.75, {0.7f, 0.7f, 0.65f}, k.lat_m);
     const vision::RgbView img = render_street_box(b, 40, k.sun_az_deg);
     vision::ObstacleParams p;
     p.edge_one_side = false;

@@ -65,12 +65,7 @@ TEST_F(ObstacleTopEdge, AGrayBoxSeenByItsTopAloneIsPlacedAtItsFace) {
   int shown = 0;
   for (const double near_m : {1.2, 1.4, 1.6})
     for (const double sun_az_deg : {110.0, 120.0, 130.0}) {
-      sim::Box b;
-      b.length_m = 0.4;
-      b.width_m = 0.5;
-      b.height_m = 0.45;
-      b.color = {0.7f, 0.7f, 0.68f};
-      b.pos_gcs = {near_m + 0.2, 0.1};
+      const sim::Box b = test::box_ahead({0, 0, 0}, near_m, 0.4, 0.5, 0.45, {0.7f, 0.7f, 0.68f}, 0.1);
       const vision::RgbView img = render_street_box(b, 35, sun_az_deg);
       vision::ObstacleParams p;
       p.top_edge_fix = false;
