@@ -15,7 +15,7 @@ struct EvalPerceptionOptions {
   std::string calibration;        // pano calibration file; default: calibrate from the calibration site first
   std::string only;               // one detector: light_pole, hydrant, curb, obstacle
   bool verbose = false;           // one line per frame on stderr
-  bool obstacle_parallax = false; // the obstacle detector's parallax cue on (off by default in the firmware)
+  bool obstacle_parallax = vision::ObstacleParams{}.parallax_cue;  // the obstacle detector's parallax cue (the firmware's unless set)
   bool obstacle_no_edges = false;  // the obstacle detector's vertical-edge cue off (on in the firmware)
   bool obstacle_standing_low = vision::ObstacleParams{}.standing_low;  // the standing cue's low form (the firmware's unless set)
   bool obstacle_no_curb_colour = false;  // the obstacle's hue growth may take the curb's colour (kept off it in the firmware)

@@ -134,7 +134,8 @@ void add_board_tools(CLI::App& app, std::vector<std::pair<CLI::App*, CommandFn>>
     sub->add_option("--calibration", opt->calibration, "pano calibration file (default: calibrate from the calibration site first)");
     sub->add_option("--only", opt->only, "one detector")->check(CLI::IsMember({"light_pole", "hydrant", "curb", "obstacle"}));
     sub->add_flag("--verbose", opt->verbose, "one line per frame on stderr");
-    sub->add_flag("--obstacle-parallax", opt->obstacle_parallax, "the obstacle detector's parallax cue on (off in the firmware)");
+    sub->add_flag("--obstacle-parallax,!--no-obstacle-parallax", opt->obstacle_parallax,
+                  "the obstacle detector's parallax cue on or off (a low box's top edge; the default is the firmware's)");
     sub->add_flag("--obstacle-no-edges", opt->obstacle_no_edges, "the obstacle detector's vertical-edge cue off (on in the firmware)");
     sub->add_flag("--obstacle-standing-low,!--no-obstacle-standing-low", opt->obstacle_standing_low,
                   "the standing cue's low form on or off (a low coloured box by one vertical side; the default is the firmware's)");

@@ -90,10 +90,10 @@ void col3_range(const std::uint8_t* __restrict lo, const std::uint8_t* __restric
 // more than the threshold of the brighter. Branch-free (unmatched pixels read B's first pixel, then are
 // masked out).
 void stereo_row(const std::uint8_t* __restrict a_lo, const std::uint8_t* __restrict a_hi, const std::int32_t* __restrict b_off,
-                const std::uint8_t* __restrict flags, const std::uint8_t* __restrict b_lo4, const std::uint8_t* __restrict b_hi4,
+                const std::uint8_t* __restrict flags, const std::uint16_t* __restrict b_rng4,
                 const std::uint8_t* __restrict thr_of, std::uint8_t* __restrict m, int w) {
   for (int c = 0; c < w; ++c) {
-    const int b_lo = b_lo4[b_off[c]], b_hi = b_hi4[b_off[c]], lo = a_lo[c], hi = a_hi[c];
+    const int b_rng = b_rng4[b_off[c]], b_lo = b_rng & 0xFF, b_hi = b_rng >> 8, lo = a_lo[c], hi = a_hi[c];
     const int d = std::max({0, lo - b_hi, b_lo - hi});
     m[c] = static_cast<std::uint8_t>((flags[c] & GroundMatchLut::kMatched) & (d > thr_of[std::max(hi, b_hi)]));
   }
@@ -215,11 +215,12 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
     const std::size_t o = static_cast<std::size_t>(r) * stride;
     const std::uint8_t* l0 = buf.row_min.data() + o;
     const std::uint8_t* h0 = buf.row_max.data() + o;
-    std::uint8_t* lo = buf.tmp1.data() + o;
-    std::uint8_t* hi = buf.tmp2.data() + o;
+    // Packed lo | hi << 8 (in buf.gx, free until the parallax cue): one load per pixel in the pass below.
+    std::uint16_t* rng = reinterpret_cast<std::uint16_t*>(buf.gx.data()) + o;
     for (int c = 0; c + 3 < bw; ++c) {
-      lo[c] = std::min(std::min(l0[c], l0[c + stride]), std::min(l0[c + 2 * stride], l0[c + 3 * stride]));
-      hi[c] = std::max(std::max(h0[c], h0[c + stride]), std::max(h0[c + 2 * stride], h0[c + 3 * stride]));
+      const std::uint8_t lo = std::min(std::min(l0[c], l0[c + stride]), std::min(l0[c + 2 * stride], l0[c + 3 * stride]));
+      const std::uint8_t hi = std::max(std::max(h0[c], h0[c + stride]), std::max(h0[c + 2 * stride], h0[c + 3 * stride]));
+      rng[c] = static_cast<std::uint16_t>(lo | hi << 8);
     }
   }
   // Mirror A's 3x3 ranges, separably: 3-wide row minima and maxima first (straight loops the compiler
@@ -251,7 +252,7 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
     // Sampling-insensitive difference (in the manner of Birchfield and Tomasi): the ranges of A's 3x3
     // and of B's 4x4 around the match must not overlap. A thin shadow or seam that B's coarser pixels
     // blur keeps overlapping ranges; an obstacle against the ground does not.
-    stereo_row(a_lo.data(), a_hi.data(), lut.b_offset_row(r), lut.flags_row(r), buf.tmp1.data(), buf.tmp2.data(), thr_of.data(), m, ww);
+    stereo_row(a_lo.data(), a_hi.data(), lut.b_offset_row(r), lut.flags_row(r), reinterpret_cast<const std::uint16_t*>(buf.gx.data()), thr_of.data(), m, ww);
     m[0] = m[ww - 1] = 0;
   }
   // No opening before the labelling: a box's top edge, the only place where the two mirrors see its

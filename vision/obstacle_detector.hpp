@@ -40,22 +40,32 @@ class GroundMatchLut {
   struct Entry { std::int32_t index = -1; std::int32_t b_offset = -1; std::uint8_t fx = 0, fy = 0; bool top_edge = false; };
   const Entry& at(int c, int r) const { return e_[static_cast<std::size_t>(r) * kWinMaxWidth + c]; }
   // The same per pixel as flat planes (stride kWinMaxWidth) for the per-frame passes to stream:
-  // flags (kMatched, kTopEdge) and b_offset with 0 where there is no match (read, then masked by the flag).
-  static constexpr std::uint8_t kMatched = 1, kTopEdge = 2;
+  // flags (kMatched, kTopEdge, kParallaxPlane: the parallax cue reads Mirror B's view here) and b_offset
+  // with 0 where there is no match (read, then masked by the flag).
+  static constexpr std::uint8_t kMatched = 1, kTopEdge = 2, kParallaxPlane = 4;
   const std::uint8_t* flags_row(int r) const { return flags_.data() + static_cast<std::size_t>(r) * kWinMaxWidth; }
   const std::int32_t* b_offset_row(int r) const { return b_off_.data() + static_cast<std::size_t>(r) * kWinMaxWidth; }
   // The parallax cue's geometry per window pixel (stride kWinMaxWidth): the unit image direction (nx,
   // ny) in which the ground range from Mirror A's foot grows (the radial, epipolar, direction), how far
   // along it Mirror B's view of a point kParallaxRefM up on Mirror A's ray lands nearer in A's grid
   // through the match (ref_px, px; 0: no geometry here), the ray's ground point (vehicle frame, m), and
-  // whether the pixel lies within kParallaxBorderPx of the matched region's edge.
+  // whether the pixel lies within kParallaxBorderPx of the matched region's edge. Pixels whose ray meets
+  // the ground nearer than kParallaxNearM have no geometry: the top edge of a box 4-25 cm tall seen there
+  // stands 1.15-1.55 m ahead, where the other cues found every low box of `eval perception` seeds 1-8
+  // (docs/perception.md), and the window's near rows hold most of its pixels and of the cue's time.
   static constexpr double kParallaxRefM = 0.10;
+  static constexpr double kParallaxNearM = 1.6;
   static constexpr int kParallaxBorderPx = 6;
   struct Parallax {
     float nx = 0, ny = 0, ref_px = 0, gx_m = 0, gy_m = 0;
     bool border = true;
   };
   const Parallax& parallax(int c, int r) const { return par_[static_cast<std::size_t>(r) * kWinMaxWidth + c]; }
+  // Per window row, the column spans [c0, c1) that hold its kParallaxPlane pixels (c0 == c1: unused; a
+  // row with more runs has its last span cover the rest).
+  struct Span { std::int16_t c0 = 0, c1 = 0; };
+  static constexpr int kPlaneSpans = 4;
+  const std::array<Span, kPlaneSpans>& plane_spans(int r) const { return plane_spans_[static_cast<std::size_t>(r)]; }
   // The vertical-edge cue's geometry (obstacle_edges.cpp): each window pixel's cell of 0.5 x 0.5 deg in
   // bearing and elevation of Mirror A's ray, as (elevation cell << 8) | bearing cell counted from
   // edge_bearing0() (kNoCell: not Mirror A, not down, or outside the 256 bearing cells); per bearing cell
@@ -78,6 +88,7 @@ class GroundMatchLut {
   std::array<std::uint8_t, kWinMaxPixels> flags_{};
   std::array<std::int32_t, kWinMaxPixels> b_off_{};
   std::array<Parallax, kWinMaxPixels> par_{};
+  std::array<std::array<Span, kPlaneSpans>, kWinMaxHeight> plane_spans_{};
   std::array<std::uint16_t, kWinMaxPixels> edge_cell_{};
   std::array<std::int16_t, kEdgeCells> edge_top_{}, edge_bot_{};
   int edge_b0_ = 0;
@@ -112,11 +123,10 @@ struct ObstacleParams {
   // two plateaus (a thin joint, which B's coarser pixels alias, is not). Candidates are opened and
   // labelled; a component counts with parallax_min_area pixels standing in the corridor, not touching the
   // matched region's edge, and at most parallax_max_lateral_share of it beside the corridor (a curb that
-  // crosses the corridor runs on beside it). Off: over `eval perception --only obstacle` seeds 1-6 it
-  // found 1.5 % more of the obstacles (0 false alarms) but takes the obstacle detector from 1.0 to 2.0 ms
-  // a frame and the cycle to 3.1 ms (bench_perception, session 18), past its 3 ms; it waits for a faster
-  // form and for the mission evaluations (docs/perception.md).
-  bool parallax_cue = false;
+  // crosses the corridor runs on beside it). Only where the ray meets the ground 1.6 m or farther
+  // (GroundMatchLut::kParallaxNearM). On since session 29: over `eval perception --only obstacle` seeds
+  // 1-8 it finds 11 more frames' obstacles (0 false alarms) for about 0.4 ms a frame (docs/perception.md).
+  bool parallax_cue = true;
   double parallax_gain = 0.5;
   double parallax_min_h_m = 0.07;
   int parallax_min_grad = 6;            // mean |gradient along the radial direction| over the 3x3, levels/px

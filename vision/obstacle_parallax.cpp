@@ -12,6 +12,19 @@
 
 namespace gd::vision {
 
+namespace {
+// The heights tried (m); index 0 is the ground. The shift for height h is ref_px scaled by
+// (h / (z_a - h)) / (h_ref / (z_a - h_ref)), the ground projection's growth along A's ray (B's own
+// height changes it by a few per cent, well inside the grid's steps).
+constexpr std::array<double, 8> kHeightsM = {0.0, 0.04, 0.07, 0.10, 0.14, 0.19, 0.25, 0.32};
+std::array<double, kHeightsM.size()> height_scales(double za) {
+  const double k_ref = GroundMatchLut::kParallaxRefM / (za - GroundMatchLut::kParallaxRefM);
+  std::array<double, kHeightsM.size()> scale{};
+  for (std::size_t k = 0; k < kHeightsM.size(); ++k) scale[k] = kHeightsM[k] / (za - kHeightsM[k]) / k_ref;
+  return scale;
+}
+}  // namespace
+
 void SeedSums::add(const std::uint8_t* rgb, int intensity_px, int psi_q, int col, int row) {
   r += rgb[0];
   g += rgb[1];
@@ -49,6 +62,7 @@ void GroundMatchLut::build_parallax(const VehicleRayTable& rays) {
       if (m < 1e-6) continue;
       Eigen::Vector2d g;
       (void)rays.ground_point(rays.index(ca, ra), g);
+      if (g.x() < kParallaxNearM) continue;
       // The point hr up on A's ray to g, and where B's ray through it meets the ground: B's view of it
       // is the match of the A pixel whose ground point that is, d_rho nearer along the radial direction.
       const Eigen::Vector3d G{g.x(), g.y(), 0};
@@ -72,6 +86,42 @@ void GroundMatchLut::build_parallax(const VehicleRayTable& rays) {
         }
       pq.border = border;
     }
+  // Where the cue reads Mirror B's plane: the 3x3 around each pixel it tests and, per height, the 4x4
+  // block its shifted 3x3 samples (the positions exactly as parallax_seeds computes them).
+  const std::array<double, kHeightsM.size()> scale = height_scales(fa.z());
+  const auto mark = [&](int c, int r) {
+    if (c >= 0 && r >= 0 && c < win_.width() && r < win_.height()) flags_[static_cast<std::size_t>(r) * kWinMaxWidth + c] |= kParallaxPlane;
+  };
+  for (int r = 0; r < win_.height(); ++r)
+    for (int c = 0; c < win_.width(); ++c) {
+      const Parallax& pq = par_[static_cast<std::size_t>(r) * kWinMaxWidth + c];
+      if (pq.ref_px <= 0) continue;
+      for (int dr = -1; dr <= 1; ++dr)
+        for (int dc = -1; dc <= 1; ++dc) mark(c + dc, r + dr);
+      for (std::size_t k = 1; k < kHeightsM.size(); ++k) {
+        const double sh = pq.ref_px * scale[k];
+        const int x0 = static_cast<int>(std::floor(c - sh * pq.nx)), y0 = static_cast<int>(std::floor(r - sh * pq.ny));
+        for (int dr = -2; dr <= 3; ++dr)
+          for (int dc = -2; dc <= 3; ++dc) mark(x0 + dc, y0 + dr);
+      }
+    }
+  for (std::size_t k = 0; k < flags_.size(); ++k)
+    if (!(flags_[k] & kMatched)) flags_[k] &= static_cast<std::uint8_t>(~kParallaxPlane);
+  for (int r = 0; r < kWinMaxHeight; ++r) {
+    std::array<Span, kPlaneSpans>& spans = plane_spans_[static_cast<std::size_t>(r)];
+    spans = {};
+    if (r >= win_.height()) continue;
+    const std::uint8_t* f = flags_.data() + static_cast<std::size_t>(r) * kWinMaxWidth;
+    int n = 0;
+    for (int c = 0; c < win_.width();) {
+      if (!(f[c] & kParallaxPlane)) { ++c; continue; }
+      int e = c;
+      while (e < win_.width() && (f[e] & kParallaxPlane)) ++e;
+      if (n < kPlaneSpans) spans[static_cast<std::size_t>(n++)] = {static_cast<std::int16_t>(c), static_cast<std::int16_t>(e)};
+      else spans[kPlaneSpans - 1].c1 = static_cast<std::int16_t>(e);
+      c = e;
+    }
+  }
 }
 
 namespace {
@@ -87,10 +137,6 @@ GD_VEC_CLONES void ground_fails_row(const std::int16_t* __restrict a9, const std
   }
 }
 
-// The heights tried (m); index 0 is the ground. The shift for height h is ref_px scaled by
-// (h / (z_a - h)) / (h_ref / (z_a - h_ref)), the ground projection's growth along A's ray (B's own
-// height changes it by a few per cent, well inside the grid's steps).
-constexpr std::array<double, 8> kHeightsM = {0.0, 0.04, 0.07, 0.10, 0.14, 0.19, 0.25, 0.32};
 constexpr std::uint8_t kCand = 1, kInCorridor = 2, kBeside = 4, kBorder = 8;
 constexpr int kUnmatched = -1;
 }  // namespace
@@ -120,19 +166,21 @@ int parallax_seeds(const RgbView& img, const VehicleRayTable& rays, const Ground
   for (int r = 0; r < wh; ++r) {
     std::int16_t* o = bm9 + static_cast<std::size_t>(r) * S;
     const std::uint8_t* f = lut.flags_row(r);
-    for (int c = 0; c < ww; ++c) {
-      if (!(f[c] & GroundMatchLut::kMatched)) { o[c] = kUnmatched; continue; }
-      const GroundMatchLut::Entry& e = lut.at(c, r);
-      const std::uint8_t* q = buf.sat.data() + e.b_offset + S + 1;
-      const int fx = e.fx, fy = e.fy;
-      const int v = (255 - fy) * ((255 - fx) * q[0] + fx * q[1]) + fy * ((255 - fx) * q[S] + fx * q[S + 1]);
-      o[c] = static_cast<std::int16_t>((9 * v + 32512) / 65025);
-    }
+    std::fill(o, o + ww, static_cast<std::int16_t>(kUnmatched));
+    for (const GroundMatchLut::Span& sp : lut.plane_spans(r))
+      for (int c = sp.c0; c < sp.c1; ++c) {
+        constexpr std::uint8_t kNeeded = GroundMatchLut::kMatched | GroundMatchLut::kParallaxPlane;
+        if ((f[c] & kNeeded) != kNeeded) continue;
+        const GroundMatchLut::Entry& e = lut.at(c, r);
+        const std::uint8_t* q = buf.sat.data() + e.b_offset + S + 1;
+        const int fx = e.fx, fy = e.fy;
+        const int v = (255 - fy) * ((255 - fx) * q[0] + fx * q[1]) + fy * ((255 - fx) * q[S] + fx * q[S + 1]);
+        o[c] = static_cast<std::int16_t>((9 * v + 32512) / 65025);
+      }
   }
   const Eigen::Vector3d& fa = rays.focus_v[static_cast<int>(Mirror::a)];
-  const double za = fa.z(), k_ref = GroundMatchLut::kParallaxRefM / (za - GroundMatchLut::kParallaxRefM);
-  std::array<double, kHeightsM.size()> scale{};
-  for (std::size_t k = 0; k < kHeightsM.size(); ++k) scale[k] = kHeightsM[k] / (za - kHeightsM[k]) / k_ref;
+  const double za = fa.z();
+  const std::array<double, kHeightsM.size()> scale = height_scales(za);
   // B's view on A's grid at a fractional position, x9; false off the matched region.
   const auto bm_at = [&](double x, double y, int& out) {
     const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));

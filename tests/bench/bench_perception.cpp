@@ -192,8 +192,8 @@ void BM_VerticalVote_HoughLines(benchmark::State& st) {
   st.counters["edges"] = n;
 }
 
-// One frame's perception: curb, obstacle and one landmark (the pole) window; with or without the
-// obstacle detector's parallax cue (off by default).
+// One frame's perception: curb, obstacle and one landmark (the pole) window; with the firmware's
+// obstacle parameters, and without the parallax cue (on by default since session 29) to show its share.
 void perception_cycle(benchmark::State& st, bool parallax) {
   Rig& g = rig();
   const vision::PoleParams pp{0.2, 0.03, 1.0, 3.0};
@@ -206,8 +206,8 @@ void perception_cycle(benchmark::State& st, bool parallax) {
     benchmark::DoNotOptimize(vision::detect_pole(g.view(), *g.rays, g.pole_win, pp, *g.buf).status.found);
   }
 }
-void BM_PerceptionCycle(benchmark::State& st) { perception_cycle(st, false); }
-void BM_PerceptionCycle_Parallax(benchmark::State& st) { perception_cycle(st, true); }
+void BM_PerceptionCycle(benchmark::State& st) { perception_cycle(st, vision::ObstacleParams{}.parallax_cue); }
+void BM_PerceptionCycle_NoParallax(benchmark::State& st) { perception_cycle(st, false); }
 // Its parts, to see where the time goes.
 void BM_Cycle_Curb(benchmark::State& st) {
   Rig& g = rig();
@@ -217,11 +217,11 @@ void BM_Cycle_Obstacle(benchmark::State& st) {
   Rig& g = rig();
   for (auto _ : st) benchmark::DoNotOptimize(vision::detect_obstacle(g.view(), *g.rays, *g.lut, vision::ObstacleParams{}, *g.buf).status.found);
 }
-// The obstacle detector with its parallax cue on (off by default for this cost; docs/perception.md).
-void BM_Cycle_ObstacleParallax(benchmark::State& st) {
+// The obstacle detector without its parallax cue (docs/perception.md).
+void BM_Cycle_ObstacleNoParallax(benchmark::State& st) {
   Rig& g = rig();
   vision::ObstacleParams p;
-  p.parallax_cue = true;
+  p.parallax_cue = false;
   for (auto _ : st) benchmark::DoNotOptimize(vision::detect_obstacle(g.view(), *g.rays, *g.lut, p, *g.buf).status.found);
 }
 void BM_Cycle_Pole(benchmark::State& st) {
@@ -248,10 +248,10 @@ BENCHMARK(BM_LabelSpeckled_OpenCV)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_VerticalVote_Ours)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_VerticalVote_HoughLines)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PerceptionCycle)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_PerceptionCycle_Parallax)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PerceptionCycle_NoParallax)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Cycle_Curb)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Cycle_Obstacle)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Cycle_ObstacleParallax)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Cycle_ObstacleNoParallax)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Cycle_Pole)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_MemoryBandwidth)->Unit(benchmark::kMicrosecond);
 
@@ -288,7 +288,7 @@ int main(int argc, char** argv) {
     std::printf("perception cycle (curb + obstacle + pole window, 1600x1200): %.2f ms (aim 3 ms); touches %.1f MB, bandwidth floor %.3f ms: %.1f x the floor\n",
                 cycle_us / 1000, cycle_bytes() / 1e6, floor_us / 1000, cycle_us / floor_us);
   }
-  if (const double par_us = rep.time("BM_PerceptionCycle_Parallax"); par_us > 0)
-    std::printf("  with the obstacle detector's parallax cue (off by default): %.2f ms (aim 3 ms)\n", par_us / 1000);
+  if (const double no_par_us = rep.time("BM_PerceptionCycle_NoParallax"); no_par_us > 0)
+    std::printf("  without the obstacle detector's parallax cue (on by default): %.2f ms\n", no_par_us / 1000);
   return 0;
 }

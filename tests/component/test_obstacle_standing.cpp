@@ -332,13 +332,16 @@ TEST_F(ObstacleLowStanding, ALowColouredBoxWithoutStereoSeedsIsFoundByItsSide) {
                        Case{2.4, 0.17, {0.55f, 0.1f, 0.4f}}}) {
     SCOPED_TRACE(k.near_m);
     const vision::RgbView img = render_box(k.near_m, k.height_m, k.colour);
+    // The parallax cue off in both halves: it finds the 12 cm box at 1.6 m by its top edge too.
     vision::ObstacleParams off;
     off.standing_low = false;
+    off.parallax_cue = false;
     const vision::ObstacleResult without = run(img, off);
     EXPECT_FALSE(without.status.found) << "seeds " << without.seed_area << " standing " << without.standing_area;
     long allocations = -1;
     vision::ObstacleParams on;
     on.standing_low = true;
+    on.parallax_cue = false;
     const vision::ObstacleResult r = run(img, on, &allocations);
     ASSERT_TRUE(r.status.found) << vision::to_string(r.status.reason);
     EXPECT_EQ(allocations, 0);
