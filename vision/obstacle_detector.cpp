@@ -348,10 +348,24 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
       std::uint8_t* m = buf.tmp1.data() + static_cast<std::size_t>(r) * stride;
       for (int c = 0; c < ww; ++c) {
         const int psi = rays.psi_q[rays.index(w.col0 + c, w.row0 + r)];
-        m[c] = static_cast<std::uint8_t>((f[c] & GroundMatchLut::kMatched) && std::abs(g[c] - i_s) <= tol_i && psi >= seed.psi_lo - margin &&
-                                         psi <= seed.psi_hi + margin);
+        bool ok = (f[c] & GroundMatchLut::kMatched) && std::abs(g[c] - i_s) <= tol_i && psi >= seed.psi_lo - margin && psi <= seed.psi_hi + margin;
+        if (ok && p.gray_growth_local) {
+          if (r == 0 || c == 0 || r + 1 == wh || c + 1 == ww) ok = false;
+          else {
+            int s9 = 0;
+            for (int dr = -1; dr <= 1; ++dr)
+              for (int dc = -1; dc <= 1; ++dc) s9 += g[dr * stride + c + dc];
+            ok = std::abs(s9 - 9 * i_s) <= 9 * tol_i;
+          }
+        }
+        m[c] = static_cast<std::uint8_t>(ok);
       }
     }
+    // A slab seam as dark as a shaded face, 4-connected to its foot, is a line 2-3 px wide that the
+    // growth followed toward the dog (seed 2's frame 246 of `--only obstacle`: placed at the seam's end,
+    // 0.48 m nearer than the face): with gray_growth_local its pixels' 3x3 means, which take in the
+    // ground beside the line, must be within the tolerance too, and the mask is opened. A face is wider.
+    if (p.gray_growth_local) open3x3(buf.tmp1, buf.row_min, buf.row_max, ww, wh, stride);
   }
   // The curb's pixels stay out of the hue growth (ObstacleParams::curb_colour), its saturation down to
   // half the learned lower bound (the curb detector tries bounds that far down in other light).

@@ -113,6 +113,7 @@ struct ObstacleParams {
   double curb_coloured_margin_deg = 3.0;
   double gray_growth_tol = 0.12;       // ... and a gray one grows by brightness within this fraction of its seeds'
   double gray_growth_margin_deg = 0.5; // ... within its seeds' bearings and this much beyond (0 tol: no growth)
+  bool gray_growth_local = true;       // ... and its 3x3 mean too, the mask opened 3x3 (not along a thin seam)
   double min_range_m = 0.3;
   double max_depth_m = 0.6;   // the deepest thing assumed: its extent's points lie no farther behind the nearest
   // The parallax cue (obstacle_parallax.hpp: a low thing's top edge, a band of parallax too thin for the
@@ -179,6 +180,9 @@ struct ObstacleParams {
   double edge_fill = 0.75;
   double edge_min_width_deg = 1.5;
   double edge_max_busy = 0.3;  // share of the cells between two sides with a step in any direction
+  // ... whose vertical parts share this much elevation (a seam running on below a box's foot from under
+  // what the standing cue marked is no side of the face above it)
+  double edge_pair_min_overlap_deg = 2.0;
   double edge_max_drift = 0.03;  // slope of a side's vertical part, bearing cells per elevation cell
   double edge_min_turn = 0.15;   // ... and of what goes on below its foot, at least
   bool edge_seed_side = true;    // one side running down beside the stereo seeds makes a face with them

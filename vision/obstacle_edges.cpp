@@ -234,12 +234,13 @@ int vertical_edge_regions(const RgbView& img, const VehicleRayTable& rays, const
   std::array<std::int16_t, kN> face_from;  // per bearing cell: the lowest elevation cell of a face, kN none
   face_from.fill(kN);
   bool any = false;
-  const double min_w = p.edge_min_width_deg * 100 / kCellQ;
+  const double min_w = p.edge_min_width_deg * 100 / kCellQ, min_overlap = p.edge_pair_min_overlap_deg * 100 / kCellQ;
   for (int i = 0; i < ns; ++i)
     for (int j = 0; j < ns; ++j) {
       const Side& a = sides[static_cast<std::size_t>(i)];
       const Side& s = sides[static_cast<std::size_t>(j)];
       if (s.pos - a.pos < min_w || std::abs(a.foot_range_m - s.foot_range_m) > p.max_depth_m) continue;
+      if (std::min(a.start_e, s.start_e) - std::max(a.foot_e, s.foot_e) < min_overlap) continue;
       const Side& nearer = a.foot_e <= s.foot_e ? a : s;
       const double psi_mid = ((0.5 * (a.pos + s.pos) + lut.edge_bearing0()) * kCellQ - 18000) * kRayUnitRad;
       const double x = nearer.foot_range_m * std::cos(psi_mid), y = nearer.foot_range_m * std::sin(psi_mid);

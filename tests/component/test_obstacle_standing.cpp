@@ -528,6 +528,54 @@ TEST_F(ObstacleEdges, AStripeAlongTheWayThroughTheDogsFootPointIsNotAFace) {
     }
 }
 
+// A dark box standing on the slab seam that runs along the dog's line: the standing cue marks the box
+// down to its foot, and below what it marked the seam runs on toward the dog, radial, one-signed, so it
+// is tracked as a side from there (`--only obstacle` seed 1 frame 6: placed 0.36 m nearer than its
+// face). Paired with the box's real sides, whose vertical parts end above where it starts, it made the
+// face reach down to the seam's foot. A face's two sides share their heights (edge_pair_min_overlap_deg).
+TEST_F(ObstacleEdges, ASeamRunningOnBelowABoxsFootIsNoSideOfItsFace) {
+  // A dark brown box 0.35 m wide on the seam along the dog's line, the sun ahead (its face toward the dog
+  // in shade, as in seed 1 frame 6). The foot is taken from the nearer side (the shadow it casts toward
+  // the dog may put it a little nearer), never farther.
+  for (const double near_m : {1.25, 1.5}) {
+    SCOPED_TRACE(testing::Message() << near_m << " m");
+    const vision::RgbView img = render_street_box(test::box_ahead({0, 0, 0}, near_m, 0.4, 0.35, 0.67, {0.25f, 0.12f, 0.05f}), 40, 0);
+    vision::ObstacleParams p;
+    const vision::ObstacleResult r = run(img, p);
+    ASSERT_TRUE(r.status.found) << vision::to_string(r.status.reason);
+    EXPECT_GT(r.nearest_v.x(), near_m - 0.15) << "standing " << r.standing_area << " edge " << r.edge_area;
+    EXPECT_LT(r.nearest_v.x(), near_m + 0.05);
+    p.edge_pair_min_overlap_deg = 0;
+    const vision::ObstacleResult without = run(img, p);
+    ASSERT_TRUE(without.status.found);
+    EXPECT_LT(without.nearest_v.x(), near_m - 0.2) << "the seam is not taken for a side here without the rule";
+  }
+}
+
+// A light gray box found by its stereo seeds alone (on its top edge), grown down its face by brightness;
+// the slab seam along the dog's line runs from its foot toward the dog, a dark line as dark as the face
+// in shade, and the growth ran along it to the window's near end (seed 2 frame 246 of `--only obstacle`:
+// 0.48 m nearer). With gray_growth_local a pixel's 3x3 mean must be within the tolerance too and the
+// mask is opened: the line's means take in the sunlit ground beside it.
+TEST_F(ObstacleStanding, AGrayFacesGrowthDoesNotRunAlongASlabSeam) {
+  for (const double near_m : {1.37, 1.6}) {
+    SCOPED_TRACE(testing::Message() << near_m << " m");
+    const vision::RgbView img = render_street_box(test::box_ahead({0, 0, 0}, near_m, 0.4, 0.31, 0.58, {0.7f, 0.7f, 0.65f}, 0.085), 65, 150);
+    vision::ObstacleParams p;
+    long allocations = -1;
+    const vision::ObstacleResult r = run(img, p, &allocations);
+    ASSERT_TRUE(r.status.found) << vision::to_string(r.status.reason);
+    EXPECT_EQ(allocations, 0);
+    EXPECT_GT(r.seed_area, 0);
+    EXPECT_GT(r.nearest_v.x(), near_m - 0.1);
+    EXPECT_LT(r.nearest_v.x(), near_m + 0.05);
+    p.gray_growth_local = false;
+    const vision::ObstacleResult without = run(img, p);
+    ASSERT_TRUE(without.status.found);
+    EXPECT_LT(without.nearest_v.x(), near_m - 0.3) << "the growth does not reach the seam here without the rule";
+  }
+}
+
 TEST_F(ObstacleEdges, AGrayBoxWhoseTopEdgeIsInViewIsPlacedAtItsFootBySides) {
   // A light gray box 0.55 m tall, its face in its own shade (the sun at azimuth 0 or 330 deg): the stereo
   // seeds lie along its top edge, whose rays meet the ground far behind it, and the growth by brightness
