@@ -342,6 +342,7 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
     const int i_s = static_cast<int>(seed.intensity / seeds);
     const int tol_i = std::max(p.diff_min, static_cast<int>(std::lround(p.gray_growth_tol * i_s)));
     const int margin = static_cast<int>(100 * p.gray_growth_margin_deg);
+    int c_lo = ww, c_hi = -1, r_lo = wh, r_hi = -1;  // what the mask holds, for the opening below
     for (int r = 0; r < wh; ++r) {
       const std::uint8_t* g = buf.gray.data() + static_cast<std::size_t>(r) * stride;
       const std::uint8_t* f = lut.flags_row(r);
@@ -359,13 +360,21 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
           }
         }
         m[c] = static_cast<std::uint8_t>(ok);
+        if (ok) c_lo = std::min(c_lo, c), c_hi = std::max(c_hi, c), r_lo = std::min(r_lo, r), r_hi = std::max(r_hi, r);
       }
     }
     // A slab seam as dark as a shaded face, 4-connected to its foot, is a line 2-3 px wide that the
     // growth followed toward the dog (seed 2's frame 246 of `--only obstacle`: placed at the seam's end,
     // 0.48 m nearer than the face): with gray_growth_local its pixels' 3x3 means, which take in the
     // ground beside the line, must be within the tolerance too, and the mask is opened. A face is wider.
-    if (p.gray_growth_local) open3x3(buf.tmp1, buf.row_min, buf.row_max, ww, wh, stride);
+    // Over what the mask holds and a ring of one pixel (clear, or the window's border): the same as over
+    // the window, whose border the erosion takes as set.
+    if (p.gray_growth_local && c_hi >= 0) {
+      const int c0 = std::max(c_lo - 1, 0), r0 = std::max(r_lo - 1, 0), c1 = std::min(c_hi + 1, ww - 1), r1 = std::min(r_hi + 1, wh - 1);
+      const std::size_t o = static_cast<std::size_t>(r0) * stride + static_cast<std::size_t>(c0);
+      const auto part = [&](auto& a) { return std::span<std::uint8_t>(a).subspan(o); };
+      open3x3(part(buf.tmp1), part(buf.row_min), part(buf.row_max), c1 - c0 + 1, r1 - r0 + 1, stride);
+    }
   }
   // The curb's pixels stay out of the hue growth (ObstacleParams::curb_colour), its saturation down to
   // half the learned lower bound (the curb detector tries bounds that far down in other light).
