@@ -23,6 +23,13 @@ std::array<double, kHeightsM.size()> height_scales(double za) {
   for (std::size_t k = 0; k < kHeightsM.size(); ++k) scale[k] = kHeightsM[k] / (za - kHeightsM[k]) / k_ref;
   return scale;
 }
+// Where Mirror B's view of the point kHeightsM[k] up on A's ray through window pixel (c, r) lands on A's
+// grid: the one formula for the per-frame samples and for the plane's mask built from them.
+struct Shifted { double x, y; };
+Shifted shifted(int c, int r, const GroundMatchLut::Parallax& pq, double scale_k) {
+  const double sh = pq.ref_px * scale_k;
+  return {c - sh * pq.nx, r - sh * pq.ny};
+}
 }  // namespace
 
 void SeedSums::add(const std::uint8_t* rgb, int intensity_px, int psi_q, int col, int row) {
@@ -99,8 +106,8 @@ void GroundMatchLut::build_parallax(const VehicleRayTable& rays) {
       for (int dr = -1; dr <= 1; ++dr)
         for (int dc = -1; dc <= 1; ++dc) mark(c + dc, r + dr);
       for (std::size_t k = 1; k < kHeightsM.size(); ++k) {
-        const double sh = pq.ref_px * scale[k];
-        const int x0 = static_cast<int>(std::floor(c - sh * pq.nx)), y0 = static_cast<int>(std::floor(r - sh * pq.ny));
+        const Shifted q = shifted(c, r, pq, scale[k]);
+        const int x0 = static_cast<int>(std::floor(q.x)), y0 = static_cast<int>(std::floor(q.y));
         for (int dr = -2; dr <= 3; ++dr)
           for (int dc = -2; dc <= 3; ++dc) mark(x0 + dc, y0 + dr);
       }
@@ -246,8 +253,7 @@ int parallax_seeds(const RgbView& img, const VehicleRayTable& rays, const Ground
       const int bound = gain_cost0 >= std::numeric_limits<int>::max() ? std::numeric_limits<int>::max() : static_cast<int>(std::ceil(gain_cost0));
       int best = bound;
       for (std::size_t k = 1; k < kHeightsM.size(); ++k) {
-        const double sh = pq.ref_px * scale[k];
-        const double x = c - sh * pq.nx, y = r - sh * pq.ny;
+        const auto [x, y] = shifted(c, r, pq, scale[k]);
         // Truncation is the floor here (x, y >= 1); libm's floor and lround are calls on baseline x86-64.
         const int x0 = x >= 1 ? static_cast<int>(x) : 0, y0 = y >= 1 ? static_cast<int>(y) : 0;
         int sum = 0;
@@ -274,7 +280,7 @@ int parallax_seeds(const RgbView& img, const VehicleRayTable& rays, const Ground
         for (int dr = -1; dr <= 1; ++dr)
           for (int dc = -1; dc <= 1; ++dc) {
             int v = 0;
-            sum += bm_at(c + dc - sh * pq.nx, r + dr - sh * pq.ny, v) ? std::abs(as9[j + static_cast<std::size_t>(dr * S + dc)] - v) : 9 * 255;
+            sum += bm_at(c + dc - pq.ref_px * scale[k] * pq.nx, r + dr - pq.ref_px * scale[k] * pq.ny, v) ? std::abs(as9[j + static_cast<std::size_t>(dr * S + dc)] - v) : 9 * 255;
           }
         cost[k] = sum;
         best = std::min(best, sum);
