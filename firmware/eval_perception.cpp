@@ -241,20 +241,22 @@ struct Evaluator {
   vision::RgbView view() const { return {ss.rgb.data(), 1600, 1200, 4800}; }
   // GUIDEDOG_EVAL_DUMP=<kind>:<frame>[,<frame>...] writes each such frame's render region as eval_<kind>_<frame>.png, and
   // the whole frame as raw RGB (1600 x 1200 x 3 bytes, row-major; outside the region: earlier frames'
-  // pixels) in eval_<kind>_<frame>.rgb, for a probe to run a detector on.
-  void dump(const char* kind, int k, const sim::Roi& roi) const {
+  // pixels) in eval_<kind>_<frame>.rgb, for a probe to run a detector on; for the obstacle detector also
+  // eval_obstacle_<frame>_marked.png (dump_marked).
+  static bool dump_wanted(const char* kind, int k) {
     const char* env = std::getenv("GUIDEDOG_EVAL_DUMP");
-    if (!env) return;
-    // <kind>:<frame>[,<frame>...]
+    if (!env) return false;
     const std::string e(env), prefix = std::string(kind) + ":";
-    if (e.rfind(prefix, 0) != 0) return;
-    bool wanted = false;
-    for (std::size_t at = prefix.size(); at < e.size() && !wanted;) {
+    if (e.rfind(prefix, 0) != 0) return false;
+    for (std::size_t at = prefix.size(); at < e.size();) {
       const std::size_t comma = std::min(e.find(',', at), e.size());
-      wanted = e.substr(at, comma - at) == std::to_string(k);
+      if (e.substr(at, comma - at) == std::to_string(k)) return true;
       at = comma + 1;
     }
-    if (!wanted) return;
+    return false;
+  }
+  void dump(const char* kind, int k, const sim::Roi& roi) const {
+    if (!dump_wanted(kind, k)) return;
     cv::Mat img(1200, 1600, CV_8UC3, const_cast<std::uint8_t*>(ss.rgb.data()));
     cv::Mat bgr;
     cv::cvtColor(img(cv::Rect(roi.col0, roi.row0, std::min(1600, roi.col1) - roi.col0, std::min(1200, roi.row1) - roi.row0)), bgr, cv::COLOR_RGB2BGR);
@@ -264,6 +266,35 @@ struct Evaluator {
       std::fwrite(ss.rgb.data(), 1, ss.rgb.size(), f);
       std::fclose(f);
     }
+  }
+  // What the obstacle detector marked in this frame (its labels, non-zero after detect_obstacle) painted
+  // red over Mirror A's obstacle window, and the point it reported as a white cross: where a cue ran
+  // along a seam or stopped at a top edge shows at a glance (how session 29's two rules were found).
+  void dump_marked(int k, const vision::PixelWindow& w, const vision::PerceptionBuffers& buf, const vision::ObstacleResult& r,
+                   const vision::VehicleRayTable& rays) const {
+    if (!dump_wanted("obstacle", k)) return;
+    cv::Mat out(w.height(), w.width(), CV_8UC3);
+    for (int row = 0; row < w.height(); ++row)
+      for (int c = 0; c < w.width(); ++c) {
+        const std::uint8_t* q = &ss.rgb[(static_cast<std::size_t>(w.row0 + row) * 1600 + static_cast<std::size_t>(w.col0 + c)) * 3];
+        const bool m = buf.labels[static_cast<std::size_t>(row) * vision::PerceptionBuffers::kStride + c] != 0;
+        out.at<cv::Vec3b>(row, c) = m ? cv::Vec3b(q[2] / 2, q[1] / 2, 255) : cv::Vec3b(q[2], q[1], q[0]);
+      }
+    if (r.status.found) {
+      // The reported point back into the image through the ray table: the window pixel whose ground point
+      // is nearest to it (a search, fine for a dump).
+      int best_c = -1, best_r = -1;
+      double best = 1e9;
+      for (int row = 0; row < w.height(); ++row)
+        for (int c = 0; c < w.width(); ++c) {
+          Eigen::Vector2d g;
+          if (!rays.ground_point(rays.index(w.col0 + c, w.row0 + row), g)) continue;
+          const double d = (g - r.nearest_v).squaredNorm();
+          if (d < best) best = d, best_c = c, best_r = row;
+        }
+      if (best_c >= 0) cv::drawMarker(out, {best_c, best_r}, cv::Scalar(255, 255, 255), cv::MARKER_CROSS, 15, 1);
+    }
+    cv::imwrite("eval_obstacle_" + std::to_string(k) + "_marked.png", out);
   }
 
   // A landmark somewhere 1-3 m from the dog where both mirrors see it from 0.1 to 1.2 m high (Mirror A
@@ -723,6 +754,7 @@ struct Evaluator {
       render(world, pose, e, roi);
       const vision::ObstacleResult r = vision::detect_obstacle(view(), *vs.rays, *vs.lut, op, *vs.buf);
       dump("obstacle", k, roi);
+      dump_marked(k, vs.lut->window(), *vs.buf, r, *vs.rays);
       if (opt.verbose && k == 0)
         std::fprintf(stderr, "obstacle window A %d,%d-%d,%d B %d,%d-%d,%d lut %d entries\n", ow.col0, ow.row0, ow.col1, ow.row1, bw.col0, bw.row0, bw.col1,
                      bw.row1, vs.lut->entries());

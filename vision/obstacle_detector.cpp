@@ -288,7 +288,8 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
     }
   }
   // The parallax cue's seeds join the stereo difference's (a low thing's top edge).
-  if (p.parallax_cue && parallax_seeds(img, rays, lut, p, buf, seed) > 0) box.add(seed.c0, seed.r0), box.add(seed.c1, seed.r1);
+  ParallaxFeet feet;
+  if (p.parallax_cue && parallax_seeds(img, rays, lut, p, buf, seed, feet) > 0) box.add(seed.c0, seed.r0), box.add(seed.c1, seed.r1);
   const int seeds = seed.n;
   res.seed_area = seeds;
   long sr = seed.r, sg = seed.g, sb = seed.b;
@@ -461,7 +462,18 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
   // outline or a face by its sides has its own bottom, the face's foot; a gray thing's seeds lie on its
   // top, and the growth by brightness stops at a face darker than the top.
   const bool seeds_alone = seeds > 0 && res.standing_area == 0 && res.edge_area == 0 && res.sat < p.min_growth_s;
-  const bool moved = p.top_edge_fix && seeds_alone && place_by_top_edge(img, rays, lut, p, seed_low.at, bin_i, bottom, has_bottom, moved_bin);
+  bool moved = p.top_edge_fix && seeds_alone && place_by_top_edge(img, rays, lut, p, seed_low.at, bin_i, bottom, has_bottom, moved_bin);
+  // Where the parallax cue measured a seed's height, its foot, for the same gray thing found by its seeds
+  // alone: in a cell whose bottom is the ground point of a ray over a top edge, or that has no bottom,
+  // nearer than that. Only ever nearer. Not where a colour, an outline or a face gave the bottom: those
+  // are the face's foot, and the cue's feet lie 0.1-0.17 m nearer (a green box 1.6-2.4 m ahead, the sun
+  // behind it, in the component test's street).
+  if (p.parallax_place && seeds_alone)
+    for (std::size_t b = 0; b < bin_i.size(); ++b) {
+      if (feet.range_m[b] < 0 || (has_bottom[b] && bottom[b].norm() <= feet.range_m[b])) continue;
+      bottom[b] = feet.foot_v[b].cast<double>();
+      has_bottom[b] = moved_bin[b] = moved = true;
+    }
   for (std::size_t b = 0; b < bin_i.size(); ++b) {
     if (!has_bottom[b]) continue;
     // The bottom must stand in the corridor itself (near..far, +-half width), not in its wedge beyond:

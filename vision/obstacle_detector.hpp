@@ -121,8 +121,9 @@ struct ObstacleParams {
   // 4 to 32 cm up on Mirror A's ray are tried against Mirror B's view; a height of at least
   // parallax_min_h_m whose 3x3 absolute difference is below parallax_gain of the ground's is a candidate,
   // at an edge across the radial direction only (along it a shift changes nothing) and a step between
-  // two plateaus (a thin joint, which B's coarser pixels alias, is not). Candidates are opened and
-  // labelled; a component counts with parallax_min_area pixels standing in the corridor, not touching the
+  // two plateaus (a thin joint, which B's coarser pixels alias, is not). Candidates are labelled; a
+  // component counts with parallax_min_core pixels left by a 3x3 opening (since session 30; before, the
+  // opened mask was labelled), parallax_min_area pixels standing in the corridor, not touching the
   // matched region's edge, and at most parallax_max_lateral_share of it beside the corridor (a curb that
   // crosses the corridor runs on beside it). Only where the ray meets the ground 1.6 m or farther
   // (GroundMatchLut::kParallaxNearM). On since session 29: over `eval perception --only obstacle` seeds
@@ -134,6 +135,8 @@ struct ObstacleParams {
   double parallax_dir_ratio = 2.0;      // ... at least this times the gradient across it
   int parallax_min_step = 12;           // levels between the plateaus 3 px either side along it
   int parallax_min_area = 100;
+  bool parallax_place = true;           // a gray thing by its seeds alone stands no farther than the seeds' measured foot
+  int parallax_min_core = 30;           // pixels of a component left by a 3x3 opening; 0: the opened mask is the components
   double parallax_max_lateral_share = 0.2;
   // The standing-outline cue (for what the stereo difference cannot see: a uniform face is the same in
   // both mirrors, so only its top edge differs, and a tall thing's top lies above Mirror A's view):

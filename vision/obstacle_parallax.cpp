@@ -145,11 +145,14 @@ GD_VEC_CLONES void ground_fails_row(const std::int16_t* __restrict a9, const std
 }
 
 constexpr std::uint8_t kCand = 1, kInCorridor = 2, kBeside = 4, kBorder = 8;
+constexpr int kHeightShift = 4;  // a candidate's height index in its flags' upper bits
+static_assert(kHeightsM.size() <= 16, "the height index fits in the flags' upper four bits");
+static_assert(kHeightsM.size() == ParallaxFeet::kHeights, "a vote per height");
 constexpr int kUnmatched = -1;
 }  // namespace
 
 int parallax_seeds(const RgbView& img, const VehicleRayTable& rays, const GroundMatchLut& lut, const ObstacleParams& p,
-                   PerceptionBuffers& buf, SeedSums& sums) {
+                   PerceptionBuffers& buf, SeedSums& sums, ParallaxFeet& feet) {
   const PixelWindow& w = lut.window();
   const int ww = w.width(), wh = w.height(), S = PerceptionBuffers::kStride;
   if (ww < 16 || wh < 16) return 0;
@@ -204,6 +207,7 @@ int parallax_seeds(const RgbView& img, const VehicleRayTable& rays, const Ground
   std::uint8_t* fl = buf.mask.data();
   for (int r = 0; r < wh; ++r) std::fill(fl + static_cast<std::size_t>(r) * S, fl + static_cast<std::size_t>(r) * S + ww, std::uint8_t{0});
   int candidates = 0;
+  int k_c0 = ww, k_r0 = wh, k_c1 = -1, k_r1 = -1;  // the candidates' box
   std::array<std::uint8_t, kWinMaxWidth + 8> fails{};  // + 8: the word-wise scan reads past the row's end
   for (int r = margin; r + margin < wh; ++r) {
     // Where the ground hypothesis fails (the stereo difference's thresholds, on the means): the few
@@ -292,31 +296,48 @@ int parallax_seeds(const RgbView& img, const VehicleRayTable& rays, const Ground
       // Where it stands: the foot of the point kHeightsM[kb] up on A's ray.
       const double t = (za - kHeightsM[kb]) / za;
       const double px = fa.x() + (pq.gx_m - fa.x()) * t, py = fa.y() + (pq.gy_m - fa.y()) * t;
-      std::uint8_t f = kCand;
+      std::uint8_t f = static_cast<std::uint8_t>(kCand | kb << kHeightShift);
       if (px >= gr.near_m && px <= gr.far_m && std::abs(py) <= gr.half_width_m) f |= kInCorridor;
       if (std::abs(py) > gr.half_width_m) f |= kBeside;
       if (pq.border) f |= kBorder;
       fl[j] = f;
       ++candidates;
+      k_c0 = std::min(k_c0, c), k_c1 = std::max(k_c1, c), k_r0 = std::min(k_r0, r), k_r1 = std::max(k_r1, r);
     }
   }
   if (candidates < p.parallax_min_area) return 0;
-  // Opened (a speck or a one-pixel line is not an edge's band), labelled.
-  for (int r = 0; r < wh; ++r)
-    for (int c = 0; c < ww; ++c) buf.tmp2[static_cast<std::size_t>(r) * S + c] = fl[static_cast<std::size_t>(r) * S + c] & kCand;
-  open3x3(buf.tmp2, buf.row_min, buf.row_max, ww, wh, S);
+  // Over the candidates' box and a ring of one clear pixel (or the window's border, which the erosion
+  // takes as set): the same as over the window.
+  const int b_c0 = std::max(k_c0 - 1, 0), b_r0 = std::max(k_r0 - 1, 0), b_c1 = std::min(k_c1 + 1, ww - 1), b_r1 = std::min(k_r1 + 1, wh - 1);
+  const int bw = b_c1 - b_c0 + 1, bh = b_r1 - b_r0 + 1;
+  const std::size_t o = static_cast<std::size_t>(b_r0) * S + static_cast<std::size_t>(b_c0);
+  const auto part = [&](auto& a) { return std::span(a).subspan(o); };
+  // A component is an 8-connected run of candidates, the edge's band as found; it counts only with
+  // parallax_min_core of its pixels left by a 3x3 opening (a speck or a one-pixel line is not an edge's
+  // band). The opened mask alone was the components before session 30: a 10-15 cm box's top edge at
+  // about 2 m is a band 1-3 px wide that the opening broke into pieces under parallax_min_area each.
+  const bool core_rule = p.parallax_min_core > 0;
+  for (int r = b_r0; r <= b_r1; ++r)
+    for (int c = b_c0; c <= b_c1; ++c) {
+      const std::size_t j = static_cast<std::size_t>(r) * S + c;
+      buf.tmp2[j] = fl[j] & kCand;
+      if (core_rule) buf.tmp1[j] = buf.tmp2[j];
+    }
+  open3x3(part(core_rule ? buf.tmp1 : buf.tmp2), part(buf.row_min), part(buf.row_max), bw, bh, S);
   ComponentLabeler& lab = buf.labeler;
-  if (lab.label(buf.tmp2, ww, wh, S, buf.mag) != ComponentLabeler::Status::ok) return 0;
-  // Per component (4 counters in buf.component_counts): pixels, in the corridor, beside it, at the border.
-  // The opening keeps only candidates.
-  constexpr std::size_t kAll = 0, kIn = 1, kBesideN = 2, kAtBorder = 3;
+  if (lab.label(part(buf.tmp2), bw, bh, S, part(buf.mag)) != ComponentLabeler::Status::ok) return 0;
+  // Per component (4 counters in buf.component_counts): pixels, in the corridor, beside it, and the
+  // border flag (bit 0) with the opened core's pixels above it. The opening keeps only candidates.
+  constexpr std::size_t kAll = 0, kIn = 1, kBesideN = 2, kBorderCore = 3;
   std::int32_t* count = buf.component_counts.data();
   std::fill(count, count + 4 * static_cast<std::size_t>(lab.count() + 1), 0);
-  int c0 = ww, r0 = wh, c1 = -1, r1 = -1;
+  int c0 = bw, r0 = bh, c1 = -1, r1 = -1;
   for (int l = 1; l <= lab.count(); ++l) {
     const ComponentStats& st = lab.stats(l);
     c0 = std::min(c0, st.col0), c1 = std::max(c1, st.col1), r0 = std::min(r0, st.row0), r1 = std::max(r1, st.row1);
   }
+  // Window coordinates from here on.
+  c0 += b_c0, c1 += b_c0, r0 += b_r0, r1 += b_r0;
   for (int r = r0; r <= r1; ++r)
     for (int c = c0; c <= c1; ++c) {
       const std::size_t j = static_cast<std::size_t>(r) * S + c;
@@ -326,7 +347,8 @@ int parallax_seeds(const RgbView& img, const VehicleRayTable& rays, const Ground
       ++n[kAll];
       n[kIn] += (fl[j] & kInCorridor) != 0;
       n[kBesideN] += (fl[j] & kBeside) != 0;
-      n[kAtBorder] |= (fl[j] & kBorder) != 0;
+      n[kBorderCore] |= (fl[j] & kBorder) != 0;
+      n[kBorderCore] += core_rule && buf.tmp1[j] ? 2 : 0;
     }
   int added = 0;
   for (int r = r0; r <= r1; ++r) {
@@ -336,11 +358,60 @@ int parallax_seeds(const RgbView& img, const VehicleRayTable& rays, const Ground
       const int l = buf.mag[j];
       if (!l || !(fl[j] & kInCorridor) || buf.labels[j]) continue;
       const std::int32_t* n = count + 4 * static_cast<std::size_t>(l);
-      if (n[kAtBorder] || n[kIn] < p.parallax_min_area || n[kBesideN] > p.parallax_max_lateral_share * n[kAll]) continue;
+      if ((n[kBorderCore] & 1) || (core_rule && (n[kBorderCore] >> 1) < p.parallax_min_core) || n[kIn] < p.parallax_min_area ||
+          n[kBesideN] > p.parallax_max_lateral_share * n[kAll])
+        continue;
       buf.labels[j] = 1;
-      sums.add(q + 3 * c, buf.gray[j], rays.psi_q[rays.index(w.col0 + c, w.row0 + r)], c, r);
+      const int psi_q = rays.psi_q[rays.index(w.col0 + c, w.row0 + r)];
+      sums.add(q + 3 * c, buf.gray[j], psi_q, c, r);
       ++added;
+      const GroundMatchLut::Parallax& pq = lut.parallax(c, r);
+      const int b = bearing_cell(psi_q);
+      const auto bi = static_cast<std::size_t>(b);
+      const Eigen::Vector2f g(pq.gx_m, pq.gy_m);
+      // The votes are cleared as the cells' span grows (720 cells, a few dozen used).
+      if (feet.cell_hi < 0) feet.votes[bi] = {}, feet.cell_lo = feet.cell_hi = b;
+      for (; feet.cell_lo > b;) feet.votes[static_cast<std::size_t>(--feet.cell_lo)] = {};
+      for (; feet.cell_hi < b;) feet.votes[static_cast<std::size_t>(++feet.cell_hi)] = {};
+      std::array<std::uint16_t, ParallaxFeet::kHeights>& v = feet.votes[bi];
+      if (std::all_of(v.begin(), v.end(), [](std::uint16_t x) { return x == 0; }) || g.squaredNorm() < feet.ground_v[bi].squaredNorm()) feet.ground_v[bi] = g;
+      ++v[static_cast<std::size_t>(fl[j] >> kHeightShift)];
     }
+  }
+  // One height per run of cells with seeds (gaps of up to kRunGapCells: one low thing; its cells' own
+  // votes are a dozen each, and a run of three or four of them a step high brought its foot 0.13 m
+  // nearer), the mean of the run's votes between their quartiles.
+  constexpr int kRunGapCells = 2;
+  const auto votes_in = [&](int b) {
+    int n = 0;
+    for (const std::uint16_t x : feet.votes[static_cast<std::size_t>(b)]) n += x;
+    return n;
+  };
+  for (int b = feet.cell_lo; b <= feet.cell_hi;) {
+    if (votes_in(b) == 0) { ++b; continue; }
+    int e = b, gap = 0;
+    std::array<int, ParallaxFeet::kHeights> v{};
+    for (int q = b; q <= feet.cell_hi && gap <= kRunGapCells; ++q) {
+      if (votes_in(q) == 0) { ++gap; continue; }
+      gap = 0, e = q;
+      for (std::size_t k = 0; k < v.size(); ++k) v[k] += feet.votes[static_cast<std::size_t>(q)][k];
+    }
+    int n = 0;
+    for (const int x : v) n += x;
+    // The mean height of the votes ranked from the lower to the upper quartile (ranks n/4 to 3n/4).
+    const int lo = n / 4, hi = std::max(lo + 1, (3 * n + 3) / 4);
+    double sum_h = 0;
+    for (std::size_t k = 0, below = 0; k < v.size(); below += static_cast<std::size_t>(v[k]), ++k)
+      sum_h += std::max(0, std::min(static_cast<int>(below) + v[k], hi) - std::max(static_cast<int>(below), lo)) * kHeightsM[k];
+    const double t = (za - sum_h / (hi - lo)) / za;
+    for (int q = b; q <= e; ++q) {
+      if (votes_in(q) == 0) continue;
+      const auto oi = static_cast<std::size_t>(q);
+      const Eigen::Vector2f& g = feet.ground_v[oi];
+      feet.foot_v[oi] = {static_cast<float>(fa.x() + (g.x() - fa.x()) * t), static_cast<float>(fa.y() + (g.y() - fa.y()) * t)};
+      feet.range_m[oi] = feet.foot_v[oi].norm();
+    }
+    b = e + 1;
   }
   return added;
 }

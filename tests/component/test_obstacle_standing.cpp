@@ -227,9 +227,7 @@ using ObstacleParallax = ObstacleStanding;
 
 TEST_F(ObstacleParallax, ALowBoxIsFoundByTheParallaxOfItsTopEdge) {
   // Green boxes 0.12 and 0.15 m tall, near face from 0.15 m right to 0.25 m left, which the other cues do
-  // not find. Of a grid of ten (1.05-2.2 m, 0.10-0.15 m tall) the cue finds these three: at the others
-  // the band of its top edge falls apart into pieces below parallax_min_area (where the slab seams cross
-  // it) or the step test fails; the evaluation's figures are in docs/perception.md.
+  // not find (a grid of them: the next test; the evaluation's figures are in docs/perception.md).
   struct Case { double near_m, height_m; };
   for (const Case k : {Case{1.6, 0.12}, Case{1.6, 0.15}, Case{2.2, 0.15}}) {
     SCOPED_TRACE(k.near_m);
@@ -245,6 +243,68 @@ TEST_F(ObstacleParallax, ALowBoxIsFoundByTheParallaxOfItsTopEdge) {
     EXPECT_NEAR(r.left_v.y(), 0.25, 0.08);
     EXPECT_NEAR(r.right_v.y(), -0.15, 0.08);
   }
+}
+
+// A low box's top edge is a band 1-3 of Mirror A's pixels wide at 1.6-2.4 m, which a 3x3 opening
+// breaks into pieces where the slab seams cross it, each below parallax_min_area: a component is the
+// band as found, counted when parallax_min_core of it survives the opening (session 30). Over a grid of
+// green boxes (1.6-2.4 m, 0.10-0.15 m tall, the sun in front and behind), the rule loses none that the
+// opened mask found, finds more, and places every one at its face.
+TEST_F(ObstacleParallax, ATopEdgesBandCountsWholeWhereTheOpeningBreaksIt) {
+  int found_opened = 0, found_core = 0, lost = 0;
+  for (const double sun_az_deg : {150.0, 330.0})
+    for (const double near_m : {1.6, 1.8, 2.0, 2.2, 2.4})
+      for (const double height_m : {0.10, 0.12, 0.15}) {
+        SCOPED_TRACE(testing::Message() << "sun " << sun_az_deg << " near " << near_m << " height " << height_m);
+        const vision::RgbView img = render_box(near_m, height_m, {0.15f, 0.45f, 0.15f}, sun_az_deg);
+        vision::ObstacleParams opened = with_parallax(true);
+        opened.parallax_min_core = 0;
+        const vision::ObstacleResult a = run(img, opened);
+        const vision::ObstacleResult r = run(img, with_parallax(true));
+        found_opened += a.status.found;
+        found_core += r.status.found;
+        lost += a.status.found && !r.status.found;
+        if (r.status.found) {
+          EXPECT_NEAR(r.nearest_v.x(), near_m, 0.1);
+        }
+      }
+  // Measured: 19 of 30 with the opened mask, 28 with the rule.
+  EXPECT_EQ(lost, 0);
+  EXPECT_GE(found_core, found_opened + 6) << found_opened << " -> " << found_core;
+}
+
+// A light gray box 10-15 cm tall with the sun behind it is found by its seeds alone, on its top, and
+// the rays of the top's edges meet the ground behind it: placed up to 0.42 m too far (the dangerous
+// way). The parallax cue measured how high those seeds are; with parallax_place each bearing cell stands
+// no farther than the seeds' foot (the run's height, the mean of its votes between their quartiles).
+TEST_F(ObstacleParallax, AGrayBoxFoundByItsTopAloneStandsWhereTheCueMeasuredItsFoot) {
+  double worst_far_without = -1, worst_far = -1, worst_near = -1;
+  int found = 0;
+  for (const double near_m : {1.6, 1.8, 2.0, 2.2, 2.4})
+    for (const double height_m : {0.10, 0.12, 0.15}) {
+      SCOPED_TRACE(testing::Message() << "near " << near_m << " height " << height_m);
+      const vision::RgbView img = render_box(near_m, height_m, {0.7f, 0.7f, 0.65f}, 330);
+      vision::ObstacleParams off = with_parallax(true);
+      off.parallax_place = false;
+      const vision::ObstacleResult a = run(img, off);
+      long allocations = -1;
+      const vision::ObstacleResult r = run(img, with_parallax(true), &allocations);
+      if (a.status.found) worst_far_without = std::max(worst_far_without, a.nearest_v.x() - near_m);
+      if (!r.status.found) continue;
+      ++found;
+      EXPECT_EQ(allocations, 0);
+      worst_far = std::max(worst_far, r.nearest_v.x() - near_m);
+      worst_near = std::max(worst_near, near_m - r.nearest_v.x());
+      // Across the way: the face's extent, 0.15 m right to 0.25 m left.
+      EXPECT_NEAR(r.left_v.y(), 0.25, 0.08);
+      EXPECT_NEAR(r.right_v.y(), -0.15, 0.08);
+    }
+  // Measured: 15 of 15 found; without the rule up to 0.42 m too far, with it at most 0.01 m farther and
+  // 0.19 m nearer.
+  EXPECT_EQ(found, 15);
+  EXPECT_GT(worst_far_without, 0.3);
+  EXPECT_LE(worst_far, 0.05);
+  EXPECT_LE(worst_near, 0.25);
 }
 
 // The cue's geometry against the renderer: the far top edge of a box 0.10 m tall, 1.8 m ahead, lies in
