@@ -186,6 +186,7 @@ struct ObstacleParams {
   // ... whose vertical parts share this much elevation (a seam running on below a box's foot from under
   // what the standing cue marked is no side of the face above it)
   double edge_pair_min_overlap_deg = 2.0;
+  bool edge_trim_foot = true;    // a face ends where the rows between its sides stop being uniform (not down a shadow's edge)
   double edge_max_drift = 0.03;  // slope of a side's vertical part, bearing cells per elevation cell
   double edge_min_turn = 0.15;   // ... and of what goes on below its foot, at least
   bool edge_seed_side = true;    // one side running down beside the stereo seeds makes a face with them

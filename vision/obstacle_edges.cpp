@@ -229,6 +229,23 @@ int vertical_edge_regions(const RgbView& img, const VehicleRayTable& rays, const
       }
     }
   }
+  // For edge_trim_foot: a side can run on down a shadow's edge that lies along its own bearing (the sun
+  // behind the thing, a shadow band's edge), with no turn to tell it from the side above, and the ground
+  // between has its grain. row_uniform: elevation row e's cells between bearing columns c0 and c1 (each
+  // below its column's end(b)) have few steps. uniform_from: a face's lowest cell, up from the side's
+  // foot e_lo (at most to e_hi) past the busy rows; from below, so that the thing's own edges higher up
+  // (a bin's lit top over its shaded side) end nothing.
+  const auto row_uniform = [&](int e, int c0, int c1, auto end) {
+    int n = 0, k = 0;
+    for (int b = c0; b <= c1; ++b)
+      if (e < end(b)) ++n, k += buf.cell_any[static_cast<std::size_t>(e) * kN + static_cast<std::size_t>(b)] >= 1;
+    return k <= p.edge_max_busy * n;
+  };
+  const auto uniform_from = [&](int e_lo, int e_hi, int c0, int c1, auto end) {
+    for (int e = e_lo; e <= e_hi; ++e)
+      if (row_uniform(e, c0, c1, end)) return e;
+    return e_lo;  // busy all the way up: the tests above passed on the whole, keep the side's foot
+  };
   // Pairs of sides at least edge_min_width_deg apart whose feet lie within max_depth_m of each other
   // and in the corridor: the cells between them from the nearer foot up are the face.
   std::array<std::int16_t, kN> face_from;  // per bearing cell: the lowest elevation cell of a face, kN none
@@ -258,8 +275,16 @@ int vertical_edge_regions(const RgbView& img, const VehicleRayTable& rays, const
           busy += buf.cell_any[static_cast<std::size_t>(e) * kN + static_cast<std::size_t>(b)] >= 1;
         }
       if (busy > p.edge_max_busy * cells) continue;
+      // The face's foot: the lowest uniform row between the sides (uniform_from).
+      // The face's foot (edge_trim_foot): where both sides hold, down to the farther foot, it is the face;
+      // below, only the nearer side goes on, and the face with it while the rows between stay uniform.
+      int foot = nearer.foot_e;
+      if (p.edge_trim_foot) {
+        foot = e0 - 1;
+        while (foot - 1 >= nearer.foot_e && row_uniform(foot - 1, b0 + 2, b1 - 2, [&](int b) { return top[static_cast<std::size_t>(b)] + 1; })) --foot;
+      }
       for (int b = b0; b <= b1; ++b)
-        face_from[static_cast<std::size_t>(b)] = static_cast<std::int16_t>(std::min<int>(face_from[static_cast<std::size_t>(b)], nearer.foot_e));
+        face_from[static_cast<std::size_t>(b)] = static_cast<std::int16_t>(std::min<int>(face_from[static_cast<std::size_t>(b)], foot));
       any = paired = true;
     }
   // The cells of bearing column b from just above side a's foot to its top (or the view's): how many, and
@@ -308,8 +333,17 @@ int vertical_edge_regions(const RgbView& img, const VehicleRayTable& rays, const
           busy += buf.cell_any[static_cast<std::size_t>(e) * kN + static_cast<std::size_t>(b)] >= 1;
         }
       if (cells == 0 || busy > p.edge_max_busy * cells) continue;
+      // Its foot as a pair's (edge_trim_foot), the rows below the seeds.
+      int foot = a.foot_e;
+      if (p.edge_trim_foot) {
+        int e_hi = a.foot_e;
+        for (int b = b0 + 2; b <= b1 - 2; ++b)
+          e_hi = std::max(e_hi, std::min<int>(anchor[static_cast<std::size_t>(b)], top[static_cast<std::size_t>(b)] + 1) - 1);
+        foot = uniform_from(a.foot_e, e_hi, b0 + 2, b1 - 2,
+                            [&](int b) { return std::min<int>(anchor[static_cast<std::size_t>(b)], top[static_cast<std::size_t>(b)] + 1); });
+      }
       for (int b = b0; b <= b1; ++b)
-        face_from[static_cast<std::size_t>(b)] = static_cast<std::int16_t>(std::min<int>(face_from[static_cast<std::size_t>(b)], a.foot_e));
+        face_from[static_cast<std::size_t>(b)] = static_cast<std::int16_t>(std::min<int>(face_from[static_cast<std::size_t>(b)], foot));
       any = true;
     }
   // A side from the top of the view with a uniform face on one side of it and the ground's grain on the

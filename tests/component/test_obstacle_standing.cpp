@@ -605,10 +605,17 @@ TEST_F(ObstacleEdges, ASeamRunningOnBelowABoxsFootIsNoSideOfItsFace) {
     ASSERT_TRUE(r.status.found) << vision::to_string(r.status.reason);
     EXPECT_GT(r.nearest_v.x(), near_m - 0.15) << "standing " << r.standing_area << " edge " << r.edge_area;
     EXPECT_LT(r.nearest_v.x(), near_m + 0.05);
+    // Without the rule, and without session 30's edge_trim_foot, which also ends the face there (the
+    // ground between the seam and the box's other side has its grain).
     p.edge_pair_min_overlap_deg = 0;
+    p.edge_trim_foot = false;
     const vision::ObstacleResult without = run(img, p);
     ASSERT_TRUE(without.status.found);
     EXPECT_LT(without.nearest_v.x(), near_m - 0.2) << "the seam is not taken for a side here without the rule";
+    p.edge_trim_foot = true;
+    const vision::ObstacleResult trimmed = run(img, p);
+    ASSERT_TRUE(trimmed.status.found);
+    EXPECT_GT(trimmed.nearest_v.x(), near_m - 0.15);
   }
 }
 
@@ -720,6 +727,44 @@ TEST_F(ObstacleEdges, ATallGrayBoxWithOneSideSeenIsFoundByItAndItsUniformFace) {
     EXPECT_NEAR(r.left_v.y(), k.lat_m + 0.175, 0.08);
     EXPECT_NEAR(r.right_v.y(), k.lat_m - 0.175, 0.08);
   }
+}
+
+// A gray box with the sun nearly behind it: its shadow runs toward the dog, and the shadow's sides run
+// down from the box's sides along their own bearings, with no turn to end them (edge_min_turn), so the
+// face between them reached down over the shadow (placed up to 0.52 m nearer). With edge_trim_foot the
+// face ends where the rows between its sides stop being uniform (the shadowed ground has its grain):
+// for a pair, down from the farther side's foot; for a side beside the seeds, the busy rows at the bottom
+// taken off. Light gray boxes 0.45 and 0.8 m tall, 1.4 and 1.8 m ahead, the sun 40 deg up within 16 deg
+// of straight behind them.
+TEST_F(ObstacleEdges, AFaceEndsWhereItsSidesRunOnDownTheirShadowsEdges) {
+  double worst_near_without = -1, worst_near = -1, worst_far = -1;
+  int found_without = 0, found = 0;
+  for (const double sun_az_deg : {0.0, 8.0, 352.0, 16.0, 344.0})
+    for (const double near_m : {1.4, 1.8})
+      for (const double height_m : {0.45, 0.8}) {
+        SCOPED_TRACE(testing::Message() << "sun " << sun_az_deg << " near " << near_m << " height " << height_m);
+        const sim::Box b = test::box_ahead({0, 0, 0}, near_m, 0.4, 0.4, height_m, {0.7f, 0.7f, 0.65f}, 0.05);
+        const vision::RgbView img = render_street_box(b, 40, sun_az_deg);
+        vision::ObstacleParams off;
+        off.edge_trim_foot = false;
+        const vision::ObstacleResult a = run(img, off);
+        long allocations = -1;
+        const vision::ObstacleResult r = run(img, vision::ObstacleParams{}, &allocations);
+        found_without += a.status.found;
+        if (a.status.found) worst_near_without = std::max(worst_near_without, near_m - a.nearest_v.x());
+        if (!r.status.found) continue;
+        ++found;
+        EXPECT_EQ(allocations, 0);
+        worst_near = std::max(worst_near, near_m - r.nearest_v.x());
+        worst_far = std::max(worst_far, r.nearest_v.x() - near_m);
+      }
+  // Measured: 16 of 20 found both ways; without the rule up to 0.52 m nearer, with it at most 0.10 m
+  // nearer and 0.02 m farther.
+  EXPECT_EQ(found, found_without);
+  EXPECT_GE(found, 14);
+  EXPECT_GT(worst_near_without, 0.4);
+  EXPECT_LE(worst_near, 0.12);
+  EXPECT_LE(worst_far, 0.05);
 }
 
 // A brown box before the red curb: brown's hue range (24 +- 25 deg) holds the red curb's hue, and where
