@@ -422,6 +422,7 @@ struct EvalMissionOptions {
   std::string scene = "default";
   int runs = 20;
   std::uint64_t seed = 1;
+  int first = 1;  // the first variation's number: variants seed * 1000 + first .. + first + runs - 1
   bool no_landmarks = false;
   double odometry_scale = 1.0;
   int jobs = 2;
@@ -441,6 +442,7 @@ std::string self_exe() {
 
 int eval_mission(const EvalMissionOptions& o) {
   if (o.runs < 1) throw std::runtime_error("--runs must be at least 1");
+  if (o.first < 1 || o.first + o.runs - 1 > 999) throw std::runtime_error("--first and --runs must keep the variations within 1..999");
   fs::create_directories(o.out_dir);
   const std::string exe = self_exe();
   const std::string cal_path = (fs::path(o.out_dir) / "calibration.json").string();
@@ -456,7 +458,7 @@ int eval_mission(const EvalMissionOptions& o) {
     for (;;) {
       const int i = next++;
       if (i >= o.runs) return;
-      const std::uint64_t variant = o.seed * 1000 + static_cast<std::uint64_t>(i) + 1;
+      const std::uint64_t variant = o.seed * 1000 + static_cast<std::uint64_t>(o.first + i);
       // One folder per world (scene, variant, odometry errors): a second evaluation of the same worlds
       // (--no-landmarks) repeats the route taught the first time instead of teaching it again.
       char scale[32];
@@ -521,6 +523,7 @@ int eval_mission(const EvalMissionOptions& o) {
   out["runs"] = o.runs;
   out["scene"] = o.scene;
   out["seed"] = o.seed;
+  out["first"] = o.first;
   out["use_landmarks"] = !o.no_landmarks;
   out["odometry_error_scale"] = o.odometry_scale;
   out["wheel_scale"] = o.wheel_scale;
@@ -596,6 +599,7 @@ void add_mission_tools(CLI::App& app, CLI::App* eval, std::vector<std::pair<CLI:
     sub->add_option("--scene", o->scene, "scene")->capture_default_str();
     sub->add_option("--runs", o->runs, "seeded variations")->capture_default_str();
     sub->add_option("--seed", o->seed, "seed of the variations")->capture_default_str();
+    sub->add_option("--first", o->first, "the first variation (an evaluation split in parts: --first 9 --runs 12 is the last 12 of 20)")->capture_default_str();
     sub->add_flag("--no-landmarks", o->no_landmarks, "repeat without position fixes from landmarks");
     sub->add_option("--odometry-scale", o->odometry_scale, "odometry errors times this (2: twice the issue's)")->capture_default_str();
     sub->add_option("--jobs", o->jobs, "runs at once")->capture_default_str();
