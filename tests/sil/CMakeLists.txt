@@ -10,6 +10,8 @@ target_link_libraries(sil_calibrate PRIVATE gd_vision nlohmann_json::nlohmann_js
 gd_test(sil_eval_perception sil test_eval_perception.cpp)
 add_dependencies(sil_eval_perception guidedog)
 target_link_libraries(sil_eval_perception PRIVATE nlohmann_json::nlohmann_json)
+gd_test(sil_eval_mission_args sil test_eval_mission_args.cpp)
+add_dependencies(sil_eval_mission_args guidedog)
 gd_test(sil_teach_repeat sil test_teach_repeat.cpp)
 add_dependencies(sil_teach_repeat guidedog)
 target_link_libraries(sil_teach_repeat PRIVATE gd_mission nlohmann_json::nlohmann_json)
