@@ -758,7 +758,7 @@ TEST_F(ObstacleEdges, AFaceEndsWhereItsSidesRunOnDownTheirShadowsEdges) {
         worst_near = std::max(worst_near, near_m - r.nearest_v.x());
         worst_far = std::max(worst_far, r.nearest_v.x() - near_m);
       }
-  // Measured: 16 of 20 found both ways; without the rule up to 0.52 m nearer, with it at most 0.10 m
+  // Measured: 17 of 20 found both ways; without the rule up to 0.52 m nearer, with it at most 0.10 m
   // nearer and 0.02 m farther.
   EXPECT_EQ(found, found_without);
   EXPECT_GE(found, 14);
