@@ -25,6 +25,12 @@ std::array<double, kHeightsM.size()> height_scales(double za) {
 }
 // Where Mirror B's view of the point kHeightsM[k] up on A's ray through window pixel (c, r) lands on A's
 // grid: the one formula for the per-frame samples and for the plane's mask built from them.
+// The foot of the point h_m up on Mirror A's ray whose ground point is (gx, gy) (vehicle frame): the ray
+// from F_a brought down in proportion.
+Eigen::Vector2d foot_of(const Eigen::Vector3d& fa, double gx, double gy, double h_m) {
+  const double t = (fa.z() - h_m) / fa.z();
+  return {fa.x() + (gx - fa.x()) * t, fa.y() + (gy - fa.y()) * t};
+}
 struct Shifted { double x, y; };
 Shifted shifted(int c, int r, const GroundMatchLut::Parallax& pq, double scale_k) {
   const double sh = pq.ref_px * scale_k;
@@ -294,8 +300,8 @@ int parallax_seeds(const RgbView& img, const VehicleRayTable& rays, const Ground
         if (cost[k] < cost[kb]) kb = k;
       if (kHeightsM[kb] < p.parallax_min_h_m || cost[kb] >= p.parallax_gain * cost[0]) continue;
       // Where it stands: the foot of the point kHeightsM[kb] up on A's ray.
-      const double t = (za - kHeightsM[kb]) / za;
-      const double px = fa.x() + (pq.gx_m - fa.x()) * t, py = fa.y() + (pq.gy_m - fa.y()) * t;
+      const Eigen::Vector2d foot = foot_of(fa, pq.gx_m, pq.gy_m, kHeightsM[kb]);
+      const double px = foot.x(), py = foot.y();
       std::uint8_t f = static_cast<std::uint8_t>(kCand | kb << kHeightShift);
       if (px >= gr.near_m && px <= gr.far_m && std::abs(py) <= gr.half_width_m) f |= kInCorridor;
       if (std::abs(py) > gr.half_width_m) f |= kBeside;
@@ -403,12 +409,12 @@ int parallax_seeds(const RgbView& img, const VehicleRayTable& rays, const Ground
     double sum_h = 0;
     for (std::size_t k = 0, below = 0; k < v.size(); below += static_cast<std::size_t>(v[k]), ++k)
       sum_h += std::max(0, std::min(static_cast<int>(below) + v[k], hi) - std::max(static_cast<int>(below), lo)) * kHeightsM[k];
-    const double t = (za - sum_h / (hi - lo)) / za;
+    const double h_m = sum_h / (hi - lo);
     for (int q = b; q <= e; ++q) {
       if (votes_in(q) == 0) continue;
       const auto oi = static_cast<std::size_t>(q);
       const Eigen::Vector2f& g = feet.ground_v[oi];
-      feet.foot_v[oi] = {static_cast<float>(fa.x() + (g.x() - fa.x()) * t), static_cast<float>(fa.y() + (g.y() - fa.y()) * t)};
+      feet.foot_v[oi] = foot_of(fa, g.x(), g.y(), h_m).cast<float>();
       feet.range_m[oi] = feet.foot_v[oi].norm();
     }
     b = e + 1;
