@@ -161,13 +161,15 @@ struct Dog {
       // A P3's ring fires one transducer every 40 ms: a front one is read about every 320 ms. An older
       // reading is moved back by what the dog drove since (at the wheels' speed now).
       const double age_s = (now_ms * 1000 - r.at_us) * 1e-6;
-      if (r.at_us < 0 || age_s > 0.6 || r.range_m >= arcos::kSonarMaxRangeM - 0.01) continue;
+      if (r.at_us < 0 || age_s > 0.6) continue;
+      // No echo out to the ring's range: passed on too (what stood in the beam has gone).
+      const bool echoed = r.range_m < arcos::kSonarMaxRangeM - 0.01;
       double x = 0, y = 0;
-      arcos::sonar_point(arcos::kP3dxSonars[static_cast<std::size_t>(i)], r.range_m, x, y);
+      arcos::sonar_point(arcos::kP3dxSonars[static_cast<std::size_t>(i)], echoed ? r.range_m : arcos::kSonarMaxRangeM, x, y);
       const double v_m_s = 0.5 * (link.state().left_vel_m_s + link.state().right_vel_m_s);
       const arcos::SonarMount& m = arcos::kP3dxSonars[static_cast<std::size_t>(i)];
       const double back_m = std::max(0.0, v_m_s) * std::max(0.0, age_s);
-      echoes[n++] = {{x - back_m, y}, {m.x_m - back_m, m.y_m}, arcos::kSonarHalfBeamDeg * 3.14159265358979323846 / 180};
+      echoes[n++] = {{x - back_m, y}, {m.x_m - back_m, m.y_m}, arcos::kSonarHalfBeamDeg * 3.14159265358979323846 / 180, echoed};
     }
     return {echoes.data(), n};
   }

@@ -18,6 +18,8 @@ struct Vec2 {
 struct NearEcho {
   Vec2 at_v, from_v;
   double half_beam_rad = 0;
+  // false: the beam ranged nothing out to at_v (its maximum range): what stood inside it has gone.
+  bool echoed = true;
   // The arc's point at `frac` of the half beam (-1: the cone's clockwise edge, 0: the axis, 1: the other).
   Vec2 arc(double frac) const;
 };

@@ -72,7 +72,8 @@ bool Repeat::begin(const Route& route, std::string& why) {
   }
   map_obs_.clear();
   touched_.clear();
-  touched_next_ = last_touch_ = 0;
+  touched_next_ = 0;
+  last_touch_ = kNoTouch;
   touch_group_.clear();
   near_stop_ms_ = close_wait_ms_ = -1;
   curb_fix_valid_ = sighted_curb_valid_ = false;
@@ -359,8 +360,8 @@ void Repeat::remember_touch(const Pose2& est) {
   remember_touch_at(to_parent(est, {cfg_.half_length_m + 0.05, 0.0}));
 }
 
-void Repeat::remember_touch_at(const Vec2& c, double r_m) {
-  const MapObstacle m{c, r_m > 0 ? r_m : cfg_.touch_radius_m};
+void Repeat::remember_touch_at(const Vec2& c, double r_m, bool by_echo) {
+  const MapObstacle m{c, r_m > 0 ? r_m : cfg_.touch_radius_m, by_echo, -1};
   if (!touched_.full()) {
     last_touch_ = touched_.size();
     (void)touched_.push_back(m);
@@ -423,6 +424,45 @@ void Repeat::forget_standing_not_seen(const Pose2& est, const PerceptionResult& 
       ++i;
     }
   }
+}
+
+void Repeat::forget_touches_seen_past(const Pose2& est) {
+  for (std::size_t i = 0; i < touched_.size();) {
+    MapObstacle& m = touched_[i];
+    if (!m.by_echo) { ++i; continue; }
+    const Vec2 c = to_vehicle(est, m.c);
+    bool past = false, ranged = false;
+    for (const NearEcho& e : near_) {
+      const Vec2 rel = sub(c, e.from_v), axis = sub(e.at_v, e.from_v);
+      const double d = norm(rel), range = norm(axis);
+      if (d < 1e-6 || range < 1e-6) continue;
+      const double off = std::acos(std::clamp(dot(rel, axis) / (d * range), -1.0, 1.0));
+      // An echo anywhere in the cone from about where it is, or nearer: it is there, or hidden.
+      if (e.echoed && off <= e.half_beam_rad && range <= d + m.r + cfg_.touch_clear_beyond_m) ranged = true;
+      else if (off <= cfg_.touch_clear_axis_frac * e.half_beam_rad && range >= d + m.r + cfg_.touch_clear_beyond_m) past = true;
+    }
+    if (ranged || !past) {
+      if (ranged) m.clear_since_ms = -1;  // no reading past it (out of the ring's view): as it was
+      ++i;
+      continue;
+    }
+    if (m.clear_since_ms < 0) m.clear_since_ms = now_ms_;
+    if (now_ms_ - m.clear_since_ms >= cfg_.touch_clear_ms) forget_touch(i);  // the last one moved to i
+    else ++i;
+  }
+}
+
+void Repeat::forget_touch(std::size_t i) {
+  assert(i < touched_.size());
+  const std::size_t last = touched_.size() - 1;
+  touched_[i] = touched_[last];
+  touched_.pop_back();
+  FixedVector<std::size_t, kMaxTouchGroup> group;
+  for (const std::size_t j : touch_group_)
+    if (j != i) (void)group.push_back(j == last ? i : j);
+  touch_group_ = group;
+  if (last_touch_ == i) last_touch_ = kNoTouch;
+  else if (last_touch_ == last) last_touch_ = i;
 }
 
 std::size_t Repeat::with_seen_near(const InWay& touch, const Pose2& est, std::int64_t now_ms) const {
@@ -768,6 +808,7 @@ MissionTick Repeat::step(std::int64_t now_ms, const Pose2& odometry, const Perce
   const Node& start = route_->nodes[0];
   if (avoiding_ && to_vehicle(est, avoided_c_).x < -(cfg_.obstacle_radius_m + 0.5)) avoiding_ = false;  // passed it
   if (fresh && req_.obstacle) forget_standing_not_seen(est, *fresh);
+  forget_touches_seen_past(est);
   if (bumped_ && (phase_ == RepeatPhase::drive || phase_ == RepeatPhase::avoid || phase_ == RepeatPhase::localize)) {
     backoff_from_ = odometry;
     backing_off_ = true;  // off the thing it touched first, then around it (or wait)
@@ -801,6 +842,7 @@ MissionTick Repeat::step(std::int64_t now_ms, const Pose2& odometry, const Perce
       touch_group_measured_ = on_detour;
       for (const NearEcho& e : near_) {
         if (touch_group_.full()) break;
+        if (!e.echoed) continue;
         const Vec2 p = e.at_v;
         const double d = norm(p);
         if (norm(sub(p, echo_v)) > cfg_.near_same_m + cfg_.touch_radius_m || d <= 0 || near_known(est, p)) continue;
@@ -814,9 +856,9 @@ MissionTick Repeat::step(std::int64_t now_ms, const Pose2& odometry, const Perce
           }
           const Vec2 ray = sub(best, e.from_v);
           const double rn = std::max(1e-6, norm(ray)), r = cfg_.face_touch_radius_m;
-          remember_touch_at(to_parent(est, {best.x + ray.x / rn * r, best.y + ray.y / rn * r}), r);
+          remember_touch_at(to_parent(est, {best.x + ray.x / rn * r, best.y + ray.y / rn * r}), r, true);
         } else {
-          remember_touch_at(to_parent(est, {p.x + p.x / d * cfg_.touch_radius_m, p.y + p.y / d * cfg_.touch_radius_m}));
+          remember_touch_at(to_parent(est, {p.x + p.x / d * cfg_.touch_radius_m, p.y + p.y / d * cfg_.touch_radius_m}), 0, true);
         }
       }
       backoff_from_ = odometry;
@@ -1110,7 +1152,7 @@ MissionTick Repeat::step(std::int64_t now_ms, const Pose2& odometry, const Perce
           for (std::size_t i = 0; i < avoided_n_ && n + 2 < kMaxAround; ++i) around[n++] = avoided_obs_[i];
         if (standing_near) around[n++] = last_seen_;
         // With the last touch if it was beside what was seen (the part the camera missed).
-        if (!touched_.empty() && standing_near) {
+        if (last_touch_ != kNoTouch && standing_near) {
           const MapObstacle& touch = touched_[last_touch_];
           if (beside_seen({touch.c})) around[n++] = touch_in_way(e, touch.c, touch.r);
         }
@@ -1376,6 +1418,7 @@ double Repeat::near_gap_m(NearEcho* nearest) const {
   const Pose2 est = route_ ? pe_.estimate(odo_) : Pose2{};
   double gap = 1e9;
   for (const NearEcho& e : near_) {
+    if (!e.echoed) continue;
     const Vec2& p = e.at_v;
     if (p.x > 0 && p.x < beyond_m && std::abs(p.y) < cfg_.half_width_m + cfg_.near_side_m && !near_known(est, p) && !echo_of_passed(est, e) &&
         p.x - cfg_.half_length_m < gap) {

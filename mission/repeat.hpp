@@ -77,6 +77,15 @@ struct RepeatConfig {
   double squeeze_margin_m = 0.08;     // body to a face the sonar ranged, when the usual margin leaves the sidewalk
   int near_persist_ms = 3000;        // a near stop this soon after the wait that followed the last one ...
   double near_same_m = 0.3;          // ... this close to it is the same thing, standing: stepped around
+  // A touch a persistent echo left is forgotten when the sonar has ranged past it for this long with no
+  // echo from it between (a person who stopped in front of the dog and walked on; stress variant 1011
+  // kept one for the rest of the route beside its box and waited 271 times). A front transducer is read
+  // every 0.32 s: 1 s is three readings or more. Only beams whose axis passes within
+  // touch_clear_axis_frac of the half beam of the touch's centre, ranging at least touch_clear_beyond_m
+  // past its far side, count: a touch the cone only grazes, or just behind the reading, says nothing.
+  int touch_clear_ms = 1000;
+  double touch_clear_axis_frac = 0.5;
+  double touch_clear_beyond_m = 0.3;
   double passed_echo_tol_m = 0.2;    // an echo this close to the seen extent of what a detour passes is that
                                      // (its edges seen some cm narrow, an echo put up to r sin 12.5 deg off)
   double toward_curb_m_s = 0.25;     // the speed on a detour toward the curb (see the avoid phase)
@@ -198,17 +207,26 @@ class Repeat {
   const Route* route_ = nullptr;
   FixedVector<Waypoint, kMaxWaypoints> wps_;
   FixedVector<Vec2, 4> detour_;
-  struct MapObstacle { Vec2 c; double r = 0; };
+  struct MapObstacle {
+    Vec2 c;
+    double r = 0;
+    bool by_echo = false;    // a touch a persistent echo left (not a stall): forgotten when the sonar sees past it
+    std::int64_t clear_since_ms = -1;  // the sonar ranging past it since then (-1: not)
+  };
   FixedVector<MapObstacle, kMaxNodes> map_obs_;
   // Where the body touched something the camera did not see, for the rest of the route: detours keep
   // clear of every one of them, and one ahead in the corridor is stepped around like a seen obstacle, so
   // that what the camera misses is touched a few times at most, not again and again. Full: the oldest goes.
   FixedVector<MapObstacle, 24> touched_;
-  std::size_t touched_next_ = 0, last_touch_ = 0;
+  static constexpr std::size_t kNoTouch = static_cast<std::size_t>(-1);
+  std::size_t touched_next_ = 0, last_touch_ = kNoTouch;  // the latest touch (kNoTouch: none, or forgotten)
   static constexpr std::size_t kMaxTouchGroup = 8;  // the front ring's transducers
   FixedVector<std::size_t, kMaxTouchGroup> touch_group_;  // the touches of the last bump or persistent echo
   void remember_touch(const Pose2& est);
-  void remember_touch_at(const Vec2& c, double r_m = 0);  // 0: touch_radius_m
+  void remember_touch_at(const Vec2& c, double r_m = 0, bool by_echo = false);  // 0: touch_radius_m
+  // Forgets the echo-made touches the sonar has ranged past for touch_clear_ms, fixing the indices.
+  void forget_touches_seen_past(const Pose2& est);
+  void forget_touch(std::size_t i);
   bool touched_in_way(const Pose2& est, double ahead_m, InWay& nearest) const;
   // What the camera last saw in the way: a touch near it is the same thing, and the way around the
   // touch must go around all of it.

@@ -225,20 +225,22 @@ struct Truth {
   }
 };
 
-// The front array's echoes from the round box: a transducer whose cone reaches it ranges its nearest
-// surface; the point is on the axis, as the firmware makes it.
+// The front array's readings of the round box: a transducer whose cone reaches it ranges its nearest
+// surface; the point is on the axis, as the firmware makes it. The others range nothing out to the
+// ring's maximum, passed on as such (as the firmware does).
 void sonar_echoes(Truth& t) {
   t.echoes_v.clear();
-  if (!t.sonar || !t.box) return;
+  if (!t.sonar) return;
   for (int i = 0; i < arcos::kFrontSonars; ++i) {
     const arcos::SonarMount& m = arcos::kP3dxSonars[static_cast<std::size_t>(i)];
     const Vec2 c = to_vehicle(t.pose, t.box_c);
     const double dx = c.x - m.x_m, dy = c.y - m.y_m, d = std::hypot(dx, dy);
     const double off = std::abs(wrap_angle(std::atan2(dy, dx) - m.heading_deg * kPi / 180));
-    if (d <= t.box_r || off - std::asin(std::min(1.0, t.box_r / d)) > arcos::kSonarHalfBeamDeg * kPi / 180) continue;
+    const bool echo = t.box && d > t.box_r && d - t.box_r < arcos::kSonarMaxRangeM &&
+                      off - std::asin(std::min(1.0, t.box_r / d)) <= arcos::kSonarHalfBeamDeg * kPi / 180;
     Vec2 p;
-    arcos::sonar_point(m, d - t.box_r, p.x, p.y);
-    t.echoes_v.push_back({p, {m.x_m, m.y_m}, arcos::kSonarHalfBeamDeg * kPi / 180});
+    arcos::sonar_point(m, echo ? d - t.box_r : arcos::kSonarMaxRangeM, p.x, p.y);
+    t.echoes_v.push_back({p, {m.x_m, m.y_m}, arcos::kSonarHalfBeamDeg * kPi / 180, echo});
   }
 }
 
@@ -742,6 +744,55 @@ TEST(Repeat, SomethingStandingRightInFrontIsSteppedAroundAfterTheWait) {
     EXPECT_LE(rep.stats().near_stops, 4) << "box at y " << y;
     EXPECT_GE(rep.stats().obstacles_avoided, 1) << "box at y " << y;
     EXPECT_GT(t.min_box_clear, cfg.half_width_m + 0.05) << "box at y " << y;
+  }
+}
+
+// A person stops in front of the dog where the camera cannot look (0.2 m from its front) and stays
+// through the wait, so the persistent echo leaves touches and the dog backs off; meanwhile they walk
+// off the sidewalk. The sonar then ranges past where they stood: the touches are forgotten and the dog
+// goes on along its path. Kept for the rest of the route, they are stepped around where nothing is (and
+// in stress variant 1011 they closed the only way past a box beside them: 271 waits). A table of how
+// soon in the back-off (2.5 s) the person leaves; one still there when it ends is stepped around.
+TEST(Repeat, WhereAPersonStoodAndWalkedOffIsForgottenOnceTheSonarRangesPastIt) {
+  struct Out {
+    bool arrived = false;
+    int near_touches = 0;
+    double max_dev_m = 0;  // the body centre's farthest from the path (y = 0) near where the person stood
+  };
+  const auto run = [](int clear_ms, double leave_after_s) {
+    RepeatConfig cfg;
+    cfg.touch_clear_ms = clear_ms;
+    const Route route = straight_route(false);
+    Repeat rep(cfg);
+    start(rep, route);
+    Truth t;
+    t.box = true;
+    t.sonar = true;
+    t.camera_sees_box = false;
+    t.box_r = 0.225;
+    t.box_c = {8.0, 0.0};
+    Out o;
+    double since_touch_s = -1;
+    o.arrived = drive(rep, t, 150, true, [&](Truth& w) {
+      if (since_touch_s < 0 && rep.stats().near_touches > 0) since_touch_s = 0;
+      if (since_touch_s >= 0) since_touch_s += 0.05;
+      // Off the sidewalk away from the curb (y = 1), then standing there.
+      w.box_v = since_touch_s > leave_after_s && w.box_c.y > -2.5 ? Vec2{0, -1.0} : Vec2{0, 0};
+      if (w.pose.x_m > 5.5 && w.pose.x_m < 10) o.max_dev_m = std::max(o.max_dev_m, std::abs(w.pose.y_m));
+    }).arrived;
+    o.near_touches = rep.stats().near_touches;
+    return o;
+  };
+  const RepeatConfig cfg;
+  for (const double leave_s : {0.0, 0.5, 1.0}) {
+    SCOPED_TRACE(testing::Message() << "leaves " << leave_s << " s after the touch");
+    const Out with = run(cfg.touch_clear_ms, leave_s);
+    EXPECT_TRUE(with.arrived);
+    EXPECT_EQ(with.near_touches, 1);
+    EXPECT_LT(with.max_dev_m, 0.1) << "stepped around where the person had stood";
+    const Out without = run(1000000000, leave_s);
+    EXPECT_EQ(without.near_touches, 1);
+    EXPECT_GT(without.max_dev_m, 0.3) << "kept to the path without the rule: the test no longer tests it";
   }
 }
 
