@@ -683,7 +683,7 @@ struct Evaluator {
     int with = 0, det = 0, without = 0, fa = 0, shadow_frames = 0, shadow_fa = 0;
     std::array<int, 4> bin_with{}, bin_det{};
     std::vector<double> err, ext_err;
-    int narrow = 0, misplaced = 0, found = 0;
+    int narrow = 0, misplaced = 0, found = 0, too_far = 0;
     const sim::Rgb palette[] = {{0.1f, 0.25f, 0.6f}, {0.6f, 0.3f, 0.1f}, {0.15f, 0.45f, 0.15f}, {0.7f, 0.7f, 0.65f}, {0.08f, 0.08f, 0.09f}, {0.55f, 0.1f, 0.4f}};
     for (int k = 0; k < 2 * opt.frames; ++k) {
       const bool has = k % 2 == 0;
@@ -780,6 +780,10 @@ struct Evaluator {
           det += placed;
           bin_det[bin] += placed;
           misplaced += !placed;
+          // Placed on the footprint, but on its far side: more than kMisplacedM farther ahead than its
+          // nearest point (the footprint distance does not see it; the dog would think it has more room).
+          // Only where that point lies in the window (nearer, the window's edge is as near as it can say).
+          too_far += placed && truth_v.x() >= 0.8 && q.x() - truth_v.x() > kMisplacedM;
           // How far across the way it reaches: the footprint's lateral extent inside the corridor against the
           // bottom points farthest left and right. Narrower than the truth is the dangerous direction.
           const double half = 0.8;
@@ -805,6 +809,7 @@ struct Evaluator {
             {"frames_without", without},
             {"detection_rate", with ? static_cast<double>(det) / with : NAN},
             {"misplaced_rate", with ? static_cast<double>(misplaced) / with : NAN},
+            {"placed_too_far_rate", with ? static_cast<double>(too_far) / with : NAN},
             {"false_alarm_rate", without ? static_cast<double>(fa) / without : NAN},
             {"shadow_frames_without", shadow_frames},
             {"shadow_false_alarm_rate", shadow_frames ? static_cast<double>(shadow_fa) / shadow_frames : NAN},

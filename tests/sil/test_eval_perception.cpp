@@ -61,6 +61,9 @@ TEST(EvalPerception, LandmarksCurbAndExposureMeetTheirTargetsOnASmallRun) {
   // Found more than 0.3 m from its footprint is not a detection: counted apart, never both.
   expect_rate(j["obstacle"], "misplaced_rate");
   EXPECT_LE(j["obstacle"]["detection_rate"].get<double>() + j["obstacle"]["misplaced_rate"].get<double>(), 1.0 + 1e-9);
+  // Of the detections, those on the footprint's far side more than 0.3 m beyond its nearest point.
+  expect_rate(j["obstacle"], "placed_too_far_rate");
+  EXPECT_LE(j["obstacle"]["placed_too_far_rate"].get<double>(), j["obstacle"]["detection_rate"].get<double>() + 1e-9);
   // Where it is found: its nearest point (the 10 cm) and how far across the way it reaches (what
   // a detour must clear), both against the footprint.
   const nlohmann::json& o = j["obstacle"];
