@@ -783,7 +783,7 @@ struct Evaluator {
           // Placed on the footprint, but on its far side: more than kMisplacedM farther ahead than its
           // nearest point (the footprint distance does not see it; the dog would think it has more room).
           // Only where that point lies in the window (nearer, the window's edge is as near as it can say).
-          too_far += placed && truth_v.x() >= 0.8 && q.x() - truth_v.x() > kMisplacedM;
+          too_far += placed && truth_v.x() >= vision::GroundRect{}.near_m && q.x() - truth_v.x() > kMisplacedM;
           // How far across the way it reaches: the footprint's lateral extent inside the corridor against the
           // bottom points farthest left and right. Narrower than the truth is the dangerous direction.
           const double half = 0.8;

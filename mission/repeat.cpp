@@ -361,7 +361,7 @@ void Repeat::remember_touch(const Pose2& est) {
 }
 
 void Repeat::remember_touch_at(const Vec2& c, double r_m, bool by_echo) {
-  const MapObstacle m{c, r_m > 0 ? r_m : cfg_.touch_radius_m, by_echo, -1};
+  const Touch m{{c, r_m > 0 ? r_m : cfg_.touch_radius_m}, by_echo, -1};
   if (!touched_.full()) {
     last_touch_ = touched_.size();
     (void)touched_.push_back(m);
@@ -428,7 +428,7 @@ void Repeat::forget_standing_not_seen(const Pose2& est, const PerceptionResult& 
 
 void Repeat::forget_touches_seen_past(const Pose2& est) {
   for (std::size_t i = 0; i < touched_.size();) {
-    MapObstacle& m = touched_[i];
+    Touch& m = touched_[i];
     if (!m.by_echo) { ++i; continue; }
     const Vec2 c = to_vehicle(est, m.c);
     bool past = false, ranged = false;
@@ -441,8 +441,9 @@ void Repeat::forget_touches_seen_past(const Pose2& est) {
       if (e.echoed && off <= e.half_beam_rad && range <= d + m.r + cfg_.touch_clear_beyond_m) ranged = true;
       else if (off <= cfg_.touch_clear_axis_frac * e.half_beam_rad && range >= d + m.r + cfg_.touch_clear_beyond_m) past = true;
     }
+    // Ranged: the clock starts again. Neither (no beam's axis near it, out of the ring's view): as it was.
     if (ranged || !past) {
-      if (ranged) m.clear_since_ms = -1;  // no reading past it (out of the ring's view): as it was
+      if (ranged) m.clear_since_ms = -1;
       ++i;
       continue;
     }

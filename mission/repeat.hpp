@@ -207,17 +207,16 @@ class Repeat {
   const Route* route_ = nullptr;
   FixedVector<Waypoint, kMaxWaypoints> wps_;
   FixedVector<Vec2, 4> detour_;
-  struct MapObstacle {
-    Vec2 c;
-    double r = 0;
-    bool by_echo = false;    // a touch a persistent echo left (not a stall): forgotten when the sonar sees past it
+  struct MapObstacle { Vec2 c; double r = 0; };
+  FixedVector<MapObstacle, kMaxNodes> map_obs_;
+  struct Touch : MapObstacle {
+    bool by_echo = false;              // a persistent echo left it (not a stall): forgotten when the sonar sees past it
     std::int64_t clear_since_ms = -1;  // the sonar ranging past it since then (-1: not)
   };
-  FixedVector<MapObstacle, kMaxNodes> map_obs_;
   // Where the body touched something the camera did not see, for the rest of the route: detours keep
   // clear of every one of them, and one ahead in the corridor is stepped around like a seen obstacle, so
   // that what the camera misses is touched a few times at most, not again and again. Full: the oldest goes.
-  FixedVector<MapObstacle, 24> touched_;
+  FixedVector<Touch, 24> touched_;
   static constexpr std::size_t kNoTouch = static_cast<std::size_t>(-1);
   std::size_t touched_next_ = 0, last_touch_ = kNoTouch;  // the latest touch (kNoTouch: none, or forgotten)
   static constexpr std::size_t kMaxTouchGroup = 8;  // the front ring's transducers

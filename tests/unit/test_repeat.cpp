@@ -244,6 +244,17 @@ void sonar_echoes(Truth& t) {
   }
 }
 
+// A round thing at c (a person, r 0.225 m) that the front sonar ranges; the camera sees it or not.
+Truth sonar_thing(const Vec2& c, double r_m, bool camera_sees) {
+  Truth t;
+  t.box = true;
+  t.sonar = true;
+  t.camera_sees_box = camera_sees;
+  t.box_r = r_m;
+  t.box_c = c;
+  return t;
+}
+
 struct RunResult {
   int ticks = 0, missed_cues = 0, avoid_cues = 0, blocked_cues = 0;
   bool arrived = false;
@@ -696,12 +707,7 @@ TEST(Repeat, SomeoneStandingRightInFrontIsSeenByTheSonarAndWaitedFor) {
     const Route route = straight_route(false);
     Repeat rep(cfg);
     start(rep, route);
-    Truth t;
-    t.box = true;
-    t.sonar = true;
-    t.camera_sees_box = camera;
-    t.box_r = 0.225;
-    t.box_c = {1e3, 0};  // not there yet
+    Truth t = sonar_thing({1e3, 0}, 0.225, camera);  // not there yet
     int stood_ms = 0;
     bool stepped_in = false;
     const RunResult r = drive(rep, t, 120, true, [&](Truth& w) {
@@ -732,12 +738,7 @@ TEST(Repeat, SomethingStandingRightInFrontIsSteppedAroundAfterTheWait) {
     const Route route = straight_route(false);
     Repeat rep(cfg);
     start(rep, route);
-    Truth t;
-    t.box = true;
-    t.sonar = true;
-    t.camera_sees_box = false;
-    t.box_r = 0.2;
-    t.box_c = {8.0, y};
+    Truth t = sonar_thing({8.0, y}, 0.2, false);
     const RunResult r = drive(rep, t, 150);
     EXPECT_TRUE(r.arrived) << "box at y " << y;
     EXPECT_GE(rep.stats().near_stops, 2) << "box at y " << y;
@@ -765,12 +766,7 @@ TEST(Repeat, WhereAPersonStoodAndWalkedOffIsForgottenOnceTheSonarRangesPastIt) {
     const Route route = straight_route(false);
     Repeat rep(cfg);
     start(rep, route);
-    Truth t;
-    t.box = true;
-    t.sonar = true;
-    t.camera_sees_box = false;
-    t.box_r = 0.225;
-    t.box_c = {8.0, 0.0};
+    Truth t = sonar_thing({8.0, 0.0}, 0.225, false);
     Out o;
     double since_touch_s = -1;
     o.arrived = drive(rep, t, 150, true, [&](Truth& w) {
