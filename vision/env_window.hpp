@@ -43,10 +43,11 @@ struct PerceptionBuffers {
   std::array<std::uint32_t, kWinMaxPixels> stack{};
   // Four counters per labelled component, for a detector's own tallies (the obstacle's parallax cue).
   std::array<std::int32_t, 4 * (ComponentLabeler::kMaxComponents + 1)> component_counts{};
-  // 256 x 256 cells (elevation x bearing, a detector's own grid) with three counters each, for its
+  // 256 x 256 cells (elevation x bearing, a detector's own grid) with four counters each, for its
   // tallies along rays (the obstacle's vertical-edge cue); left zeroed after use.
   static constexpr int kCells = 256 * 256;
   std::array<std::uint8_t, kCells> cell_pos{}, cell_neg{}, cell_any{};
+  std::array<std::uint32_t, kCells> cell_gray_sum{};  // ... and the summed intensity of a sample of each cell's pixels
   ComponentLabeler labeler;
   BearingHistogram hist;
   EdgeBuffers edge_buffers() { return {gx, gy, mag, mask, stack}; }

@@ -76,6 +76,8 @@ class GroundMatchLut {
   int edge_bearing0() const { return edge_b0_; }
   const std::array<std::int16_t, kEdgeCells>& edge_top() const { return edge_top_; }
   const std::array<std::int16_t, kEdgeCells>& edge_bottom() const { return edge_bot_; }
+  // Per cell, how many of its pixels the cue's sparse pass samples (every other one of every other row).
+  std::uint16_t edge_samples(std::size_t cell) const { return edge_samples_[cell]; }
   const GroundRect& rect() const { return rect_; }
   const PixelWindow& window_b() const { return win_b_; }
   int entries() const { return n_; }
@@ -91,6 +93,7 @@ class GroundMatchLut {
   std::array<std::array<Span, kPlaneSpans>, kWinMaxHeight> plane_spans_{};
   std::array<std::uint16_t, kWinMaxPixels> edge_cell_{};
   std::array<std::int16_t, kEdgeCells> edge_top_{}, edge_bot_{};
+  std::array<std::uint16_t, kEdgeCells * kEdgeCells> edge_samples_{};
   int edge_b0_ = 0;
   void build_parallax(const VehicleRayTable& rays);  // obstacle_parallax.cpp
   void build_edge_cells(const VehicleRayTable& rays);  // obstacle_edges.cpp
@@ -193,6 +196,10 @@ struct ObstacleParams {
   bool edge_one_side = true;     // one side from the top of the view with a uniform face beside it,
   double edge_one_side_min_width_m = 0.15, edge_one_side_max_width_m = 0.8;  // ... so wide at its foot,
   double edge_one_side_max_busy = 0.15;  // ... its cells above the foot with a step in any direction at most
+  bool edge_extend_foot = true;  // a face goes on down below its sides' feet while its rows stay uniform (a face in shade)
+  double edge_extend_tol = 0.25;  // ... and as bright as the face above the foot, within this share of it
+  bool edge_pair_uneven = true;  // two sides whose feet lie farther apart than max_depth_m pair when the face between reaches the nearer
+  int edge_top_start_cells = 6;  // a side from the top of the view starts within this many cells of it (3 deg)
   int edge_top_gap_cells = 2;    // missed cells in a row that end a side within its first edge_min_len_deg (1 after)
   // The top edge triangulated (obstacle_triangulate.hpp): where the stereo seeds' lowest pixel in a
   // bearing cell has a step that both mirrors see, between top_edge_min_h_m and top_edge_max_h_m up,

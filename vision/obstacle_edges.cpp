@@ -18,12 +18,14 @@ static_assert(kCellQ * kBearingCells == 36000, "bearing cells (ray_table.hpp) of
 static_assert(elevation_cell(0) == 179 && elevation_cell(-9000) == 0);
 static_assert(PerceptionBuffers::kCells == kN * kN, "the tallies hold the table's cells");
 constexpr int kMaxSides = 64;
+constexpr int kExtendRefCells = 10;  // the face's rows above its old foot that edge_extend_foot compares with (5 deg)
 struct Side {
   double pos = 0;  // bearing, in cells from edge_bearing0() (cell c spans [c, c + 1))
   int start_e = 0, foot_e = 0;  // the highest and lowest elevation cells of its vertical part
   int sign = 0;
   double foot_range_m = 0;
   bool from_marked = false;  // started below what the other cues marked, not at the top of the view
+  int top_e = 0;  // the cell it was looked for from (the view's top, or just below what is marked)
 };
 struct Tally {
   const std::uint8_t* mine;   // the counts of steps of the side's sign per cell
@@ -38,21 +40,21 @@ struct Fit {
     return n < 2 || d <= 0 ? 0 : (n * sxy - sx * sy) / d;
   }
 };
-// A side from the pair of bearing cells b, b + 1: the step held there within two cells of the top t,
+// A side from the pair of bearing cells b, b + 1: the step held there within `reach` cells of the top t,
 // followed down cell by cell by its centroid within a cell of where it was (missing at most one cell
 // at a time) to where it ends or drifts away. Its vertical part: from the top while within 0.75 cell of
 // its bearing there; at least edge_min_len_deg long, edge_fill of it held, ending three cells above the
 // view's bottom, of slope at most edge_max_drift. A flat line through near the dog's foot point looks so,
 // but goes on below with the same slight slope; what goes on below a vertical edge's foot (its shadow's
 // edge) turns away at least edge_min_turn.
-bool track_side(const Tally& t_, int b, int t, int bottom, bool from_view_top, const ObstacleParams& p, Side& out) {
+bool track_side(const Tally& t_, int b, int t, int bottom, bool from_view_top, int reach, const ObstacleParams& p, Side& out) {
   const auto k_of = [](int e, int c) { return static_cast<std::size_t>(e) * kN + static_cast<std::size_t>(c); };
   const auto pair_holds = [&](int e) {
     const int a = t_.mine[k_of(e, b)] + t_.mine[k_of(e, b + 1)], o = t_.other[k_of(e, b)] + t_.other[k_of(e, b + 1)];
     return a >= 2 && a >= 2 * o;
   };
   int start = -1;
-  for (int e = t; e >= std::max(t - 2, bottom) && start < 0; --e)
+  for (int e = t; e >= std::max(t - reach, bottom) && start < 0; --e)
     if (pair_holds(e)) start = e;
   if (start < 0) return false;
   const int min_len = static_cast<int>(std::lround(p.edge_min_len_deg * 100 / kCellQ)), early_cells = from_view_top ? min_len : 0;
@@ -140,6 +142,7 @@ void GroundMatchLut::build_edge_cells(const VehicleRayTable& rays) {
   edge_top_.fill(-1);
   edge_bot_.fill(kEdgeCells);
   std::fill(edge_cell_.begin(), edge_cell_.end(), kNoCell);
+  edge_samples_.fill(0);
   for (int r = 0; r < win_.height(); ++r)
     for (int c = 0; c < win_.width(); ++c) {
       const int i = rays.index(win_.col0 + c, win_.row0 + r);
@@ -149,6 +152,8 @@ void GroundMatchLut::build_edge_cells(const VehicleRayTable& rays) {
       edge_cell_[static_cast<std::size_t>(r) * kWinMaxWidth + c] = static_cast<std::uint16_t>((e << 8) | b);
       edge_top_[static_cast<std::size_t>(b)] = static_cast<std::int16_t>(std::max<int>(edge_top_[static_cast<std::size_t>(b)], e));
       edge_bot_[static_cast<std::size_t>(b)] = static_cast<std::int16_t>(std::min<int>(edge_bot_[static_cast<std::size_t>(b)], e));
+      // The sparse pass of vertical_edge_regions: rows 2, 4, ... below the last, columns 2, 4, ... below the last.
+      if (r % 2 == 0 && r >= 1 && r + 1 < win_.height() && c >= 2 && c % 2 == 0 && c + 1 < win_.width()) ++edge_samples_[static_cast<std::size_t>((e << 8) | b)];
     }
 }
 
@@ -175,6 +180,7 @@ int vertical_edge_regions(const RgbView& img, const VehicleRayTable& rays, const
       for (int c = 2; c + 1 < ww; c += 2) {
         const std::size_t j = cell[c];
         buf.cell_any[j] = static_cast<std::uint8_t>(buf.cell_any[j] + (code[c] & kAny));
+        buf.cell_gray_sum[j] += g0[S + c];  // for edge_extend_foot's brightness (lut.edge_samples counts them)
       }
     for (int c = 1; c + 1 < ww; ++c) {
       const std::uint8_t k = code[c];
@@ -216,15 +222,26 @@ int vertical_edge_regions(const RgbView& img, const VehicleRayTable& rays, const
       for (int sign = 0; sign < 2 && ns < kMaxSides; ++sign) {
         const Tally tally{sign ? buf.cell_neg.data() : buf.cell_pos.data(), sign ? buf.cell_pos.data() : buf.cell_neg.data()};
         Side side;
-        if (!track_side(tally, b, t, bottom, from == 0, p, side)) continue;
-        // The same edge from the neighbouring pair of cells is one side.
-        bool seen = false;
-        for (int k = 0; k < ns && !seen; ++k) seen = sides[static_cast<std::size_t>(k)].sign == sign && std::abs(sides[static_cast<std::size_t>(k)].pos - side.pos) < 1;
-        if (seen) continue;
+        // From the view's top, the side may start up to edge_top_start_cells below it (a change of the
+        // step's sign near the top: a bin's limb against its shadow, then lit ground), but not where
+        // something is marked: there its run from what is marked is the side (edge_seed_side).
+        const int reach = from == 1 ? 2 : (t_marked < kN - 1 ? 2 : p.edge_top_start_cells);
+        if (!track_side(tally, b, t, bottom, from == 0, reach, p, side)) continue;
         side.sign = sign;
         side.from_marked = from == 1;
         const double eps_rad = ((side.foot_e - 180) * kCellQ + kCellQ / 2) * kRayUnitRad;  // the foot cell's middle
         side.foot_range_m = f_z / std::tan(-eps_rad);
+        // The same edge from the neighbouring pair of cells is one side: the first found, unless that one
+        // started below the view's top (reach) and this one nearer to it.
+        side.top_e = t;
+        int seen = -1;
+        for (int k = 0; k < ns && seen < 0; ++k)
+          if (sides[static_cast<std::size_t>(k)].sign == sign && std::abs(sides[static_cast<std::size_t>(k)].pos - side.pos) < 1) seen = k;
+        if (seen >= 0) {
+          Side& o = sides[static_cast<std::size_t>(seen)];
+          if (side.from_marked == o.from_marked && o.start_e < o.top_e - 2 && side.start_e > o.start_e) o = side;
+          continue;
+        }
         sides[static_cast<std::size_t>(ns++)] = side;
       }
     }
@@ -246,6 +263,46 @@ int vertical_edge_regions(const RgbView& img, const VehicleRayTable& rays, const
       if (row_uniform(e, c0, c1, end)) return e;
     return e_lo;  // busy all the way up: the tests above passed on the whole, keep the side's foot
   };
+  // For edge_extend_foot: a face goes on down below its sides' feet while its rows stay uniform. A face
+  // in shade shows its sides only against the lit ground behind it: where the ground behind lies in
+  // shade too (a shadow band, its own shadow), the step across a side is gone, and the side's foot is
+  // mid-face; the ground in front has its grain. Rows with too few of the columns in the window end it.
+  // A row of few steps need not be the face's (sunlit ground whose grain is finer than edge_min_rel, a
+  // side that ran on down a shadow's edge): the rows taken must also be as bright as the face over the
+  // kExtendRefCells above the old foot, within edge_extend_tol (mean intensity of the sampled pixels of
+  // Mirror A in columns c0..c1: every other one of every other row, as for cell_any).
+  const auto rows_mean = [&](int e_lo, int e_hi, int c0, int c1) {
+    std::uint64_t sum = 0, n = 0;
+    for (int e = std::max(e_lo, 0); e <= std::min(e_hi, kN - 1); ++e)
+      for (int b = c0; b <= c1; ++b) {
+        const std::size_t k = static_cast<std::size_t>(e) * kN + static_cast<std::size_t>(b);
+        sum += buf.cell_gray_sum[k], n += lut.edge_samples(k);
+      }
+    return n ? static_cast<double>(sum) / static_cast<double>(n) : -1.0;
+  };
+  const auto extend_down = [&](int foot, int c0, int c1) {
+    if (!p.edge_extend_foot || c1 < c0) return foot;
+    int f = foot;
+    for (;;) {
+      const int e = f - 1;
+      int n = 0, k = 0;
+      for (int b = c0; b <= c1; ++b)
+        if (e >= bot[static_cast<std::size_t>(b)] && e <= top[static_cast<std::size_t>(b)])
+          ++n, k += buf.cell_any[static_cast<std::size_t>(e) * kN + static_cast<std::size_t>(b)] >= 1;
+      if (e < 0 || 2 * n < c1 - c0 + 1 || k > p.edge_max_busy * n) break;
+      f = e;
+    }
+    if (f == foot) return foot;
+    const double face = rows_mean(foot, foot + kExtendRefCells - 1, c0, c1);
+    if (face <= 0) return foot;
+    int out = foot;
+    for (int e = foot - 1; e >= f; --e) {
+      const double m = rows_mean(e, e, c0, c1);
+      if (m < 0 || std::abs(m - face) > p.edge_extend_tol * face) break;
+      out = e;
+    }
+    return out;
+  };
   // Pairs of sides at least edge_min_width_deg apart whose feet lie within max_depth_m of each other
   // and in the corridor: the cells between them from the nearer foot up are the face.
   std::array<std::int16_t, kN> face_from;  // per bearing cell: the lowest elevation cell of a face, kN none
@@ -256,7 +313,11 @@ int vertical_edge_regions(const RgbView& img, const VehicleRayTable& rays, const
     for (int j = 0; j < ns; ++j) {
       const Side& a = sides[static_cast<std::size_t>(i)];
       const Side& s = sides[static_cast<std::size_t>(j)];
-      if (s.pos - a.pos < min_w || std::abs(a.foot_range_m - s.foot_range_m) > p.max_depth_m) continue;
+      if (s.pos - a.pos < min_w) continue;
+      // Feet farther apart than a thing is deep: one side's run broke off above its foot (a seam, its
+      // shadow's edge across it), unless the face between goes on down to the other's (below).
+      const bool uneven = std::abs(a.foot_range_m - s.foot_range_m) > p.max_depth_m;
+      if (uneven && !p.edge_pair_uneven) continue;
       if (std::min(a.start_e, s.start_e) - std::max(a.foot_e, s.foot_e) < min_overlap) continue;
       const Side& nearer = a.foot_e <= s.foot_e ? a : s;
       const double psi_mid = ((0.5 * (a.pos + s.pos) + lut.edge_bearing0()) * kCellQ - 18000) * kRayUnitRad;
@@ -275,14 +336,18 @@ int vertical_edge_regions(const RgbView& img, const VehicleRayTable& rays, const
           busy += buf.cell_any[static_cast<std::size_t>(e) * kN + static_cast<std::size_t>(b)] >= 1;
         }
       if (busy > p.edge_max_busy * cells) continue;
-      // The face's foot: the lowest uniform row between the sides (uniform_from).
       // The face's foot (edge_trim_foot): where both sides hold, down to the farther foot, it is the face;
       // below, only the nearer side goes on, and the face with it while the rows between stay uniform.
-      int foot = nearer.foot_e;
-      if (p.edge_trim_foot) {
-        foot = e0 - 1;
-        while (foot - 1 >= nearer.foot_e && row_uniform(foot - 1, b0 + 2, b1 - 2, [&](int b) { return top[static_cast<std::size_t>(b)] + 1; })) --foot;
+      // Feet uneven: the face must so reach to within max_depth_m of the nearer foot. Then, from the
+      // nearer foot, on down (edge_extend_foot).
+      int trimmed = e0 - 1;
+      while (trimmed - 1 >= nearer.foot_e && row_uniform(trimmed - 1, b0 + 2, b1 - 2, [&](int b) { return top[static_cast<std::size_t>(b)] + 1; })) --trimmed;
+      if (uneven) {
+        const double eps_rad = ((trimmed - 180) * kCellQ + kCellQ / 2) * kRayUnitRad;
+        if (f_z / std::tan(-eps_rad) > nearer.foot_range_m + p.max_depth_m) continue;
       }
+      int foot = p.edge_trim_foot ? trimmed : nearer.foot_e;
+      if (foot == nearer.foot_e) foot = extend_down(foot, b0 + 2, b1 - 2);
       for (int b = b0; b <= b1; ++b)
         face_from[static_cast<std::size_t>(b)] = static_cast<std::int16_t>(std::min<int>(face_from[static_cast<std::size_t>(b)], foot));
       any = paired = true;
@@ -342,6 +407,7 @@ int vertical_edge_regions(const RgbView& img, const VehicleRayTable& rays, const
         foot = uniform_from(a.foot_e, e_hi, b0 + 2, b1 - 2,
                             [&](int b) { return std::min<int>(anchor[static_cast<std::size_t>(b)], top[static_cast<std::size_t>(b)] + 1); });
       }
+      if (foot == a.foot_e) foot = extend_down(foot, b0 + 2, b1 - 2);
       for (int b = b0; b <= b1; ++b)
         face_from[static_cast<std::size_t>(b)] = static_cast<std::int16_t>(std::min<int>(face_from[static_cast<std::size_t>(b)], foot));
       any = true;
@@ -373,8 +439,9 @@ int vertical_edge_regions(const RgbView& img, const VehicleRayTable& rays, const
       const double psi_mid = ((0.5 * (b0 + b1 + 1) + lut.edge_bearing0()) * kCellQ - 18000) * kRayUnitRad;
       const double x = a.foot_range_m * std::cos(psi_mid), y = a.foot_range_m * std::sin(psi_mid);
       if (x < gr.near_m || x > gr.far_m || std::abs(y) > gr.half_width_m - 0.05) continue;
+      const int foot = extend_down(a.foot_e, b0 + 2, b1 - 2);
       for (int b = b0; b <= b1; ++b)
-        face_from[static_cast<std::size_t>(b)] = static_cast<std::int16_t>(std::min<int>(face_from[static_cast<std::size_t>(b)], a.foot_e));
+        face_from[static_cast<std::size_t>(b)] = static_cast<std::int16_t>(std::min<int>(face_from[static_cast<std::size_t>(b)], foot));
       any = true;
     }
   // The tallies go back to zero for the next frame (the elevation rows this window can touch).
@@ -384,7 +451,10 @@ int vertical_edge_regions(const RgbView& img, const VehicleRayTable& rays, const
     std::fill_n(buf.cell_pos.begin() + e_lo * kN, n, std::uint8_t{0});
     std::fill_n(buf.cell_neg.begin() + e_lo * kN, n, std::uint8_t{0});
     std::fill_n(buf.cell_any.begin() + e_lo * kN, n, std::uint8_t{0});
+    std::fill_n(buf.cell_gray_sum.begin() + e_lo * kN, n, std::uint32_t{0});
   }
+  // The pixels outside the grid (kNoCell) count into its last cell, never read.
+  buf.cell_gray_sum[GroundMatchLut::kNoCell] = 0;
   if (!any) return 0;
   int area = 0;
   for (int r = 0; r < wh; ++r) {

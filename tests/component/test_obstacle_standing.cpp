@@ -233,7 +233,7 @@ TEST_F(ObstacleParallax, ALowBoxIsFoundByTheParallaxOfItsTopEdge) {
     SCOPED_TRACE(k.near_m);
     const vision::RgbView img = render_box(k.near_m, k.height_m, {0.15f, 0.45f, 0.15f});
     const vision::ObstacleResult without = run(img, with_parallax(false));
-    EXPECT_FALSE(without.status.found) << "seeds " << without.seed_area << " standing " << without.standing_area;
+    EXPECT_FALSE(without.status.found) << "seeds " << without.seed_area << " standing " << without.standing_area << " edge " << without.edge_area << " at " << without.nearest_v.transpose();
     long allocations = -1;
     const vision::ObstacleResult r = run(img, with_parallax(true), &allocations);
     EXPECT_TRUE(r.status.found) << vision::to_string(r.status.reason);
@@ -392,12 +392,15 @@ TEST_F(ObstacleLowStanding, ALowColouredBoxWithoutStereoSeedsIsFoundByItsSide) {
                        Case{2.4, 0.17, {0.55f, 0.1f, 0.4f}}}) {
     SCOPED_TRACE(k.near_m);
     const vision::RgbView img = render_box(k.near_m, k.height_m, k.colour);
-    // The parallax cue off in both halves: it finds the 12 cm box at 1.6 m by its top edge too.
+    // The parallax cue off in both halves: it finds the 12 cm box at 1.6 m by its top edge too; and the
+    // vertical-edge cue's start below the view's top (edge_top_start_cells) off without the rule: it finds
+    // the 17 cm box at 2.4 m by its side from there (placed 2.40 m ahead).
     vision::ObstacleParams off;
     off.standing_low = false;
     off.parallax_cue = false;
+    off.edge_top_start_cells = 2;
     const vision::ObstacleResult without = run(img, off);
-    EXPECT_FALSE(without.status.found) << "seeds " << without.seed_area << " standing " << without.standing_area;
+    EXPECT_FALSE(without.status.found) << "seeds " << without.seed_area << " standing " << without.standing_area << " edge " << without.edge_area << " at " << without.nearest_v.transpose();
     long allocations = -1;
     vision::ObstacleParams on;
     on.standing_low = true;
@@ -549,7 +552,7 @@ TEST_F(ObstacleEdges, ALightGrayTallBoxIsFoundByItsSides) {
       vision::ObstacleParams p;
       p.edge_cue = false;
       const vision::ObstacleResult without = run(img, p);
-      EXPECT_FALSE(without.status.found) << "seeds " << without.seed_area << " standing " << without.standing_area;
+      EXPECT_FALSE(without.status.found) << "seeds " << without.seed_area << " standing " << without.standing_area << " edge " << without.edge_area << " at " << without.nearest_v.transpose();
       p.edge_cue = true;
       long allocations = -1;
       const vision::ObstacleResult r = run(img, p, &allocations);
@@ -637,6 +640,7 @@ TEST_F(ObstacleStanding, AGrayFacesGrowthDoesNotRunAlongASlabSeam) {
     EXPECT_GT(r.nearest_v.x(), near_m - 0.1);
     EXPECT_LT(r.nearest_v.x(), near_m + 0.05);
     p.gray_growth_local = false;
+    p.edge_pair_uneven = false;  // without the rule, and without the uneven pairs, which place the box by its sides too
     const vision::ObstacleResult without = run(img, p);
     ASSERT_TRUE(without.status.found);
     EXPECT_LT(without.nearest_v.x(), near_m - 0.3) << "the growth does not reach the seam here without the rule";
@@ -765,6 +769,106 @@ TEST_F(ObstacleEdges, AFaceEndsWhereItsSidesRunOnDownTheirShadowsEdges) {
   EXPECT_GT(worst_near_without, 0.4);
   EXPECT_LE(worst_near, 0.12);
   EXPECT_LE(worst_far, 0.05);
+}
+
+// A light gray box standing in a wall's shadow band that runs obliquely away toward the sun: its face
+// in shade is as dark as the shaded ground behind its lower part, so its sides show only higher up,
+// against the lit ground beyond the band, and their runs end mid-face. Without edge_extend_foot the
+// face was placed where those runs end, behind the box (`eval perception --only obstacle` seed 14
+// frame 386: 2.40 m for a box 1.40 m ahead); with it the face goes on down while its rows stay uniform,
+// to the box's foot (the shaded ground in front has its grain). Boxes 0.75 m tall, the sun 40 deg up.
+TEST_F(ObstacleEdges, AFaceInAShadowBandIsPlacedAtItsFootNotWhereItsSidesFade) {
+  int found = 0, found_without = 0, cases = 0;
+  double worst_far_without = -1, worst_far = -1, worst_near = -1;
+  for (const double near_m : {1.4, 1.8})
+    for (const double az_deg : {35.0, -35.0, 20.0})
+      for (const double lat_m : {-0.3, 0.3}) {
+        SCOPED_TRACE(testing::Message() << "near " << near_m << " sun azimuth " << az_deg << " lat " << lat_m);
+        sim::Scene s = street();
+        s.light.sun_elevation_deg = 40;
+        s.light.sun_azimuth_deg = az_deg;
+        const double az = az_deg * std::numbers::pi / 180, cx = near_m + 0.2 + 4.0 * std::cos(az), cy = lat_m + 4.0 * std::sin(az);
+        const double tx = -std::sin(az) * 0.4, ty = std::cos(az) * 0.4;  // the wall across the sun, 0.8 m wide
+        s.walls.push_back({{cx - tx, cy - ty}, {cx + tx, cy + ty}, 8.0, 0.2, {0.5f, 0.5f, 0.5f}});
+        s.boxes.push_back(test::box_ahead({0, 0, 0}, near_m, 0.4, 0.35, 0.75, {0.7f, 0.7f, 0.65f}, lat_m));
+        sim::World world(s);
+        renderer_->render(world, {0, 0, 0}, 8.0f, 2, rgb_);
+        const vision::RgbView img{rgb_.data(), 1600, 1200, 4800};
+        vision::ObstacleParams off;
+        off.edge_extend_foot = false;
+        const vision::ObstacleResult a = run(img, off);
+        long allocations = -1;
+        const vision::ObstacleResult r = run(img, vision::ObstacleParams{}, &allocations);
+        ++cases;
+        found_without += a.status.found;
+        if (a.status.found) worst_far_without = std::max(worst_far_without, a.nearest_v.x() - near_m);
+        if (!r.status.found) continue;
+        ++found;
+        EXPECT_EQ(allocations, 0);
+        worst_far = std::max(worst_far, r.nearest_v.x() - near_m);
+        worst_near = std::max(worst_near, near_m - r.nearest_v.x());
+      }
+  std::printf("found %d of %d (without the rule %d), farther by at most %.2f m (without %.2f), nearer by at most %.2f m\n", found, cases,
+              found_without, worst_far, worst_far_without, worst_near);
+  // Measured: 10 of the 12 found both ways (a box whose background is shaded on both sides up to the
+  // view's top shows no side), without the rule up to 0.19 m farther, with it 0.01 m, never nearer.
+  EXPECT_GE(found, found_without);
+  EXPECT_GE(found, cases / 2);
+  EXPECT_GT(worst_far_without, 0.1) << "no case shows what the rule is for";
+  EXPECT_LE(worst_far, 0.05);
+  EXPECT_LE(worst_near, 0.10);
+}
+
+// A light gray bin 0.85 m tall, 0.55 m across, 1.0 or 1.3 m ahead, under a high sun: its lit face is the
+// ground's colour and brightness (no stereo seeds, no standing outline), and its sides are its limbs'
+// shading against the ground, whose step changes sign where the ground behind them changes (its shadow,
+// lit ground) and whose runs break off (`eval perception --only obstacle` seed 13 frame 128: a gray bin
+// 1.18 m ahead not found). Three rules of the vertical-edge cue: a side from the view's top starts
+// within 3 deg of it (edge_top_start_cells: below a change of sign), of two runs of one side the longer
+// is kept (edge_keep_longer), and two sides whose feet lie farther apart than a thing is deep still pair
+// when the uniform face between them reaches the nearer foot (edge_pair_uneven).
+TEST_F(ObstacleEdges, AGrayBinUnderAHighSunIsFoundBySidesThatChangeSignOrBreakOff) {
+  int cases = 0, found_old = 0, found = 0, lost = 0;
+  double worst_gained_m = 0;
+  for (const double el : {50.0, 65.0})
+    for (const double az : {90.0, 120.0, 150.0, 180.0, 210.0, 240.0, 270.0})
+      for (const double near_m : {1.0, 1.3})
+        for (const double lat_m : {-0.2, 0.2}) {
+          SCOPED_TRACE(testing::Message() << "sun " << el << " deg up at " << az << ", bin " << near_m << " m ahead, " << lat_m << " m left");
+          sim::Scene s = street();
+          s.light.sun_elevation_deg = el;
+          s.light.sun_azimuth_deg = az;
+          sim::Bin b;
+          b.diameter_m = 0.55;
+          b.height_m = 0.85;
+          b.color = {0.7f, 0.7f, 0.65f};
+          b.pos_gcs = {near_m + 0.275, lat_m};
+          s.bins.push_back(b);
+          sim::World world(s);
+          renderer_->render(world, {0, 0, 0}, 8.0f, 2, rgb_);
+          const vision::RgbView img{rgb_.data(), 1600, 1200, 4800};
+          vision::ObstacleParams old;
+          old.edge_top_start_cells = 2;
+          old.edge_pair_uneven = false;
+          const vision::ObstacleResult a = run(img, old);
+          long allocations = -1;
+          const vision::ObstacleResult r = run(img, vision::ObstacleParams{}, &allocations);
+          ++cases;
+          found_old += a.status.found;
+          found += r.status.found;
+          lost += a.status.found && !r.status.found;
+          if (r.status.found) {
+            EXPECT_EQ(allocations, 0);
+          }
+          // The bin's nearest point is near_m ahead (0.07 m more at 0.2 m aside, from the vehicle centre).
+          if (r.status.found && !a.status.found) worst_gained_m = std::max(worst_gained_m, std::abs(r.nearest_v.x() - near_m));
+        }
+  // Measured: 32 of 56 found without the rules, 45 with them, none lost; those gained placed within
+  // 0.15 m of the bin's nearest point.
+  std::printf("found %d of %d (without the rules %d), lost %d, gained within %.2f m\n", found, cases, found_old, lost, worst_gained_m);
+  EXPECT_EQ(lost, 0);
+  EXPECT_GE(found, found_old + 8);
+  EXPECT_LE(worst_gained_m, 0.2);
 }
 
 // A brown box before the red curb: brown's hue range (24 +- 25 deg) holds the red curb's hue, and where
