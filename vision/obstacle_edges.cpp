@@ -340,7 +340,7 @@ int vertical_edge_regions(const RgbView& img, const VehicleRayTable& rays, const
       // below, only the nearer side goes on, and the face with it while the rows between stay uniform.
       // Feet uneven: the face must so reach to within max_depth_m of the nearer foot. Then, from the
       // nearer foot, on down (edge_extend_foot).
-      int trimmed = e0 - 1;
+      int trimmed = p.edge_trim_foot || uneven ? e0 - 1 : nearer.foot_e;
       while (trimmed - 1 >= nearer.foot_e && row_uniform(trimmed - 1, b0 + 2, b1 - 2, [&](int b) { return top[static_cast<std::size_t>(b)] + 1; })) --trimmed;
       if (uneven) {
         const double eps_rad = ((trimmed - 180) * kCellQ + kCellQ / 2) * kRayUnitRad;

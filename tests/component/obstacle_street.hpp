@@ -77,6 +77,23 @@ class ObstacleStanding : public ::testing::Test {
     if (allocations) *allocations = g_allocations.load();
     return r;
   }
+  // Renders scene `s` from the origin into the shared frame buffer; the view is of it.
+  static vision::RgbView render_scene(const sim::Scene& s) {
+    sim::World world(s);
+    renderer_->render(world, {0, 0, 0}, 8.0f, 2, rgb_);
+    return {rgb_.data(), 1600, 1200, 4800};
+  }
+  // Detects on img with `without` (a rule off) and with the defaults (their allocations counted).
+  struct WithAndWithout {
+    vision::ObstacleResult without, with;
+    long allocations = -1;
+  };
+  static WithAndWithout run_with_and_without(const vision::RgbView& img, const vision::ObstacleParams& without) {
+    WithAndWithout out;
+    out.without = run(img, without);
+    out.with = run(img, vision::ObstacleParams{}, &out.allocations);
+    return out;
+  }
   // Renders the street, then detects with the standing-outline cue on or off.
   static vision::ObstacleResult detect(const sim::Scene& s, bool cue, long* allocations = nullptr) {
     sim::World world(s);
@@ -99,9 +116,7 @@ class ObstacleStanding : public ::testing::Test {
     sim::Scene s = street();
     s.light.sun_azimuth_deg = sun_azimuth_deg;
     s.boxes.push_back(test::box_ahead({0, 0, 0}, near_m, 0.4, 0.4, height_m, colour, 0.05));
-    sim::World world(s);
-    renderer_->render(world, {0, 0, 0}, 8.0f, 2, rgb_);
-    return {rgb_.data(), 1600, 1200, 4800};
+    return render_scene(s);
   }
   // The street with one box `b` and the sun `sun_el_deg` up at azimuth `sun_az_deg`; the view is of the
   // shared frame buffer.
@@ -110,9 +125,7 @@ class ObstacleStanding : public ::testing::Test {
     s.light.sun_elevation_deg = sun_el_deg;
     s.light.sun_azimuth_deg = sun_az_deg;
     s.boxes.push_back(b);
-    sim::World world(s);
-    renderer_->render(world, {0, 0, 0}, 8.0f, 2, rgb_);
-    return {rgb_.data(), 1600, 1200, 4800};
+    return render_scene(s);
   }
   // The street with a flush sewer cover painted blue (0.6 m across, its chroma not the ground's), its
   // near edge ahead_m ahead and its centre lat_m left; the view is of the shared frame buffer.
@@ -123,9 +136,7 @@ class ObstacleStanding : public ::testing::Test {
     sc.handle_height_m = 0.0;
     sc.color = {0.1f, 0.25f, 0.6f};
     s.sewers.push_back(sc);
-    sim::World world(s);
-    renderer_->render(world, {0, 0, 0}, 8.0f, 2, rgb_);
-    return {rgb_.data(), 1600, 1200, 4800};
+    return render_scene(s);
   }
   static inline std::unique_ptr<sim::OmniOptics> optics_;
   static inline std::unique_ptr<sim::Renderer> renderer_;

@@ -791,20 +791,17 @@ TEST_F(ObstacleEdges, AFaceInAShadowBandIsPlacedAtItsFootNotWhereItsSidesFade) {
         const double tx = -std::sin(az) * 0.4, ty = std::cos(az) * 0.4;  // the wall across the sun, 0.8 m wide
         s.walls.push_back({{cx - tx, cy - ty}, {cx + tx, cy + ty}, 8.0, 0.2, {0.5f, 0.5f, 0.5f}});
         s.boxes.push_back(test::box_ahead({0, 0, 0}, near_m, 0.4, 0.35, 0.75, {0.7f, 0.7f, 0.65f}, lat_m));
-        sim::World world(s);
-        renderer_->render(world, {0, 0, 0}, 8.0f, 2, rgb_);
-        const vision::RgbView img{rgb_.data(), 1600, 1200, 4800};
         vision::ObstacleParams off;
         off.edge_extend_foot = false;
-        const vision::ObstacleResult a = run(img, off);
-        long allocations = -1;
-        const vision::ObstacleResult r = run(img, vision::ObstacleParams{}, &allocations);
+        const WithAndWithout both = run_with_and_without(render_scene(s), off);
+        const vision::ObstacleResult& a = both.without;
+        const vision::ObstacleResult& r = both.with;
         ++cases;
         found_without += a.status.found;
         if (a.status.found) worst_far_without = std::max(worst_far_without, a.nearest_v.x() - near_m);
         if (!r.status.found) continue;
         ++found;
-        EXPECT_EQ(allocations, 0);
+        EXPECT_EQ(both.allocations, 0);
         worst_far = std::max(worst_far, r.nearest_v.x() - near_m);
         worst_near = std::max(worst_near, near_m - r.nearest_v.x());
       }
@@ -844,21 +841,18 @@ TEST_F(ObstacleEdges, AGrayBinUnderAHighSunIsFoundBySidesThatChangeSignOrBreakOf
           b.color = {0.7f, 0.7f, 0.65f};
           b.pos_gcs = {near_m + 0.275, lat_m};
           s.bins.push_back(b);
-          sim::World world(s);
-          renderer_->render(world, {0, 0, 0}, 8.0f, 2, rgb_);
-          const vision::RgbView img{rgb_.data(), 1600, 1200, 4800};
           vision::ObstacleParams old;
           old.edge_top_start_cells = 2;
           old.edge_pair_uneven = false;
-          const vision::ObstacleResult a = run(img, old);
-          long allocations = -1;
-          const vision::ObstacleResult r = run(img, vision::ObstacleParams{}, &allocations);
+          const WithAndWithout both = run_with_and_without(render_scene(s), old);
+          const vision::ObstacleResult& a = both.without;
+          const vision::ObstacleResult& r = both.with;
           ++cases;
           found_old += a.status.found;
           found += r.status.found;
           lost += a.status.found && !r.status.found;
           if (r.status.found) {
-            EXPECT_EQ(allocations, 0);
+            EXPECT_EQ(both.allocations, 0);
           }
           // The bin's nearest point is near_m ahead (0.07 m more at 0.2 m aside, from the vehicle centre).
           if (r.status.found && !a.status.found) worst_gained_m = std::max(worst_gained_m, std::abs(r.nearest_v.x() - near_m));
