@@ -91,11 +91,17 @@ ExposureController::Step ExposureController::update(float frame_ms, const Window
     const double r = (y / frame_ms) / (y_end / e_ms);
     return r > 1.0 + kLightChange || r < 1.0 / (1.0 + kLightChange);
   };
+  // A clipped frame's mean tells little, but clipping only takes light away: a mean above what the lower
+  // end predicts for this exposure in the same light (and a dark frame at an exposure no shorter than the
+  // upper end's) shows the light changed, however much of the window clips.
+  auto brighter_than_lo = [&] {
+    return lo_y_ >= kLinearLo && y > lo_y_ * std::max(1.0, frame_ms / lo_e_) * (1.0 + kLightChange);
+  };
   if (y < target_ && !saturated) {
-    if (have_hi_ && !hi_saturated_ && stale(hi_e_, hi_y_)) have_hi_ = false;
+    if (have_hi_ && ((!hi_saturated_ && stale(hi_e_, hi_y_)) || frame_ms >= hi_e_)) have_hi_ = false;
     if (!have_lo_ || frame_ms > lo_e_ || stale(lo_e_, lo_y_)) { lo_e_ = frame_ms; lo_y_ = y; lo_w_ = w; have_lo_ = true; }
   } else {
-    if (have_lo_ && stale(lo_e_, lo_y_)) have_lo_ = false;
+    if (have_lo_ && (stale(lo_e_, lo_y_) || brighter_than_lo())) have_lo_ = false;
     if (!have_hi_ || frame_ms < hi_e_ || (!hi_saturated_ && stale(hi_e_, hi_y_))) { hi_e_ = frame_ms; hi_y_ = y; hi_saturated_ = saturated; hi_sat_frac_ = w.saturated_frac; have_hi_ = true; }
   }
   double next = frame_ms;

@@ -91,5 +91,49 @@ TEST(ExposureController, WhatClipsOnTheWayIsForeseenFromTheHistogram) {
   EXPECT_GT(without, with) << "the proportional guess alone was as quick: the case shows nothing";
 }
 
+
+// Stress variant 1008 while avoiding a box: the lower end was measured turning past shade (30.9 ms gave
+// 96 for a learned 103); then, standing in the sun, 36 ms gave 144 with 40 % of the window clipped. A
+// clipped upper end is no interpolation partner, so each step went 0.9 of the way back toward the stale
+// 30.9 ms (35.4, 35.0, 34.6, 34.2 ms, all near 141) and the sidewalk stayed white for 3 s, where the curb
+// went unseen and a phantom obstacle stopped the dog. A clipped mean can only fall short of what the
+// lower end predicts in the same light, never exceed it: one that exceeds it shows the light changed.
+// Frames until settled (-1: never in 30), with the camera's 2-frame delay; the window is 60 % ground
+// (k_ground luma per ms) and 40 % a bright part that clips (k_bright), the light of frame 0 dimmer.
+int frames_after_the_sun_came_out(double& y_end) {
+  constexpr double kGround0 = 88.0 / 30.9, kGround = 2.5, kBright = 10.0, kBrightShare = 0.4;
+  constexpr int kDelay = 2;
+  ExposureController ctl(0.05f, 100.0f, 105.0, 8.0);
+  const float start = 30.9f;
+  ctl.start(start);
+  float pipe[kDelay + 1] = {start, start, start};
+  for (int frame = 0; frame < 30; ++frame) {
+    const double e = pipe[0];
+    WindowIntensity w;
+    if (frame == 0) {
+      w.mean_y = kGround0 * e;  // in the shade: uniform, nothing clips
+    } else {
+      const double yg = std::min(255.0, kGround * e), yb = std::min(255.0, kBright * e);
+      w.mean_y = (1 - kBrightShare) * yg + kBrightShare * yb;
+      w.saturated_frac = (yb >= 250 ? kBrightShare : 0.0) + (yg >= 250 ? 1 - kBrightShare : 0.0);
+    }
+    y_end = w.mean_y;
+    const ExposureController::Step s = ctl.update(static_cast<float>(e), w);
+    if (s.state == ExposureController::State::settled) return frame + 1;
+    if (s.state == ExposureController::State::gave_up) return -1;
+    for (int k = 0; k < kDelay; ++k) pipe[k] = pipe[k + 1];
+    if (s.state == ExposureController::State::adjusting) pipe[kDelay] = s.request_ms;
+  }
+  return -1;
+}
+
+TEST(ExposureController, AClippedWindowBrighterThanTheLowerEndAllowsDropsThatEnd) {
+  double y = 0;
+  const int frames = frames_after_the_sun_came_out(y);
+  EXPECT_GT(frames, 0) << "never settled (last intensity " << y << ")";
+  EXPECT_LE(frames, 12);  // the shaded frame, the sunlit one, then a step down and at most two more
+  EXPECT_NEAR(y, 105.0, 8.0);
+}
+
 }  // namespace
 }  // namespace gd::vision
