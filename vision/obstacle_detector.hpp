@@ -200,6 +200,7 @@ struct ObstacleParams {
   double edge_extend_tol = 0.25;  // ... and as bright as the face above the foot, within this share of it
   bool edge_pair_uneven = true;  // two sides whose feet lie farther apart than max_depth_m pair when the face between reaches the nearer
   int edge_top_start_cells = 6;  // a side from the top of the view starts within this many cells of it (3 deg)
+  bool edge_track_pair = true;   // a side held in two of the three cells it is followed in, the other sign in the third
   int edge_top_gap_cells = 2;    // missed cells in a row that end a side within its first edge_min_len_deg (1 after)
   // The top edge triangulated (obstacle_triangulate.hpp): where the stereo seeds' lowest pixel in a
   // bearing cell has a step that both mirrors see, between top_edge_min_h_m and top_edge_max_h_m up,

@@ -46,8 +46,11 @@ struct Fit {
 // its bearing there; at least edge_min_len_deg long, edge_fill of it held, ending three cells above the
 // view's bottom, of slope at most edge_max_drift. A flat line through near the dog's foot point looks so,
 // but goes on below with the same slight slope; what goes on below a vertical edge's foot (its shadow's
-// edge) turns away at least edge_min_turn.
-bool track_side(const Tally& t_, int b, int t, int bottom, bool from_view_top, int reach, const ObstacleParams& p, Side& out) {
+// edge) turns away at least edge_min_turn. banded_ok: a cell also holds by two of the three cells where
+// the third has the other sign (a limb's dark band), and then a band beside the side must end with it;
+// band_seen (when not null): set where a cell missed would so have held (worth a try with banded_ok).
+bool track_side(const Tally& t_, int b, int t, int bottom, bool from_view_top, int reach, bool banded_ok, bool* band_seen,
+                const ObstacleParams& p, Side& out) {
   const auto k_of = [](int e, int c) { return static_cast<std::size_t>(e) * kN + static_cast<std::size_t>(c); };
   const auto pair_holds = [&](int e) {
     const int a = t_.mine[k_of(e, b)] + t_.mine[k_of(e, b + 1)], o = t_.other[k_of(e, b)] + t_.other[k_of(e, b + 1)];
@@ -60,16 +63,33 @@ bool track_side(const Tally& t_, int b, int t, int bottom, bool from_view_top, i
   const int min_len = static_cast<int>(std::lround(p.edge_min_len_deg * 100 / kCellQ)), early_cells = from_view_top ? min_len : 0;
   std::array<float, kN> pos_at;  // by cells below start; NaN where missed
   double pos = b + 1.0;          // the pair's middle
-  int n = 0, n_last = -1, miss = 0;
+  int n = 0, n_last = -1, miss = 0, banded = 0;
   for (int e = start; e >= bottom; --e, ++n) {
     const int c_mid = static_cast<int>(std::floor(pos));
     int m = 0, o = 0;
     long mc = 0;
-    for (int c = std::max(c_mid - 1, 0); c <= std::min(c_mid + 1, kN - 1); ++c) {
-      m += t_.mine[k_of(e, c)], o += t_.other[k_of(e, c)];
-      mc += static_cast<long>(t_.mine[k_of(e, c)]) * c;
+    const auto sum = [&](int c0, int c1, int& m_, int& o_, long& mc_) {
+      m_ = 0, o_ = 0, mc_ = 0;
+      for (int c = std::max(c0, 0); c <= std::min(c1, kN - 1); ++c) {
+        m_ += t_.mine[k_of(e, c)], o_ += t_.other[k_of(e, c)];
+        mc_ += static_cast<long>(t_.mine[k_of(e, c)]) * c;
+      }
+      return m_ >= 2 && m_ >= 2 * o_;
+    };
+    bool held = sum(c_mid - 1, c_mid + 1, m, o, mc);
+    if (!held && (banded_ok || band_seen)) {
+      // A limb in its own shade is a dark band a cell wide between the ground and the lit face: the other
+      // sign in the next cell, not mixed into the side's own two (seed 24 frame 264).
+      int m2 = 0, o2 = 0;
+      long mc2 = 0;
+      bool held2 = false;
+      const auto other_at = [&](int c) { return c >= 0 && c < kN ? t_.other[k_of(e, c)] : 0; };
+      if (other_at(c_mid + 1) >= 2 && sum(c_mid - 1, c_mid, m2, o2, mc2)) held2 = true, m = m2, o = o2, mc = mc2;
+      if (other_at(c_mid - 1) >= 2 && sum(c_mid, c_mid + 1, m2, o2, mc2) && (!held2 || m2 > m)) held2 = true, m = m2, o = o2, mc = mc2;
+      if (band_seen) *band_seen |= held2;
+      if (banded_ok) held = held2, banded += held2;
     }
-    if (m >= 2 && m >= 2 * o) {
+    if (held) {
       pos = static_cast<double>(mc) / m + 0.5;
       pos_at[static_cast<std::size_t>(n)] = static_cast<float>(pos);
       n_last = n, miss = 0;
@@ -103,6 +123,20 @@ bool track_side(const Tally& t_, int b, int t, int bottom, bool from_view_top, i
   for (int k = foot_k + 1; k <= n_last; ++k)
     if (!std::isnan(pos_at[static_cast<std::size_t>(k)])) below.add(k, pos_at[static_cast<std::size_t>(k)]);
   if (below.n >= 4 && std::abs(below.slope()) < p.edge_min_turn) return false;
+  if (banded > 0) {
+    // Beside a band's other edge (held in half the side's rows or more): a limb's band ends at the
+    // thing's foot with the side; a seam's (a line on the ground through the dog's foot point, as radial
+    // as a side) runs on below one of its edges' ends or ends above it. The other edge's lowest row near
+    // the side's bearing, down to 3 cells below the foot, must then lie within 2 cells of the foot.
+    const int c_foot = static_cast<int>(std::floor(ref));
+    int low = kN, rows = 0;
+    for (int e = start; e >= std::max(foot_e - 3, bottom); --e) {
+      int o = 0;
+      for (int c = std::max(c_foot - 1, 0); c <= std::min(c_foot + 1, kN - 1); ++c) o += t_.other[k_of(e, c)];
+      if (o >= 2) low = e, rows += e >= foot_e;
+    }
+    if (2 * rows >= len && std::abs(low - foot_e) > 2) return false;
+  }
   out.pos = ref;
   out.start_e = start;
   out.foot_e = foot_e;
@@ -226,7 +260,11 @@ int vertical_edge_regions(const RgbView& img, const VehicleRayTable& rays, const
         // step's sign near the top: a bin's limb against its shadow, then lit ground), but not where
         // something is marked: there its run from what is marked is the side (edge_seed_side).
         const int reach = from == 1 ? 2 : (t_marked < kN - 1 ? 2 : p.edge_top_start_cells);
-        if (!track_side(tally, b, t, bottom, from == 0, reach, p, side)) continue;
+        // A side that needs a band's cells (edge_track_pair) only where none holds without them.
+        bool band_seen = false;
+        if (!track_side(tally, b, t, bottom, from == 0, reach, false, p.edge_track_pair ? &band_seen : nullptr, p, side) &&
+            !(band_seen && track_side(tally, b, t, bottom, from == 0, reach, true, nullptr, p, side)))
+          continue;
         side.sign = sign;
         side.from_marked = from == 1;
         const double eps_rad = ((side.foot_e - 180) * kCellQ + kCellQ / 2) * kRayUnitRad;  // the foot cell's middle

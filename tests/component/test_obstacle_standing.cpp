@@ -719,7 +719,9 @@ TEST_F(ObstacleEdges, ATallGrayBoxWithOneSideSeenIsFoundByItAndItsUniformFace) {
     const vision::RgbView img = render_street_box(b, 40, k.sun_az_deg);
     vision::ObstacleParams p;
     p.edge_one_side = false;
+    p.edge_track_pair = false;  // with it, the side at 210 deg is found as a limb's band, and the two pair
     EXPECT_FALSE(run(img, p).status.found);
+    p.edge_track_pair = true;
     long allocations = -1;
     p.edge_one_side = true;
     const vision::ObstacleResult r = run(img, p, &allocations);
@@ -821,8 +823,8 @@ TEST_F(ObstacleEdges, AFaceInAShadowBandIsPlacedAtItsFootNotWhereItsSidesFade) {
 // shading against the ground, whose step changes sign where the ground behind them changes (its shadow,
 // lit ground) and whose runs break off (`eval perception --only obstacle` seed 13 frame 128: a gray bin
 // 1.18 m ahead not found). Three rules of the vertical-edge cue: a side from the view's top starts
-// within 3 deg of it (edge_top_start_cells: below a change of sign), of two runs of one side the longer
-// is kept (edge_keep_longer), and two sides whose feet lie farther apart than a thing is deep still pair
+// within 3 deg of it (edge_top_start_cells: below a change of sign), of two runs of one side one that
+// started below the view's top gives way to one starting nearer it, and two sides whose feet lie farther apart than a thing is deep still pair
 // when the uniform face between them reaches the nearer foot (edge_pair_uneven).
 TEST_F(ObstacleEdges, AGrayBinUnderAHighSunIsFoundBySidesThatChangeSignOrBreakOff) {
   int cases = 0, found_old = 0, found = 0, lost = 0;
@@ -862,6 +864,57 @@ TEST_F(ObstacleEdges, AGrayBinUnderAHighSunIsFoundBySidesThatChangeSignOrBreakOf
   std::printf("found %d of %d (without the rules %d), lost %d, gained within %.2f m\n", found, cases, found_old, lost, worst_gained_m);
   EXPECT_EQ(lost, 0);
   EXPECT_GE(found, found_old + 8);
+  EXPECT_LE(worst_gained_m, 0.2);
+}
+
+// The same gray bin farther off, 2.2 or 2.4 m ahead, where Mirror A's view reaches only its lower part:
+// in its own shade, its limb is a dark band a cell (0.5 deg) wide between the lit ground and its face, so
+// the side's step has the other sign in the next cell, and in the three cells a side is followed in it
+// was outvoted (`eval perception --only obstacle` seed 24 frame 264: a bin 0.75 m tall at 2.41 m not
+// found). edge_track_pair holds the side in two of the three cells; a seam through the dog's foot point
+// (the street has one along its line) is such a band too, but one of its edges runs on below the
+// other's end (or ends above it), which a limb's does not.
+TEST_F(ObstacleEdges, AFarGrayBinsLimbInItsOwnShadeIsASideButASeamIsNot) {
+  int cases = 0, found_old = 0, found = 0, lost = 0, false_alarms = 0;
+  double worst_gained_m = 0;
+  for (const double el : {50.0, 65.0})
+    for (const double az : {90.0, 120.0, 150.0, 180.0, 210.0, 240.0, 270.0}) {
+      sim::Scene s = street();
+      s.light.sun_elevation_deg = el;
+      s.light.sun_azimuth_deg = az;
+      // The street alone under this sun: its seam along the dog's line is no side.
+      const vision::ObstacleResult empty = run(render_scene(s), vision::ObstacleParams{});
+      false_alarms += empty.status.found;
+      EXPECT_FALSE(empty.status.found) << "sun " << el << " deg up at " << az << ": " << empty.nearest_v.transpose();
+      for (const double near_m : {2.2, 2.4})
+        for (const double lat_m : {-0.2, 0.2}) {
+          SCOPED_TRACE(testing::Message() << "sun " << el << " deg up at " << az << ", bin " << near_m << " m ahead, " << lat_m << " m left");
+          sim::Scene sb = s;
+          sim::Bin b;
+          b.diameter_m = 0.55;
+          b.height_m = 0.8;
+          b.color = {0.7f, 0.7f, 0.65f};
+          b.pos_gcs = {near_m + 0.275, lat_m};
+          sb.bins.push_back(b);
+          vision::ObstacleParams old;
+          old.edge_track_pair = false;
+          const WithAndWithout both = run_with_and_without(render_scene(sb), old);
+          const vision::ObstacleResult& a = both.without;
+          const vision::ObstacleResult& r = both.with;
+          ++cases;
+          found_old += a.status.found;
+          found += r.status.found;
+          lost += a.status.found && !r.status.found;
+          if (r.status.found) {
+            EXPECT_EQ(both.allocations, 0);
+          }
+          if (r.status.found && !a.status.found) worst_gained_m = std::max(worst_gained_m, std::abs(r.nearest_v.x() - near_m));
+        }
+    }
+  std::printf("found %d of %d (without the rule %d), lost %d, gained within %.2f m; the street alone found in %d of 14 lights\n", found,
+              cases, found_old, lost, worst_gained_m, false_alarms);
+  EXPECT_EQ(lost, 0);
+  EXPECT_GT(found, found_old) << "no case shows what the rule is for";
   EXPECT_LE(worst_gained_m, 0.2);
 }
 
