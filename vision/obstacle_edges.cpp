@@ -136,6 +136,15 @@ bool track_side(const Tally& t_, int b, int t, int bottom, bool from_view_top, i
       if (o >= 2) low = e, rows += e >= foot_e;
     }
     if (2 * rows >= len && std::abs(low - foot_e) > 2) return false;
+    // ... and a seam crossed by a painted line or a shadow's edge ends there with both edges, but goes on
+    // beyond it: both signs again in the same rows at the side's bearing, within 10 cells below the foot.
+    int again = 0;
+    for (int e = foot_e - 1; e >= std::max(foot_e - 10, bottom); --e) {
+      int m = 0, o = 0;
+      for (int c = std::max(c_foot - 1, 0); c <= std::min(c_foot + 1, kN - 1); ++c) m += t_.mine[k_of(e, c)], o += t_.other[k_of(e, c)];
+      again += m >= 2 && o >= 2;
+    }
+    if (again >= 3) return false;
   }
   out.pos = ref;
   out.start_e = start;

@@ -873,7 +873,8 @@ TEST_F(ObstacleEdges, AGrayBinUnderAHighSunIsFoundBySidesThatChangeSignOrBreakOf
 // was outvoted (`eval perception --only obstacle` seed 24 frame 264: a bin 0.75 m tall at 2.41 m not
 // found). edge_track_pair holds the side in two of the three cells; a seam through the dog's foot point
 // (the street has one along its line) is such a band too, but one of its edges runs on below the
-// other's end (or ends above it), which a limb's does not.
+// other's end (or ends above it), or both go on again below a painted line that crosses them, which a
+// limb's do not.
 TEST_F(ObstacleEdges, AFarGrayBinsLimbInItsOwnShadeIsASideButASeamIsNot) {
   int cases = 0, found_old = 0, found = 0, lost = 0, false_alarms = 0;
   double worst_gained_m = 0;
