@@ -95,8 +95,8 @@ TEST(ExposureController, WhatClipsOnTheWayIsForeseenFromTheHistogram) {
 // Stress variant 1008 while avoiding a box: the lower end was measured turning past shade (30.9 ms gave
 // 95.7 for a learned 104); then, standing in the sun, 36 ms gave 144 with over a fifth of it clipped. A
 // clipped upper end is no interpolation partner, so each step went 0.9 of the way back toward the stale
-// 30.9 ms (35.4, 35.0, 34.6, 34.2 ms, all near 141) and the sidewalk stayed white for 3 s, where the curb
-// went unseen and a phantom obstacle stopped the dog. A clipped mean can only fall short of what the
+// 30.9 ms (35.4, 35.0, 34.6, 34.2 ms, all near 141) and the sidewalk stayed white for 8 s, the curb
+// unseen, until a phantom obstacle had stopped the dog. A clipped mean can only fall short of what the
 // lower end predicts in the same light, never exceed it: one that exceeds it shows the light changed.
 // Frames until settled (-1: never in 30), with the camera's 2-frame delay; the window is 60 % ground
 // (k_ground luma per ms) and 40 % a bright part that clips (k_bright), the light of frame 0 dimmer
