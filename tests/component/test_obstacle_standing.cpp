@@ -818,6 +818,34 @@ TEST_F(ObstacleEdges, AFaceInAShadowBandIsPlacedAtItsFootNotWhereItsSidesFade) {
   EXPECT_LE(worst_near, 0.10);
 }
 
+// A light gray bin 0.55 m across whose nearest point is near_m ahead of the dog, lat_m to its left.
+sim::Bin gray_bin(double near_m, double lat_m, double height_m) {
+  sim::Bin b;
+  b.diameter_m = 0.55;
+  b.height_m = height_m;
+  b.color = {0.7f, 0.7f, 0.65f};
+  b.pos_gcs = {near_m + 0.275, lat_m};
+  return b;
+}
+// What a rule does over a scan of poses: found without and with it, lost, and how far the gained ones
+// lie from the thing's nearest point (near_m; 0.07 m more at 0.2 m aside, from the vehicle centre).
+struct RuleScan {
+  int cases = 0, found_old = 0, found = 0, lost = 0;
+  double worst_gained_m = 0;
+  void add(const auto& both, double near_m) {  // a WithAndWithout
+    const vision::ObstacleResult& a = both.without;
+    const vision::ObstacleResult& r = both.with;
+    ++cases;
+    found_old += a.status.found;
+    found += r.status.found;
+    lost += a.status.found && !r.status.found;
+    if (r.status.found) {
+      EXPECT_EQ(both.allocations, 0);
+    }
+    if (r.status.found && !a.status.found) worst_gained_m = std::max(worst_gained_m, std::abs(r.nearest_v.x() - near_m));
+  }
+};
+
 // A light gray bin 0.85 m tall, 0.55 m across, 1.0 or 1.3 m ahead, under a high sun: its lit face is the
 // ground's colour and brightness (no stereo seeds, no standing outline), and its sides are its limbs'
 // shading against the ground, whose step changes sign where the ground behind them changes (its shadow,
@@ -827,8 +855,7 @@ TEST_F(ObstacleEdges, AFaceInAShadowBandIsPlacedAtItsFootNotWhereItsSidesFade) {
 // started below the view's top gives way to one starting nearer it, and two sides whose feet lie farther apart than a thing is deep still pair
 // when the uniform face between them reaches the nearer foot (edge_pair_uneven).
 TEST_F(ObstacleEdges, AGrayBinUnderAHighSunIsFoundBySidesThatChangeSignOrBreakOff) {
-  int cases = 0, found_old = 0, found = 0, lost = 0;
-  double worst_gained_m = 0;
+  RuleScan scan;
   for (const double el : {50.0, 65.0})
     for (const double az : {90.0, 120.0, 150.0, 180.0, 210.0, 240.0, 270.0})
       for (const double near_m : {1.0, 1.3})
@@ -837,34 +864,20 @@ TEST_F(ObstacleEdges, AGrayBinUnderAHighSunIsFoundBySidesThatChangeSignOrBreakOf
           sim::Scene s = street();
           s.light.sun_elevation_deg = el;
           s.light.sun_azimuth_deg = az;
-          sim::Bin b;
-          b.diameter_m = 0.55;
-          b.height_m = 0.85;
-          b.color = {0.7f, 0.7f, 0.65f};
-          b.pos_gcs = {near_m + 0.275, lat_m};
-          s.bins.push_back(b);
+          s.bins.push_back(gray_bin(near_m, lat_m, 0.85));
           vision::ObstacleParams old;
           old.edge_top_start_cells = 2;
           old.edge_pair_uneven = false;
-          const WithAndWithout both = run_with_and_without(render_scene(s), old);
-          const vision::ObstacleResult& a = both.without;
-          const vision::ObstacleResult& r = both.with;
-          ++cases;
-          found_old += a.status.found;
-          found += r.status.found;
-          lost += a.status.found && !r.status.found;
-          if (r.status.found) {
-            EXPECT_EQ(both.allocations, 0);
-          }
-          // The bin's nearest point is near_m ahead (0.07 m more at 0.2 m aside, from the vehicle centre).
-          if (r.status.found && !a.status.found) worst_gained_m = std::max(worst_gained_m, std::abs(r.nearest_v.x() - near_m));
+          scan.add(run_with_and_without(render_scene(s), old), near_m);
         }
-  // Measured: 32 of 56 found without the rules, 45 with them, none lost; those gained placed within
-  // 0.15 m of the bin's nearest point.
-  std::printf("found %d of %d (without the rules %d), lost %d, gained within %.2f m\n", found, cases, found_old, lost, worst_gained_m);
-  EXPECT_EQ(lost, 0);
-  EXPECT_GE(found, found_old + 8);
-  EXPECT_LE(worst_gained_m, 0.2);
+  // Measured: 32 of 56 found without the rules, 45 with them, none lost, those gained placed within
+  // 0.15 m of the bin's nearest point (session 32); with session 33's edge_track_pair on in both
+  // halves, 35 and 48.
+  std::printf("found %d of %d (without the rules %d), lost %d, gained within %.2f m\n", scan.found, scan.cases, scan.found_old, scan.lost,
+              scan.worst_gained_m);
+  EXPECT_EQ(scan.lost, 0);
+  EXPECT_GE(scan.found, scan.found_old + 8);
+  EXPECT_LE(scan.worst_gained_m, 0.2);
 }
 
 // The same gray bin farther off, 2.2 or 2.4 m ahead, where Mirror A's view reaches only its lower part:
@@ -876,8 +889,8 @@ TEST_F(ObstacleEdges, AGrayBinUnderAHighSunIsFoundBySidesThatChangeSignOrBreakOf
 // other's end (or ends above it), or both go on again below a painted line that crosses them, which a
 // limb's do not.
 TEST_F(ObstacleEdges, AFarGrayBinsLimbInItsOwnShadeIsASideButASeamIsNot) {
-  int cases = 0, found_old = 0, found = 0, lost = 0, false_alarms = 0;
-  double worst_gained_m = 0;
+  RuleScan scan;
+  int false_alarms = 0;
   for (const double el : {50.0, 65.0})
     for (const double az : {90.0, 120.0, 150.0, 180.0, 210.0, 240.0, 270.0}) {
       sim::Scene s = street();
@@ -891,32 +904,17 @@ TEST_F(ObstacleEdges, AFarGrayBinsLimbInItsOwnShadeIsASideButASeamIsNot) {
         for (const double lat_m : {-0.2, 0.2}) {
           SCOPED_TRACE(testing::Message() << "sun " << el << " deg up at " << az << ", bin " << near_m << " m ahead, " << lat_m << " m left");
           sim::Scene sb = s;
-          sim::Bin b;
-          b.diameter_m = 0.55;
-          b.height_m = 0.8;
-          b.color = {0.7f, 0.7f, 0.65f};
-          b.pos_gcs = {near_m + 0.275, lat_m};
-          sb.bins.push_back(b);
+          sb.bins.push_back(gray_bin(near_m, lat_m, 0.8));
           vision::ObstacleParams old;
           old.edge_track_pair = false;
-          const WithAndWithout both = run_with_and_without(render_scene(sb), old);
-          const vision::ObstacleResult& a = both.without;
-          const vision::ObstacleResult& r = both.with;
-          ++cases;
-          found_old += a.status.found;
-          found += r.status.found;
-          lost += a.status.found && !r.status.found;
-          if (r.status.found) {
-            EXPECT_EQ(both.allocations, 0);
-          }
-          if (r.status.found && !a.status.found) worst_gained_m = std::max(worst_gained_m, std::abs(r.nearest_v.x() - near_m));
+          scan.add(run_with_and_without(render_scene(sb), old), near_m);
         }
     }
-  std::printf("found %d of %d (without the rule %d), lost %d, gained within %.2f m; the street alone found in %d of 14 lights\n", found,
-              cases, found_old, lost, worst_gained_m, false_alarms);
-  EXPECT_EQ(lost, 0);
-  EXPECT_GT(found, found_old) << "no case shows what the rule is for";
-  EXPECT_LE(worst_gained_m, 0.2);
+  std::printf("found %d of %d (without the rule %d), lost %d, gained within %.2f m; the street alone found in %d of 14 lights\n",
+              scan.found, scan.cases, scan.found_old, scan.lost, scan.worst_gained_m, false_alarms);
+  EXPECT_EQ(scan.lost, 0);
+  EXPECT_GT(scan.found, scan.found_old) << "no case shows what the rule is for";
+  EXPECT_LE(scan.worst_gained_m, 0.2);
 }
 
 // A brown box before the red curb: brown's hue range (24 +- 25 deg) holds the red curb's hue, and where

@@ -49,19 +49,35 @@ TEST(ExposureController, ALightChangeInTheMiddleOfTheSearchDoesNotStrandIt) {
   }
 }
 
+// Runs `ctl` from `start_ms` with the camera's 2-frame delay (a frame shows the exposure asked for two
+// frames before) on the windows window(frame, exposure_ms) gives; frames until settled, -1 if it gave up
+// or never settled in 30; y_end: the last frame's intensity.
+template <class WindowAt>
+int frames_to_settle_with_delay(ExposureController& ctl, float start_ms, WindowAt window, double& y_end) {
+  constexpr int kDelay = 2;
+  ctl.start(start_ms);
+  float pipe[kDelay + 1] = {start_ms, start_ms, start_ms};
+  for (int frame = 0; frame < 30; ++frame) {
+    const double e = pipe[0];
+    const WindowIntensity w = window(frame, e);
+    y_end = w.mean_y;
+    const ExposureController::Step s = ctl.update(static_cast<float>(e), w);
+    if (s.state == ExposureController::State::settled) return frame + 1;
+    if (s.state == ExposureController::State::gave_up) return -1;
+    for (int k = 0; k < kDelay; ++k) pipe[k] = pipe[k + 1];
+    if (s.state == ExposureController::State::adjusting) pipe[kDelay] = s.request_ms;
+  }
+  return -1;
+}
+
 // A window whose bright part (a fifth of it: sky, a sunlit rim) clips long before the mean reaches the
 // target, with the camera's 2-frame delay. From a dark start the proportional guess lands short (the
 // clipped part stops growing) and takes more steps; the frame's histogram foresees the clipping.
 // Frames until settled; with_histogram false hands the controller only the mean (as before).
 int frames_with_a_clipping_part(bool with_histogram, double& y_end) {
   constexpr double kDark = 1.944, kBright = 8 * kDark, kBrightShare = 0.2;  // luma per ms of exposure
-  constexpr int kDelay = 2;
   ExposureController ctl(0.05f, 100.0f, 100.0, 8.0);
-  const float start = 3.0f;
-  ctl.start(start);
-  float pipe[kDelay + 1] = {start, start, start};
-  for (int frame = 0; frame < 30; ++frame) {
-    const double e = pipe[0];
+  return frames_to_settle_with_delay(ctl, 3.0f, [&](int, double e) {
     const double yd = std::min(255.0, kDark * e), yb = std::min(255.0, kBright * e);
     WindowIntensity w;
     w.mean_y = (1 - kBrightShare) * yd + kBrightShare * yb;
@@ -71,14 +87,8 @@ int frames_with_a_clipping_part(bool with_histogram, double& y_end) {
       w.hist[static_cast<std::size_t>(std::min(127.0, yd / 2))] += 800;
       w.hist[static_cast<std::size_t>(std::min(127.0, yb / 2))] += 200;
     }
-    y_end = w.mean_y;
-    const ExposureController::Step s = ctl.update(static_cast<float>(e), w);
-    if (s.state == ExposureController::State::settled) return frame + 1;
-    if (s.state == ExposureController::State::gave_up) return -1;
-    for (int k = 0; k < kDelay; ++k) pipe[k] = pipe[k + 1];
-    if (s.state == ExposureController::State::adjusting) pipe[kDelay] = s.request_ms;
-  }
-  return -1;
+    return w;
+  }, y_end);
 }
 
 TEST(ExposureController, WhatClipsOnTheWayIsForeseenFromTheHistogram) {
@@ -91,7 +101,6 @@ TEST(ExposureController, WhatClipsOnTheWayIsForeseenFromTheHistogram) {
   EXPECT_GT(without, with) << "the proportional guess alone was as quick: the case shows nothing";
 }
 
-
 // Stress variant 1008 while avoiding a box: the lower end was measured turning past shade (30.9 ms gave
 // 95.7 for a learned 104); then, standing in the sun, 36 ms gave 144 with over a fifth of it clipped. A
 // clipped upper end is no interpolation partner, so each step went 0.9 of the way back toward the stale
@@ -103,13 +112,8 @@ TEST(ExposureController, WhatClipsOnTheWayIsForeseenFromTheHistogram) {
 // (the figures are the test's own, not the variant's).
 int frames_after_the_sun_came_out(double& y_end) {
   constexpr double kGround0 = 88.0 / 30.9, kGround = 2.5, kBright = 10.0, kBrightShare = 0.4;
-  constexpr int kDelay = 2;
   ExposureController ctl(0.05f, 100.0f, 105.0, 8.0);
-  const float start = 30.9f;
-  ctl.start(start);
-  float pipe[kDelay + 1] = {start, start, start};
-  for (int frame = 0; frame < 30; ++frame) {
-    const double e = pipe[0];
+  return frames_to_settle_with_delay(ctl, 30.9f, [&](int frame, double e) {
     WindowIntensity w;
     if (frame == 0) {
       w.mean_y = kGround0 * e;  // in the shade: uniform, nothing clips
@@ -118,14 +122,8 @@ int frames_after_the_sun_came_out(double& y_end) {
       w.mean_y = (1 - kBrightShare) * yg + kBrightShare * yb;
       w.saturated_frac = (yb >= 250 ? kBrightShare : 0.0) + (yg >= 250 ? 1 - kBrightShare : 0.0);
     }
-    y_end = w.mean_y;
-    const ExposureController::Step s = ctl.update(static_cast<float>(e), w);
-    if (s.state == ExposureController::State::settled) return frame + 1;
-    if (s.state == ExposureController::State::gave_up) return -1;
-    for (int k = 0; k < kDelay; ++k) pipe[k] = pipe[k + 1];
-    if (s.state == ExposureController::State::adjusting) pipe[kDelay] = s.request_ms;
-  }
-  return -1;
+    return w;
+  }, y_end);
 }
 
 TEST(ExposureController, AClippedWindowBrighterThanTheLowerEndAllowsDropsThatEnd) {
