@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 
 #include "binary_ops.hpp"
 #include "color_kernels.hpp"
@@ -70,6 +71,17 @@ void GroundMatchLut::build(const GroundMatchTable& t, const VehicleRayTable& ray
     e.b_offset = br * kWinMaxWidth + bc;
     b_off_[k] = e.b_offset;
     flags_[k] = static_cast<std::uint8_t>(kMatched | (e.top_edge ? kTopEdge : 0));
+  }
+  static_assert(kWinMaxWidth <= std::numeric_limits<std::int16_t>::max(), "a span's columns fit its int16");
+  for (int r = 0; r < kWinMaxHeight; ++r) {
+    Span s;
+    const std::uint8_t* f = flags_row(r);
+    for (int c = 0; c < kWinMaxWidth; ++c)
+      if (f[c] & kMatched) {
+        if (s.c0 == s.c1) s.c0 = static_cast<std::int16_t>(c);
+        s.c1 = static_cast<std::int16_t>(c + 1);
+      }
+    matched_span_[static_cast<std::size_t>(r)] = s;
   }
   build_parallax(rays);
   build_edge_cells(rays);
@@ -246,14 +258,20 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
       for (int c = 0; c < ww; ++c) m[c] = 0;
       continue;
     }
-    const std::size_t o = static_cast<std::size_t>(r - 1) * stride;
+    // Only from the row's first matched pixel to its last (the rest would be masked to 0 anyway), never
+    // the row's first or last pixel (their 3x3 range reaches outside the window).
+    const GroundMatchLut::Span& sp = lut.matched_span(r);
+    const int c0 = std::max<int>(sp.c0, 1), c1 = std::max(c0, std::min<int>(sp.c1, ww - 1));
+    std::fill(m, m + c0, std::uint8_t{0});
+    std::fill(m + c1, m + ww, std::uint8_t{0});
+    const std::size_t o = static_cast<std::size_t>(r - 1) * stride + static_cast<std::size_t>(c0);
     std::array<std::uint8_t, kWinMaxWidth> a_lo, a_hi;
-    col3_range(buf.row_min.data() + o, buf.row_max.data() + o, stride, a_lo.data(), a_hi.data(), ww);
+    col3_range(buf.row_min.data() + o, buf.row_max.data() + o, stride, a_lo.data(), a_hi.data(), c1 - c0);
     // Sampling-insensitive difference (in the manner of Birchfield and Tomasi): the ranges of A's 3x3
     // and of B's 4x4 around the match must not overlap. A thin shadow or seam that B's coarser pixels
     // blur keeps overlapping ranges; an obstacle against the ground does not.
-    stereo_row(a_lo.data(), a_hi.data(), lut.b_offset_row(r), lut.flags_row(r), reinterpret_cast<const std::uint16_t*>(buf.gx.data()), thr_of.data(), m, ww);
-    m[0] = m[ww - 1] = 0;
+    stereo_row(a_lo.data(), a_hi.data(), lut.b_offset_row(r) + c0, lut.flags_row(r) + c0,
+               reinterpret_cast<const std::uint16_t*>(buf.gx.data()), thr_of.data(), m + c0, c1 - c0);
   }
   // No opening before the labelling: a box's top edge, the only place where the two mirrors see its
   // uniform face differently, is a thin band that a 3x3 opening erases (session 16,

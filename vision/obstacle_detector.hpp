@@ -66,6 +66,9 @@ class GroundMatchLut {
   struct Span { std::int16_t c0 = 0, c1 = 0; };
   static constexpr int kPlaneSpans = 4;
   const std::array<Span, kPlaneSpans>& plane_spans(int r) const { return plane_spans_[static_cast<std::size_t>(r)]; }
+  // Per window row, the columns [c0, c1) from its first kMatched pixel to its last (c0 == c1: none): the
+  // stereo difference's pass visits only these (about half the window's pixels have no match).
+  const Span& matched_span(int r) const { return matched_span_[static_cast<std::size_t>(r)]; }
   // The vertical-edge cue's geometry (obstacle_edges.cpp): each window pixel's cell of 0.5 x 0.5 deg in
   // bearing and elevation of Mirror A's ray, as (elevation cell << 8) | bearing cell counted from
   // edge_bearing0() (kNoCell: not Mirror A, not down, or outside the 256 bearing cells); per bearing cell
@@ -91,6 +94,7 @@ class GroundMatchLut {
   std::array<std::int32_t, kWinMaxPixels> b_off_{};
   std::array<Parallax, kWinMaxPixels> par_{};
   std::array<std::array<Span, kPlaneSpans>, kWinMaxHeight> plane_spans_{};
+  std::array<Span, kWinMaxHeight> matched_span_{};
   std::array<std::uint16_t, kWinMaxPixels> edge_cell_{};
   std::array<std::int16_t, kEdgeCells> edge_top_{}, edge_bot_{};
   std::array<std::uint16_t, kEdgeCells * kEdgeCells> edge_samples_{};
