@@ -163,6 +163,10 @@ struct ObstacleParams {
   // face filling the window, not a shadow; obstacle_standing.cpp, ground_chroma).
   double dark_lit_share = 0.25, dark_lit_ratio = 0.2;
   double chroma_cut = 0.2;         // neighbours whose chroma differs by more are cut apart (0: no cut)
+  // ... and a pixel darker than the dark_ratio bound beside a lit one (at or above it) this many times as
+  // bright, whatever their chroma (0: not by brightness): a near-black pixel's chroma is its noise (a
+  // black bin's (10, 12, 10) is as green as the grass behind it, seed 11 frame 22).
+  double chroma_cut_dark_ratio = 2.0;
   int standing_min_area = 200;     // pixels of the region after opening
   double standing_side_tol_deg = 0.8;  // a side's bearing at the top of the view against its widest
   double standing_min_width_deg = 1.5;

@@ -264,10 +264,20 @@ int standing_regions(const RgbView& img, const VehicleRayTable& rays, const Grou
   if (!g.ok) return 0;
   const auto q15 = [](double x) { return static_cast<std::int16_t>(std::lround(std::clamp(x, -1.0, 1.0) * 32767)); };
   const int dark_sum = static_cast<int>(std::lround(std::clamp(p.dark_ratio * g.sum_mode, 0.0, 765.0)));
-  for (int r = 0; r < wh; ++r)
-    chroma_row(img.at(w.col0, w.row0 + r), lut.flags_row(r), buf.mask.data() + static_cast<std::size_t>(r) * stride, ww, q15(g.u), q15(g.v),
-               q15(p.chroma_tol), static_cast<std::int16_t>(32 * std::min(p.chroma_min_sum, 765)),
-               static_cast<std::int16_t>(32 * dark_sum));
+  // Candidates are matched pixels only: each row's from its first matched pixel to its last.
+  const auto span_of = [&](int r, int& c0, int& c1) {
+    const GroundMatchLut::Span& sp = lut.matched_span(r);
+    c0 = std::min<int>(sp.c0, ww), c1 = std::max(c0, std::min<int>(sp.c1, ww));
+  };
+  for (int r = 0; r < wh; ++r) {
+    int c0 = 0, c1 = 0;
+    span_of(r, c0, c1);
+    std::uint8_t* m = buf.mask.data() + static_cast<std::size_t>(r) * stride;
+    std::fill(m, m + c0, std::uint8_t{0});
+    std::fill(m + c1, m + ww, std::uint8_t{0});
+    chroma_row(img.at(w.col0 + c0, w.row0 + r), lut.flags_row(r) + c0, m + c0, c1 - c0, q15(g.u), q15(g.v), q15(p.chroma_tol),
+               static_cast<std::int16_t>(32 * std::min(p.chroma_min_sum, 765)), static_cast<std::int16_t>(32 * dark_sum));
+  }
   open3x3(buf.mask, buf.tmp1, buf.tmp2, ww, wh, stride);
   // Things of different colours that touch in the image (a bin against the red curb in the corridor's
   // far wedge) are separate regions: a candidate pixel whose chroma differs by more than chroma_cut
@@ -275,12 +285,15 @@ int standing_regions(const RgbView& img, const VehicleRayTable& rays, const Grou
   // the 8-connected labelling does not cross. In integers: |(R-G)_p s_q - (R-G)_q s_p| + ... > cut s_p s_q.
   if (p.chroma_cut > 0) {
     const std::int64_t cut_q = std::lround(p.chroma_cut * 1024);
+    const int dark_ratio_x8 = static_cast<int>(std::lround(p.chroma_cut_dark_ratio * 8));
     for (int r = wh - 1; r >= 0; --r) {  // bottom-up so that the rows above still hold their candidates
       const std::uint8_t* q = img.at(w.col0, w.row0 + r);
       const std::uint8_t* qu = r > 0 ? img.at(w.col0, w.row0 + r - 1) : nullptr;
       std::uint8_t* m = buf.mask.data() + static_cast<std::size_t>(r) * stride;
       const std::uint8_t* mu = r > 0 ? m - stride : nullptr;
-      for (int c = ww - 1; c >= 0; --c) {
+      int c0 = 0, c1 = 0;
+      span_of(r, c0, c1);  // the opening keeps the candidates inside it
+      for (int c = c1 - 1; c >= c0; --c) {
         if (!m[c]) continue;
         const int R = q[3 * c], G = q[3 * c + 1], B = q[3 * c + 2], sp = R + G + B;
         const auto differs = [&](const std::uint8_t* n) {
@@ -290,7 +303,13 @@ int standing_regions(const RgbView& img, const VehicleRayTable& rays, const Grou
           // the cut twice as wide.
           const bool noise_p = sp < p.chroma_min_sum, noise_n = sn < p.chroma_min_sum;
           if (noise_p || noise_n) return (noise_p ? sn : sp) >= dark_sum;
-          const std::int64_t scale = sp < dark_sum || sn < dark_sum ? 2 : 1;
+          std::int64_t scale = 1;
+          if (sp < dark_sum || sn < dark_sum) {
+            // A dark pixel beside a lit one far brighter: its chroma is too noisy to join them by.
+            const int hi = std::max(sp, sn);
+            if (dark_ratio_x8 > 0 && hi >= dark_sum && 8 * hi >= dark_ratio_x8 * std::min(sp, sn)) return true;
+            scale = 2;
+          }
           const std::int64_t d = std::abs(static_cast<std::int64_t>(R - G) * sn - static_cast<std::int64_t>(n[0] - n[1]) * sp) +
                                  std::abs(static_cast<std::int64_t>(B - G) * sn - static_cast<std::int64_t>(n[2] - n[1]) * sp);
           return d * 1024 > scale * cut_q * sp * sn;

@@ -219,6 +219,33 @@ TEST_F(ObstacleStanding, ABoxAgainstAStripeOfAnotherColourIsCutFromIt) {
   EXPECT_EQ(merged.standing_area, 0);
 }
 
+TEST_F(ObstacleStanding, ABlackBoxBesideGrassIsCutFromItByBrightness) {
+  // A black box 1.3 m ahead, 0.15 m right to 0.25 m left, beside grass-green ground on its right out to
+  // beyond the corridor's side (seed 11 frame 22 of `eval perception --only obstacle`: a black bin against
+  // the grass at the sidewalk's edge, placed 0.51 m off). The box's near-black pixels (R+G+B 30-55) have a
+  // chroma that is only noise, some of it as green as the grass; joined by it, the region ran to the
+  // corridor's side. A dark pixel beside a lit one twice as bright is cut from it. With the sun at 225 deg
+  // (behind the dog on its right) the box and the grass touch; with it at 90-135 deg the box's shadow on
+  // the grass, as dark as the box, still joins them (the box's right side is then reported at the
+  // corridor's side; its nearest point stays right): not handled.
+  sim::Scene s = street();
+  s.light.sun_azimuth_deg = 225;
+  s.boxes.push_back(test::box_ahead({0, 0, 0}, 1.3, 0.4, 0.4, 0.75, {0.08f, 0.08f, 0.09f}, 0.05));
+  s.markings.push_back({{1.3, -0.5}, {6.0, -0.5}, 0.7, {0.28f, 0.36f, 0.14f}});
+  const vision::RgbView img = render_scene(s);
+  vision::ObstacleParams without;
+  without.chroma_cut_dark_ratio = 0;
+  const WithAndWithout r = run_with_and_without(img, without);
+  std::printf("without: right side at %.2f m; with: %.2f m\n", r.without.right_v.y(), r.with.right_v.y());
+  ASSERT_TRUE(r.without.status.found);
+  EXPECT_LT(r.without.right_v.y(), -0.5);  // the grass's edge at the corridor's side
+  ASSERT_TRUE(r.with.status.found) << vision::to_string(r.with.status.reason);
+  EXPECT_NEAR(r.with.nearest_v.x(), 1.3, 0.1);
+  EXPECT_NEAR(r.with.right_v.y(), -0.15, 0.1);
+  EXPECT_NEAR(r.with.left_v.y(), 0.25, 0.1);
+  EXPECT_EQ(r.allocations, 0);
+}
+
 // The parallax cue (obstacle_parallax.hpp) on the same rendered street: a box 10-12 cm tall shifts its top
 // edge by a few of Mirror A's pixels between the mirrors, too thin a band for the stereo difference's
 // range test; a flat mat of the same colour and footprint does not; nor does the curb where the corridor
