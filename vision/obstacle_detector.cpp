@@ -260,8 +260,8 @@ ObstacleResult detect_obstacle(const RgbView& img, const VehicleRayTable& rays, 
     }
     // Only from the row's first matched pixel to its last (the rest would be masked to 0 anyway), never
     // the row's first or last pixel (their 3x3 range reaches outside the window).
-    const GroundMatchLut::Span& sp = lut.matched_span(r);
-    const int c0 = std::max<int>(sp.c0, 1), c1 = std::max(c0, std::min<int>(sp.c1, ww - 1));
+    const GroundMatchLut::Span sp = lut.matched_span(r, 1, ww - 1);
+    const int c0 = sp.c0, c1 = sp.c1;
     std::fill(m, m + c0, std::uint8_t{0});
     std::fill(m + c1, m + ww, std::uint8_t{0});
     const std::size_t o = static_cast<std::size_t>(r - 1) * stride + static_cast<std::size_t>(c0);

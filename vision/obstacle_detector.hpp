@@ -10,7 +10,9 @@
 // it is learned into the map by the trainer (thesis §3.6.2) and avoided from there.
 #pragma once
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
+#include <cassert>
 #include <cstdint>
 
 #include "color_kernels.hpp"
@@ -69,6 +71,14 @@ class GroundMatchLut {
   // Per window row, the columns [c0, c1) from its first kMatched pixel to its last (c0 == c1: none): the
   // stereo difference's pass visits only these (about half the window's pixels have no match).
   const Span& matched_span(int r) const { return matched_span_[static_cast<std::size_t>(r)]; }
+  // The same clipped to [lo, hi) (lo <= c0 <= c1 <= hi): a pass that must not touch the window's first or
+  // last column (a 3x3 reaching outside) asks for [1, width - 1).
+  Span matched_span(int r, int lo, int hi) const {
+    assert(lo <= hi);
+    const Span& s = matched_span(r);
+    const int c0 = std::clamp<int>(s.c0, lo, hi);
+    return {static_cast<std::int16_t>(c0), static_cast<std::int16_t>(std::clamp<int>(s.c1, c0, hi))};
+  }
   // The vertical-edge cue's geometry (obstacle_edges.cpp): each window pixel's cell of 0.5 x 0.5 deg in
   // bearing and elevation of Mirror A's ray, as (elevation cell << 8) | bearing cell counted from
   // edge_bearing0() (kNoCell: not Mirror A, not down, or outside the 256 bearing cells); per bearing cell

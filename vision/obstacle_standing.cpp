@@ -265,13 +265,9 @@ int standing_regions(const RgbView& img, const VehicleRayTable& rays, const Grou
   const auto q15 = [](double x) { return static_cast<std::int16_t>(std::lround(std::clamp(x, -1.0, 1.0) * 32767)); };
   const int dark_sum = static_cast<int>(std::lround(std::clamp(p.dark_ratio * g.sum_mode, 0.0, 765.0)));
   // Candidates are matched pixels only: each row's from its first matched pixel to its last.
-  const auto span_of = [&](int r, int& c0, int& c1) {
-    const GroundMatchLut::Span& sp = lut.matched_span(r);
-    c0 = std::min<int>(sp.c0, ww), c1 = std::max(c0, std::min<int>(sp.c1, ww));
-  };
   for (int r = 0; r < wh; ++r) {
-    int c0 = 0, c1 = 0;
-    span_of(r, c0, c1);
+    const GroundMatchLut::Span sp = lut.matched_span(r, 0, ww);
+    const int c0 = sp.c0, c1 = sp.c1;
     std::uint8_t* m = buf.mask.data() + static_cast<std::size_t>(r) * stride;
     std::fill(m, m + c0, std::uint8_t{0});
     std::fill(m + c1, m + ww, std::uint8_t{0});
@@ -284,36 +280,17 @@ int standing_regions(const RgbView& img, const VehicleRayTable& rays, const Grou
   // from a candidate neighbour already passed (left, up-left, up, up-right) is cleared, a 1-px cut that
   // the 8-connected labelling does not cross. In integers: |(R-G)_p s_q - (R-G)_q s_p| + ... > cut s_p s_q.
   if (p.chroma_cut > 0) {
-    const std::int64_t cut_q = std::lround(p.chroma_cut * 1024);
-    const int dark_ratio_x8 = static_cast<int>(std::lround(p.chroma_cut_dark_ratio * 8));
+    const ColourCut cc{p.chroma_min_sum, dark_sum, static_cast<int>(std::lround(p.chroma_cut_dark_ratio * 8)), std::lround(p.chroma_cut * 1024)};
     for (int r = wh - 1; r >= 0; --r) {  // bottom-up so that the rows above still hold their candidates
       const std::uint8_t* q = img.at(w.col0, w.row0 + r);
       const std::uint8_t* qu = r > 0 ? img.at(w.col0, w.row0 + r - 1) : nullptr;
       std::uint8_t* m = buf.mask.data() + static_cast<std::size_t>(r) * stride;
       const std::uint8_t* mu = r > 0 ? m - stride : nullptr;
-      int c0 = 0, c1 = 0;
-      span_of(r, c0, c1);  // the opening keeps the candidates inside it
-      for (int c = c1 - 1; c >= c0; --c) {
+      const GroundMatchLut::Span sp = lut.matched_span(r, 0, ww);  // the opening keeps the candidates inside it
+      for (int c = sp.c1 - 1; c >= sp.c0; --c) {
         if (!m[c]) continue;
-        const int R = q[3 * c], G = q[3 * c + 1], B = q[3 * c + 2], sp = R + G + B;
-        const auto differs = [&](const std::uint8_t* n) {
-          const int sn = n[0] + n[1] + n[2];
-          // A pixel too dark for any chroma (a black face in shade) joins a dark neighbour, not a lit one;
-          // between dark ones (a black face in the sun, a red curb's shaded face) the chroma is noisier and
-          // the cut twice as wide.
-          const bool noise_p = sp < p.chroma_min_sum, noise_n = sn < p.chroma_min_sum;
-          if (noise_p || noise_n) return (noise_p ? sn : sp) >= dark_sum;
-          std::int64_t scale = 1;
-          if (sp < dark_sum || sn < dark_sum) {
-            // A dark pixel beside a lit one far brighter: its chroma is too noisy to join them by.
-            const int hi = std::max(sp, sn);
-            if (dark_ratio_x8 > 0 && hi >= dark_sum && 8 * hi >= dark_ratio_x8 * std::min(sp, sn)) return true;
-            scale = 2;
-          }
-          const std::int64_t d = std::abs(static_cast<std::int64_t>(R - G) * sn - static_cast<std::int64_t>(n[0] - n[1]) * sp) +
-                                 std::abs(static_cast<std::int64_t>(B - G) * sn - static_cast<std::int64_t>(n[2] - n[1]) * sp);
-          return d * 1024 > scale * cut_q * sp * sn;
-        };
+        const int R = q[3 * c], G = q[3 * c + 1], B = q[3 * c + 2], sum = R + G + B;
+        const auto differs = [&](const std::uint8_t* n) { return cc.differs(R, G, B, sum, n); };
         bool cut = c > 0 && m[c - 1] && differs(q + 3 * (c - 1));
         if (!cut && mu) {
           for (int dc = -1; dc <= 1 && !cut; ++dc)

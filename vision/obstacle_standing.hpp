@@ -7,6 +7,8 @@
 // focus at every height; a flat thing's side at a lateral offset turns with distance.
 #pragma once
 #include <algorithm>
+#include <cstdint>
+#include <cstdlib>
 
 #include "obstacle_detector.hpp"
 
@@ -19,6 +21,38 @@ struct Box {
   void add(const Box& b) {
     if (b.c1 >= 0) add(b.c0, b.r0), add(b.c1, b.r1);
   }
+};
+
+// The colour cut between neighbouring candidate pixels (obstacle_standing.cpp clears one of a pair it
+// cuts, so that labelling keeps the two things apart). In integers from ObstacleParams and the ground:
+// for sums s = R+G+B of 0..765 and chroma (R-G, B-G)/s.
+struct ColourCut {
+  int min_sum = 0;         // below it a pixel has no chroma to speak of (p.chroma_min_sum)
+  int dark_sum = 0;        // below it a pixel is dark (p.dark_ratio times the lit ground's sum)
+  int dark_ratio_x8 = 0;   // a dark pixel is cut from a lit one at least this many eighths as bright (0: never)
+  std::int64_t cut_q = 0;  // chroma difference (L1 of the two components) cutting two lit pixels, in 1/1024
+
+  // Pixel p = (R, G, B) with sum sp against its neighbour n (an RGB triple).
+  bool differs(int R, int G, int B, int sp, const std::uint8_t* n) const {
+    const int sn = n[0] + n[1] + n[2];
+    // A pixel too dark for any chroma (a black face in shade) joins a dark neighbour, not a lit one;
+    // between dark ones (a black face in the sun, a red curb's shaded face) the chroma is noisier and
+    // the cut twice as wide.
+    const bool noise_p = sp < min_sum, noise_n = sn < min_sum;
+    if (noise_p || noise_n) return (noise_p ? sn : sp) >= dark_sum;
+    std::int64_t scale = 1;
+    if (sp < dark_sum || sn < dark_sum) {
+      // A dark pixel beside a lit one far brighter: its chroma is too noisy to join them by (a black bin's
+      // noise as green as the grass beside it).
+      const int hi = std::max(sp, sn);
+      if (dark_ratio_x8 > 0 && hi >= dark_sum && 8 * hi >= dark_ratio_x8 * std::min(sp, sn)) return true;
+      scale = 2;
+    }
+    const std::int64_t d = std::abs(static_cast<std::int64_t>(R - G) * sn - static_cast<std::int64_t>(n[0] - n[1]) * sp) +
+                           std::abs(static_cast<std::int64_t>(B - G) * sn - static_cast<std::int64_t>(n[2] - n[1]) * sp);
+    return d * 1024 > scale * cut_q * sp * sn;
+  }
+  bool differs(const std::uint8_t* p, const std::uint8_t* n) const { return differs(p[0], p[1], p[2], p[0] + p[1] + p[2], n); }
 };
 
 // The standing-outline cue: regions of a colour other than the ground's or far darker (opened, labelled into
