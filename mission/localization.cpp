@@ -61,9 +61,9 @@ Vec2 to_vehicle(const Pose2& v, const Vec2& p) {
   return {c * dx + s * dy, -s * dx + c * dy};
 }
 
-Vec2 to_parent(const Pose2& v, const Vec2& q) {
-  const double c = std::cos(v.heading_rad), s = std::sin(v.heading_rad);
-  return {v.x_m + c * q.x - s * q.y, v.y_m + s * q.x + c * q.y};
+Vec2 to_parent(const Pose2& vehicle, const Vec2& v) {
+  const double c = std::cos(vehicle.heading_rad), s = std::sin(vehicle.heading_rad);
+  return {vehicle.x_m + c * v.x - s * v.y, vehicle.y_m + s * v.x + c * v.y};
 }
 
 Vec2 NearEcho::arc(double frac) const {

@@ -28,8 +28,8 @@ bool project(const PanoCalibration& cal, Mirror m, const Eigen::Vector3d& p_v, d
 }
 }  // namespace
 
-PixelWindow clip_window(const PixelWindow& in, int w, int h) {
-  PixelWindow o = in;
+PixelWindow clip_window(const PixelWindow& w, int width_px, int height_px) {
+  PixelWindow o = w;
   // Keep the centre, shrink to the buffer capacity, then to the image.
   if (o.width() > kWinMaxWidth) {
     const int mid = (o.col0 + o.col1) / 2;
@@ -41,10 +41,10 @@ PixelWindow clip_window(const PixelWindow& in, int w, int h) {
     o.row0 = mid - kWinMaxHeight / 2;
     o.row1 = o.row0 + kWinMaxHeight;
   }
-  o.col0 = std::clamp(o.col0, 0, w);
-  o.col1 = std::clamp(o.col1, 0, w);
-  o.row0 = std::clamp(o.row0, 0, h);
-  o.row1 = std::clamp(o.row1, 0, h);
+  o.col0 = std::clamp(o.col0, 0, width_px);
+  o.col1 = std::clamp(o.col1, 0, width_px);
+  o.row0 = std::clamp(o.row0, 0, height_px);
+  o.row1 = std::clamp(o.row1, 0, height_px);
   if (o.col1 <= o.col0 || o.row1 <= o.row0) return {};
   return o;
 }
