@@ -1,6 +1,7 @@
 // Node names and route validation.
 #include "path_map.hpp"
 
+#include <cmath>
 #include <cstring>
 
 namespace gd::mission {
@@ -50,9 +51,17 @@ std::string validate(const Route& r) {
   if (r.nodes[0].type != NodeType::terminal) return "the first node is not the start (type 0)";
   if (r.nodes.back().type != NodeType::terminal) return "the last node is not the terminal (type 0)";
   if (!(r.dist1_m > 0 && r.dist2_m > r.dist1_m)) return "the curb band [Dist1, Dist2] is empty";
+  // What a sidewalk allows (a file another tool wrote, or a hand edit under a recomputed checksum, can
+  // hold any number): distances across it, and every node within kMaxRouteExtent_m of the start.
+  if (!(r.dist2_m <= kMaxAcross_m) || !(r.free_m >= 0 && r.free_m <= kMaxAcross_m)) return "the curb band or the free space is wider than a sidewalk";
   bool have_pose = false;
   for (std::size_t i = 0; i < r.nodes.size(); ++i) {
     const Node& n = r.nodes[i];
+    if (!(std::abs(n.pose.x_m) <= kMaxRouteExtent_m && std::abs(n.pose.y_m) <= kMaxRouteExtent_m && std::abs(n.pose.heading_rad) <= kMaxHeading_rad))
+      return node_msg(i, n.type, "lies out of any route's reach (position or heading)");
+    if (!(n.radius_m >= 0 && n.radius_m <= kMaxAcross_m) || !(std::abs(n.curb_distance_m) <= kMaxAcross_m) ||
+        !(std::abs(n.curb_heading_rad) <= kMaxHeading_rad))
+      return node_msg(i, n.type, "has a radius or curb reading out of range");
     const bool vehicle = static_cast<int>(n.type) <= 4;
     if (vehicle) have_pose = true;
     if (!vehicle && !have_pose) return node_msg(i, n.type, "comes before any vehicle pose");

@@ -69,8 +69,13 @@ struct Route {
   bool set_name(const std::string& n);     // false if too long or not [A-Za-z0-9_-]
 };
 
-// A route that a repeat can run: starts and ends with a terminal node, and every landmark or obstacle node
-// follows the vehicle-pose node it was learned from. Returns "" or the reason.
+// Bounds of what validate accepts: a route spans at most 100 km from its start; distances across the
+// sidewalk (the band, the free space, a node's radius or curb distance) are at most 20 m; angles are
+// at most 1000 rad (a heading that wound round many turns, never a number from nowhere).
+constexpr double kMaxRouteExtent_m = 1e5, kMaxAcross_m = 20, kMaxHeading_rad = 1000;
+// A route that a repeat can run: starts and ends with a terminal node, every landmark or obstacle node
+// follows the vehicle-pose node it was learned from, and its numbers are within the bounds above.
+// Returns "" or the reason.
 std::string validate(const Route& r);
 
 }  // namespace gd::mission

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -11,30 +12,16 @@
 #include <stdexcept>
 
 #include "vision/atomic_file.hpp"
+#include "vision/json_fields.hpp"
 
 namespace gd::mission {
 namespace {
 using json = nlohmann::json;
 
-const json& field(const json& j, const char* key, json::value_t type) {
-  if (!j.contains(key)) {
-    std::string m = "missing '";
-    m += key;
-    m += "'";
-    throw std::runtime_error(m);
-  }
-  const json& v = j[key];
-  const bool ok = type == json::value_t::number_float ? v.is_number() : v.type() == type || (type == json::value_t::number_integer && v.is_number_integer());
-  if (!ok) {
-    std::string m = "'";
-    m += key;
-    m += "' has the wrong type";
-    throw std::runtime_error(m);
-  }
-  return v;
-}
-double num(const json& j, const char* key) { return field(j, key, json::value_t::number_float).get<double>(); }
-float numf(const json& j, const char* key) { return static_cast<float>(num(j, key)); }
+using vision::json_fields::field;
+using vision::json_fields::number;
+using vision::json_fields::number_f;
+using vision::json_fields::to_float;
 
 json params_json(const TaskParams& p) {
   return {{"env_intensity", p.env_intensity}, {"thr_y", p.thr_y}, {"exposure_ms", p.exposure_ms},
@@ -51,26 +38,26 @@ void pair(const json& j, const char* key, float& a, float& b) {
     m += "' is not a pair of numbers";
     throw std::runtime_error(m);
   }
-  a = v[0].get<float>();
-  b = v[1].get<float>();
+  a = to_float(v[0], key);
+  b = to_float(v[1], key);
 }
 TaskParams read_params(const json& j) {
   TaskParams p;
-  p.env_intensity = numf(j, "env_intensity");
-  p.thr_y = numf(j, "thr_y");
-  p.exposure_ms = numf(j, "exposure_ms");
+  p.env_intensity = number_f(j, "env_intensity");
+  p.thr_y = number_f(j, "thr_y");
+  p.exposure_ms = number_f(j, "exposure_ms");
   const json& c = field(j, "colour", json::value_t::object);
-  p.colour.h_min_deg = numf(c, "h_min_deg");
-  p.colour.h_max_deg = numf(c, "h_max_deg");
-  p.colour.s_min = numf(c, "s_min");
-  p.colour.s_max = numf(c, "s_max");
+  p.colour.h_min_deg = number_f(c, "h_min_deg");
+  p.colour.h_max_deg = number_f(c, "h_max_deg");
+  p.colour.s_min = number_f(c, "s_min");
+  p.colour.s_max = number_f(c, "s_max");
   p.colour.any_hue = field(c, "any_hue", json::value_t::boolean).get<bool>();
-  p.colour.s0 = numf(c, "s0");
-  p.colour.s1 = numf(c, "s1");
+  p.colour.s0 = number_f(c, "s0");
+  p.colour.s1 = number_f(c, "s1");
   pair(j, "omega_deg", p.omega_min_deg, p.omega_max_deg);
   pair(j, "eta", p.eta_min, p.eta_max);
   pair(j, "height_m", p.height_min_m, p.height_max_m);
-  p.diameter_m = numf(j, "diameter_m");
+  p.diameter_m = number_f(j, "diameter_m");
   pair(j, "curb_intensity_ratio", p.curb_intensity_ratio_min, p.curb_intensity_ratio_max);
   return p;
 }
@@ -117,20 +104,21 @@ RouteStatus load_route(const std::string& path, Route& out) {
   try {
     if (!j.is_object() || !j.contains("format") || !j["format"].is_string() || j["format"] != kRouteFormat)
       return {false, path + ": not a guidedog route file"};
-    const int version = static_cast<int>(num(j, "version"));
+    // Compared as the double it is (a cast of 1e300 to int is undefined); named as the file writes it.
+    const double version = number(j, "version");
     if (version > kRouteFileVersion)
-      return {false, path + ": route version " + std::to_string(version) + " is newer than this firmware reads (" + std::to_string(kRouteFileVersion) + ")"};
-    if (version < 1) return {false, path + ": bad route version " + std::to_string(version)};
+      return {false, path + ": route version " + j["version"].dump() + " is newer than this firmware reads (" + std::to_string(kRouteFileVersion) + ")"};
+    if (!(version >= 1) || version != std::floor(version)) return {false, path + ": bad route version " + j["version"].dump()};
     const std::string sum = field(j, "checksum", json::value_t::string).get<std::string>();
     json body = j;
     body.erase("checksum");
     if (vision::fnv1a64_checksum(body.dump()) != sum) return {false, path + ": checksum mismatch: the file is corrupt"};
     auto r = std::make_unique<Route>();  // a Route is large; built aside, assigned only when complete
     if (!r->set_name(field(j, "name", json::value_t::string).get<std::string>())) return {false, path + ": bad route name"};
-    r->curb_side = static_cast<int>(num(j, "curb_side")) >= 0 ? +1 : -1;
-    r->dist1_m = numf(j, "dist1_m");
-    r->dist2_m = numf(j, "dist2_m");
-    r->free_m = numf(j, "free_m");
+    r->curb_side = number(j, "curb_side") >= 0 ? +1 : -1;
+    r->dist1_m = number_f(j, "dist1_m");
+    r->dist2_m = number_f(j, "dist2_m");
+    r->free_m = number_f(j, "free_m");
     const json& nodes = field(j, "nodes", json::value_t::array);
     if (nodes.size() > kMaxNodes) return {false, path + ": " + std::to_string(nodes.size()) + " nodes, more than the " + std::to_string(kMaxNodes) + " a route holds"};
     for (std::size_t i = 0; i < nodes.size(); ++i) {
@@ -138,10 +126,10 @@ RouteStatus load_route(const std::string& path, Route& out) {
       Node n;
       if (!jn.is_object() || !node_type_from_string(field(jn, "type", json::value_t::string).get<std::string>(), n.type))
         return {false, path + ": node " + std::to_string(i) + ": unknown type"};
-      n.pose = {num(jn, "x_m"), num(jn, "y_m"), num(jn, "heading_rad")};
-      n.radius_m = numf(jn, "radius_m");
-      n.curb_heading_rad = numf(jn, "curb_heading_rad");
-      n.curb_distance_m = numf(jn, "curb_distance_m");
+      n.pose = {number(jn, "x_m"), number(jn, "y_m"), number(jn, "heading_rad")};
+      n.radius_m = number_f(jn, "radius_m");
+      n.curb_heading_rad = number_f(jn, "curb_heading_rad");
+      n.curb_distance_m = number_f(jn, "curb_distance_m");
       n.params = read_params(field(jn, "params", json::value_t::object));
       if (!r->nodes.push_back(n)) return {false, path + ": too many nodes"};
     }

@@ -10,9 +10,14 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <cmath>
 #include <fstream>
+#include <limits>
+#include <numbers>
 #include <nlohmann/json.hpp>
 #include <sstream>
+
+#include "json_fields.hpp"
 
 namespace gd::vision {
 namespace {
@@ -32,19 +37,13 @@ json model_json(const RadialModel& m, double rms, const std::vector<int>& outlie
   return j;
 }
 
-// Throws std::runtime_error naming the field.
-const json& field(const json& j, const char* key, json::value_t type) {
-  if (!j.is_object() || !j.contains(key)) throw std::runtime_error(std::string("missing field '") + key + "'");
-  const json& v = j.at(key);
-  const bool number_ok = type == json::value_t::number_float && v.is_number();
-  if (!number_ok && v.type() != type) throw std::runtime_error(std::string("field '") + key + "' has the wrong type");
-  return v;
-}
-double num(const json& j, const char* key) { return field(j, key, json::value_t::number_float).get<double>(); }
+using json_fields::field;
+using json_fields::number;
 
 void read_model(const json& j, RadialModel& m, double& rms, std::vector<int>& outliers) {
-  const int deg = static_cast<int>(num(j, "degree"));
-  if (deg < 1 || deg > kMaxRadialDegree) throw std::runtime_error("degree " + std::to_string(deg) + " out of range");
+  if (const double d = number(j, "degree"); !(d >= 1 && d <= kMaxRadialDegree) || d != std::floor(d))
+    throw std::runtime_error("degree " + j["degree"].dump() + " out of range");
+  const int deg = static_cast<int>(number(j, "degree"));
   const json& c = field(j, "coef_px", json::value_t::array);
   if (static_cast<int>(c.size()) != deg + 1) throw std::runtime_error("coef_px must hold degree + 1 numbers");
   m.degree = deg;
@@ -53,15 +52,15 @@ void read_model(const json& j, RadialModel& m, double& rms, std::vector<int>& ou
     if (!c[k].is_number()) throw std::runtime_error("coef_px holds a non-number");
     m.coef[k] = c[k].get<double>();
   }
-  m.alpha_mid_rad = num(j, "alpha_mid_rad");
-  m.alpha_half_rad = num(j, "alpha_half_rad");
-  m.alpha_lo_rad = num(j, "alpha_lo_rad");
-  m.alpha_hi_rad = num(j, "alpha_hi_rad");
+  m.alpha_mid_rad = number(j, "alpha_mid_rad");
+  m.alpha_half_rad = number(j, "alpha_half_rad");
+  m.alpha_lo_rad = number(j, "alpha_lo_rad");
+  m.alpha_hi_rad = number(j, "alpha_hi_rad");
   if (!(m.alpha_half_rad > 0) || !(m.alpha_hi_rad > m.alpha_lo_rad)) throw std::runtime_error("elevation range is empty");
   m.r_lo_px = m.radius_px(m.alpha_lo_rad);
   m.r_hi_px = m.radius_px(m.alpha_hi_rad);
-  rms = num(j, "rms_px");
-  outliers = field(j, "outliers", json::value_t::array).get<std::vector<int>>();
+  rms = number(j, "rms_px");
+  outliers = json_fields::wholes(j, "outliers", 0, std::numeric_limits<int>::max());
 }
 
 }  // namespace
@@ -97,34 +96,49 @@ FileStatus load_calibration(const std::string& path, PanoCalibration& out) {
   try {
     if (!j.is_object() || !j.contains("format") || !j["format"].is_string() || j["format"] != kCalibrationFormat)
       return {false, path + ": not a guidedog calibration file"};
-    const int version = static_cast<int>(num(j, "version"));
+    // Compared as the double it is (a cast of 1e300 to int is undefined); named as the file writes it.
+    const double version = number(j, "version");
     if (version > kCalibrationFileVersion)
-      return {false, path + ": calibration version " + std::to_string(version) + " is newer than this firmware reads (" +
+      return {false, path + ": calibration version " + j["version"].dump() + " is newer than this firmware reads (" +
                          std::to_string(kCalibrationFileVersion) + ")"};
-    if (version < 1) return {false, path + ": bad calibration version " + std::to_string(version)};
+    if (!(version >= 1) || version != std::floor(version)) return {false, path + ": bad calibration version " + j["version"].dump()};
     const std::string sum = field(j, "checksum", json::value_t::string).get<std::string>();
     json body = j;
     body.erase("checksum");
     if (fnv1a64_checksum(body.dump()) != sum) return {false, path + ": checksum mismatch: the file is corrupt"};
     PanoCalibration c;
     const json& im = field(j, "image", json::value_t::object);
-    c.width_px = static_cast<int>(num(im, "width_px"));
-    c.height_px = static_cast<int>(num(im, "height_px"));
+    // Whole and within int; what is plausible is judged below with the rims.
+    c.width_px = json_fields::whole(im, "width_px", -(1 << 30), 1 << 30);
+    c.height_px = json_fields::whole(im, "height_px", -(1 << 30), 1 << 30);
     const json& ce = field(j, "center_px", json::value_t::object);
-    c.center_col_px = num(ce, "col");
-    c.center_row_px = num(ce, "row");
+    c.center_col_px = number(ce, "col");
+    c.center_row_px = number(ce, "row");
     const json& ri = field(j, "rims_px", json::value_t::object);
-    c.rim_a_px = num(ri, "a");
-    c.rim_b_px = num(ri, "b");
+    c.rim_a_px = number(ri, "a");
+    c.rim_b_px = number(ri, "b");
     const json& mo = field(j, "mount", json::value_t::object);
-    c.mount.height_m = num(mo, "height_m");
-    c.mount.forward_m = num(mo, "forward_m");
-    c.mount.slant_rad = num(mo, "slant_rad");
-    c.mount.baseline_m = num(mo, "baseline_m");
+    c.mount.height_m = number(mo, "height_m");
+    c.mount.forward_m = number(mo, "forward_m");
+    c.mount.slant_rad = number(mo, "slant_rad");
+    c.mount.baseline_m = number(mo, "baseline_m");
     read_model(field(j, "mirror_a", json::value_t::object), c.model_a, c.rms_a_px, c.outliers_a);
     read_model(field(j, "mirror_b", json::value_t::object), c.model_b, c.rms_b_px, c.outliers_b);
     if (c.width_px <= 0 || c.height_px <= 0 || !(c.rim_b_px > 0 && c.rim_a_px > c.rim_b_px))
       return {false, path + ": image size or mirror rims are not plausible"};
+    // What a camera on a guide dog allows (a file another tool wrote, or a hand edit under a recomputed
+    // checksum, can hold any number; the tables built from it cast pixel positions to int).
+    if (!(c.center_col_px >= 0 && c.center_col_px <= c.width_px && c.center_row_px >= 0 && c.center_row_px <= c.height_px) ||
+        !(c.rim_a_px <= std::hypot(c.width_px, c.height_px)))
+      return {false, path + ": the mirrors' centre or rims lie outside the image"};
+    if (!(c.mount.height_m > 0 && c.mount.height_m <= 5 && std::abs(c.mount.forward_m) <= 2 && std::abs(c.mount.slant_rad) <= std::numbers::pi / 2 &&
+          c.mount.baseline_m > 0 && c.mount.baseline_m <= 1))
+      return {false, path + ": the camera's mount is not plausible (height 0-5 m, offset within 2 m, slant within 90 deg, baseline 0-1 m)"};
+    for (const auto* m : {&c.model_a, &c.model_b})
+      if (!(std::abs(m->alpha_lo_rad) <= std::numbers::pi && std::abs(m->alpha_hi_rad) <= std::numbers::pi && std::abs(m->alpha_mid_rad) <= std::numbers::pi && m->alpha_half_rad <= std::numbers::pi) ||
+          !(std::isfinite(m->r_lo_px) && std::isfinite(m->r_hi_px) && std::abs(m->r_lo_px) <= 1e6 && std::abs(m->r_hi_px) <= 1e6))
+        return {false, path + ": a mirror's elevation range or radii are not plausible"};
+    if (!(c.rms_a_px >= 0 && c.rms_b_px >= 0)) return {false, path + ": a negative fit residual"};
     out = c;
   } catch (const std::exception& e) {
     return {false, path + ": " + e.what()};

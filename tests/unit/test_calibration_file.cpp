@@ -2,12 +2,15 @@
 // calibration and the saved file survive), and the quantized tables against the models.
 #include <gtest/gtest.h>
 
+#include "../resigned_json.hpp"
 #include "../test_files.hpp"
 
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <memory>
+#include <random>
 #include <sstream>
 
 #include "../synthetic_calibration.hpp"
@@ -83,6 +86,73 @@ TEST(CalibrationFile, BadFilesAreRefusedWholeAndThePreviousCalibrationStays) {
     EXPECT_EQ(out.model_a.coef, in_use.model_a.coef) << k.what << ": a refused file must not change the calibration";
   }
   EXPECT_FALSE(load_calibration(temp_path("does_not_exist.json"), in_use).ok);
+}
+
+// Behind a checksum made right again (a hand edit, another tool): a value out of range is refused by
+// name, never cast (a double outside int's range cast is undefined behaviour).
+TEST(CalibrationFile, ValuesOutOfRangeUnderAGoodChecksumAreRefusedByName) {
+  const std::string p = temp_path("cal.json");
+  ASSERT_TRUE(save_calibration(p, synthetic()).ok);
+  const std::string good = slurp(p);
+  using nlohmann::json;
+  struct Case { const char* what; std::function<void(json&)> edit; const char* says; };
+  const Case cases[] = {
+      {"version far too new", [](json& j) { j["version"] = 1e300; }, "newer than this firmware"},
+      {"version fractional", [](json& j) { j["version"] = 0.5; }, "bad calibration version"},
+      {"width beyond int", [](json& j) { j["image"]["width_px"] = 1e300; }, "'width_px' is not a whole number"},
+      {"height fractional", [](json& j) { j["image"]["height_px"] = 1200.5; }, "'height_px' is not a whole number"},
+      {"degree beyond int", [](json& j) { j["mirror_a"]["degree"] = -1e300; }, "out of range"},
+      {"an outlier beyond int", [](json& j) { j["mirror_b"]["outliers"] = {3, 1e300}; }, "'outliers' is not a whole number"},
+      {"centre off the image", [](json& j) { j["center_px"]["col"] = 1e300; }, "outside the image"},
+      {"mount 1 km up", [](json& j) { j["mount"]["height_m"] = 1000.0; }, "mount is not plausible"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.what);
+    { std::ofstream(p, std::ios::binary) << test::resigned(good, c.edit); }
+    PanoCalibration in_use = synthetic();
+    const FileStatus st = load_calibration(p, in_use);
+    EXPECT_FALSE(st.ok);
+    EXPECT_NE(st.reason.find(c.says), std::string::npos) << st.reason;
+    EXPECT_EQ(in_use.center_col_px, synthetic().center_col_px) << "changed by a refused file";
+  }
+}
+
+// Every number of a saved calibration replaced in turn by a hostile value under a good checksum: the
+// loader returns (the sanitizer build fails a cast out of range) and refuses with the file named, or
+// loads a calibration whose models are valid and whose rays are finite.
+TEST(CalibrationFile, AnyNumberReplacedByAHostileValueLoadsUsableOrIsRefused) {
+  const std::string p = temp_path("cal.json");
+  ASSERT_TRUE(save_calibration(p, synthetic()).ok);
+  const std::string good = slurp(p);
+  std::vector<nlohmann::json::json_pointer> leaves;
+  test::number_leaves(nlohmann::json::parse(good), nlohmann::json::json_pointer(), leaves);
+  ASSERT_GT(leaves.size(), 20u);
+  std::mt19937 rng(5);
+  int refused = 0, loaded = 0;
+  for (int i = 0; i < 1000; ++i) {
+    const auto& at = leaves[static_cast<std::size_t>(i) % leaves.size()];
+    const nlohmann::json v = test::hostile_value(rng);
+    { std::ofstream(p, std::ios::binary) << test::resigned(good, [&](nlohmann::json& j) { j[at] = v; }); }
+    PanoCalibration c;
+    const FileStatus st = load_calibration(p, c);
+    if (!st.ok) {
+      ++refused;
+      EXPECT_EQ(st.reason.rfind(p, 0), 0u) << st.reason;
+      continue;
+    }
+    ++loaded;
+    ASSERT_TRUE(c.valid()) << at.to_string() << " = " << v.dump();
+    // Rays through a few pixels of each ring: finite where a mirror is found (the tables cast them).
+    for (const double f : {0.3, 0.6, 0.9})
+      for (const double r_px : {c.rim_b_px * f, c.rim_b_px + (c.rim_a_px - c.rim_b_px) * f}) {
+        double alpha = 0, theta = 0;
+        if (c.pixel_to_ray(c.center_col_px + r_px, c.center_row_px, alpha, theta) != Mirror::none) {
+          EXPECT_TRUE(std::isfinite(alpha) && std::isfinite(theta)) << at.to_string() << " = " << v.dump();
+        }
+      }
+  }
+  EXPECT_GT(refused, 100);
+  EXPECT_GT(loaded, 50);  // in-range values where a number may be anything (an outlier id, a residual)
 }
 
 TEST(CalibrationFile, SavingKeepsThePreviousFileAndAFailedSaveChangesNothing) {

@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <memory>
+#include <random>
 
+#include "../resigned_json.hpp"
 #include "../test_files.hpp"
 #include "mission/route_file.hpp"
 
@@ -100,6 +103,73 @@ TEST(RouteFile, BadFilesAreRefusedWholeAndThePreviousVersionStillLoads) {
     EXPECT_NE(prev.reason.find(".prev"), std::string::npos);
     EXPECT_DOUBLE_EQ(out->nodes.back().pose.x_m, 20.0);
   }
+}
+
+// Behind a checksum made right again (a hand edit, another tool): a value out of its type's range is
+// refused by name, never cast (a double outside int's or float's range cast is undefined behaviour).
+TEST(RouteFile, ValuesOutOfRangeUnderAGoodChecksumAreRefusedByName) {
+  const fs::path d = fresh_dir("gd_route_range");
+  const std::string path = mission::route_path(d.string(), "r");
+  ASSERT_TRUE(mission::save_route(path, *sample_route()).ok);
+  const std::string good = test::slurp(path);
+  using nlohmann::json;
+  struct Case { const char* what; std::function<void(json&)> edit; const char* reason; };
+  const Case cases[] = {
+      {"version far too new", [](json& j) { j["version"] = 1e300; }, "newer than this firmware"},
+      {"version fractional", [](json& j) { j["version"] = 0.5; }, "bad route version"},
+      {"version far negative", [](json& j) { j["version"] = -1e300; }, "bad route version"},
+      {"a float field", [](json& j) { j["dist1_m"] = 1e300; }, "'dist1_m' is out of range for a float"},
+      {"a node's float", [](json& j) { j["nodes"][1]["radius_m"] = -3.5e38; }, "'radius_m' is out of range"},
+      {"a pair", [](json& j) { j["nodes"][3]["params"]["omega_deg"] = {1e300, 0}; }, "'omega_deg' is out of range"},
+      {"a number as text", [](json& j) { j["nodes"][2]["x_m"] = "12"; }, "'x_m' has the wrong type"},
+      {"a node far away", [](json& j) { j["nodes"][2]["x_m"] = 1e300; }, "node 2 (localization) lies out of any route's reach"},
+      {"a huge radius", [](json& j) { j["nodes"][3]["radius_m"] = 3e38; }, "node 3 (hydrant) has a radius or curb reading out of range"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.what);
+    { std::ofstream(path, std::ios::binary) << test::resigned(good, c.edit); }
+    auto out = std::make_unique<mission::Route>();
+    out->nodes.clear();
+    const mission::RouteStatus st = mission::load_route(path, *out);
+    EXPECT_FALSE(st.ok);
+    EXPECT_NE(st.reason.find(c.reason), std::string::npos) << st.reason;
+    EXPECT_EQ(out->nodes.size(), 0u) << "half-loaded";
+  }
+}
+
+// Every number of a saved route replaced in turn by a hostile value under a good checksum: the loader
+// returns (the sanitizer build fails a cast out of range), refuses with the file named, or loads a
+// route that validates and saves again.
+TEST(RouteFile, AnyNumberReplacedByAHostileValueLoadsValidOrIsRefused) {
+  const fs::path d = fresh_dir("gd_route_hostile");
+  const std::string path = mission::route_path(d.string(), "r");
+  ASSERT_TRUE(mission::save_route(path, *sample_route()).ok);
+  const std::string good = test::slurp(path);
+  std::vector<nlohmann::json::json_pointer> leaves;
+  test::number_leaves(nlohmann::json::parse(good), nlohmann::json::json_pointer(), leaves);
+  ASSERT_GT(leaves.size(), 100u);
+  std::mt19937 rng(11);
+  int refused = 0, loaded = 0;
+  for (int i = 0; i < 1500; ++i) {
+    const auto& at = leaves[static_cast<std::size_t>(i) % leaves.size()];
+    if (at.to_string() == "/checksum") continue;
+    const nlohmann::json v = test::hostile_value(rng);
+    { std::ofstream(path, std::ios::binary) << test::resigned(good, [&](nlohmann::json& j) { j[at] = v; }); }
+    auto out = std::make_unique<mission::Route>();
+    out->nodes.clear();
+    const mission::RouteStatus st = mission::load_route(path, *out);
+    if (!st.ok) {
+      ++refused;
+      EXPECT_EQ(st.reason.rfind(path, 0), 0u) << st.reason;
+      EXPECT_EQ(out->nodes.size(), 0u) << at.to_string() << " = " << v.dump() << ": half-loaded";
+      continue;
+    }
+    ++loaded;
+    EXPECT_EQ(mission::validate(*out), "") << at.to_string() << " = " << v.dump();
+    EXPECT_TRUE(mission::save_route((d / "again.route.json").string(), *out).ok) << at.to_string() << " = " << v.dump();
+  }
+  EXPECT_GT(refused, 100);
+  EXPECT_GT(loaded, 10);  // values in range (0, -1, 0.5 where a number may be anything) still load
 }
 
 TEST(RouteFile, AFailedSaveLeavesTheSavedRouteAsItWas) {
