@@ -25,8 +25,10 @@ target_compile_options(gd_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -
   $<$<BOOL:${GUIDEDOG_WERROR}>:-Werror>)
 
 if(GUIDEDOG_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  # float-cast-overflow is not part of GCC's 'undefined': a double out of the target's range cast to an
+  # integer is undefined behaviour all the same (a state file's 1e300 read as an int).
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer -fno-sanitize-recover=undefined,float-cast-overflow)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 if(GUIDEDOG_TSAN)
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
