@@ -12,6 +12,7 @@
 namespace gd::mission {
 namespace {
 constexpr double kDeg = 3.14159265358979323846 / 180;
+constexpr double kMaxPlanNumber = 1e6;  // the largest magnitude a verb's number may have
 
 struct VerbSpec {
   const char* name;
@@ -108,6 +109,9 @@ bool parse_teach_line(std::string_view line, TeachCommand& out, TeachWhy& why) {
       x = std::strtod(buf.data(), &end);
     }
     if (!end || end == buf.data() || *end != '\0' || !std::isfinite(x)) return fail(why, "%s: '%.*s' is not a number", spec->name, len(tok), tok.data());
+    // No verb takes more (metres, degrees, pixels, milliseconds): beyond it a number is a slip of the
+    // keyboard, not a place or a time to act on.
+    if (!(std::abs(x) <= kMaxPlanNumber)) return fail(why, "%s: '%.*s' is out of range (at most %g)", spec->name, len(tok), tok.data(), kMaxPlanNumber);
     if (n >= spec->max_numbers) return fail(why, "%s: too many numbers", spec->name);
     nums[static_cast<std::size_t>(n++)] = x;
   }

@@ -36,6 +36,8 @@ TEST(TeachPlan, ParsesVerbsAndRefusesBadLinesWithTheirNumber) {
       {"guidedog_teach 1\nfollow_curb\nsave\n", "line 2: follow_curb: needs 1 numbers"},
       {"guidedog_teach 1\nfollow_curb -3\nsave\n", "line 2: follow_curb: must be positive"},
       {"guidedog_teach 1\nturn 9x\nsave\n", "line 2: turn: '9x' is not a number"},
+      {"guidedog_teach 1\nfollow_curb 1e300\nsave\n", "line 2: follow_curb: '1e300' is out of range"},
+      {"guidedog_teach 1\nobstacle_px 0.1 1 2 3 -2e6\nsave\n", "line 2: obstacle_px: '-2e6' is out of range"},
       {"guidedog_teach 1\ncurb up\nsave\n", "line 2: curb: left or right"},
       {"guidedog_teach 1\nobstacle_px 0.1 1 2 3\nsave\n", "line 2: obstacle_px"},
       {"guidedog_teach 1\nfollow_curb 3\n", "does not end with 'save'"},
