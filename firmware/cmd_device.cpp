@@ -321,14 +321,14 @@ void add_device_commands(CLI::App& app, std::vector<std::pair<CLI::App*, Command
     sub->add_option("--frames", a->frames, "frames to capture")->capture_default_str();
     sub->add_option("--out", a->out, "PNG of the last frame (\"\": none)")->capture_default_str();
     sub->add_flag("!--no-sweep", a->sweep, "skip the exposure sweep");
-    sub->add_option("--survive", a->survive_s, "a camera that goes away mid-capture may come back within this many seconds");
+    sub->add_option("--survive", a->survive_s, "a camera that goes away mid-capture may come back within this many seconds")->check(CLI::Range(0.0, 86400.0));
     out.emplace_back(sub, [a] { return camera_check(*a); });
   }
   {
     auto a = std::make_shared<ButtonsCheckArgs>();
     CLI::App* sub = app.add_subcommand("buttons-check", "Commissioning: show the handle's button edges, then play every buzzer and vibration pattern");
     sub->add_option("--config", a->config, "device configuration")->capture_default_str();
-    sub->add_option("--seconds", a->seconds, "how long to show button edges")->capture_default_str();
+    sub->add_option("--seconds", a->seconds, "how long to show button edges")->capture_default_str()->check(CLI::Range(0.0, 86400.0));
     sub->add_flag("!--no-patterns", a->patterns, "do not play the patterns");
     out.emplace_back(sub, [a] { return buttons_check(*a); });
   }

@@ -73,13 +73,16 @@ std::vector<ButtonPress> parse_presses(const std::string& spec) {
     else throw std::runtime_error("--press " + item + ": unknown button '" + name + "' (go, stop, select)");
     const std::string rest = item.substr(at + 1);
     const std::size_t colon = rest.find(':');
+    double at_s = 0;
     try {
-      p.at_ms = static_cast<std::int64_t>(std::stod(rest.substr(0, colon)) * 1000.0);
+      at_s = std::stod(rest.substr(0, colon));
       if (colon != std::string::npos) p.hold_ms = std::stoi(rest.substr(colon + 1));
     } catch (const std::exception&) {
       throw std::runtime_error("--press " + item + ": bad time");
     }
-    if (p.at_ms < 0 || p.hold_ms <= 0) throw std::runtime_error("--press " + item + ": times must be positive");
+    // Bounded before the cast (a double out of int64's range cast is undefined): 10^6 s is 11 days.
+    if (!(at_s >= 0 && at_s <= 1e6) || p.hold_ms <= 0) throw std::runtime_error("--press " + item + ": times must be positive (at most 1e6 s)");
+    p.at_ms = static_cast<std::int64_t>(at_s * 1000.0);
     p.bounce_ms = 10;  // a real contact bounces
     out.push_back(p);
   }
@@ -104,7 +107,7 @@ std::vector<Unplug> parse_unplugs(const std::string& spec) {
     } catch (const std::exception&) {
       throw std::runtime_error("--unplug " + item + ": bad time");
     }
-    if (!(from_s >= 0) || !(away_s > 0)) throw std::runtime_error("--unplug " + item + ": times must be positive");
+    if (!(from_s >= 0 && from_s <= 1e6) || !(away_s > 0 && away_s <= 1e6)) throw std::runtime_error("--unplug " + item + ": times must be positive (at most 1e6 s)");
     u.from_us = static_cast<std::int64_t>(from_s * 1e6);
     u.to_us = u.from_us + static_cast<std::int64_t>(away_s * 1e6);
     out.push_back(u);
