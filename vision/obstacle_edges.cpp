@@ -299,11 +299,18 @@ int vertical_edge_regions(const RgbView& img, const VehicleRayTable& rays, const
   // below its column's end(b)) have few steps. uniform_from: a face's lowest cell, up from the side's
   // foot e_lo (at most to e_hi) past the busy rows; from below, so that the thing's own edges higher up
   // (a bin's lit top over its shaded side) end nothing.
-  const auto row_uniform = [&](int e, int c0, int c1, auto end) {
-    int n = 0, k = 0;
+  // row_steps: of row e's cells between bearing columns c0 and c1 that in(b) admits, how many (n) and
+  // how many of them hold a step (k). e must be a row of the grid.
+  struct RowSteps { int n = 0, k = 0; };
+  const auto row_steps = [&](int e, int c0, int c1, auto in) {
+    RowSteps s;
     for (int b = c0; b <= c1; ++b)
-      if (e < end(b)) ++n, k += buf.cell_any[static_cast<std::size_t>(e) * kN + static_cast<std::size_t>(b)] >= 1;
-    return k <= p.edge_max_busy * n;
+      if (in(b)) ++s.n, s.k += buf.cell_any[static_cast<std::size_t>(e) * kN + static_cast<std::size_t>(b)] >= 1;
+    return s;
+  };
+  const auto row_uniform = [&](int e, int c0, int c1, auto end) {
+    const RowSteps s = row_steps(e, c0, c1, [&](int b) { return e < end(b); });
+    return s.k <= p.edge_max_busy * s.n;
   };
   const auto uniform_from = [&](int e_lo, int e_hi, int c0, int c1, auto end) {
     for (int e = e_lo; e <= e_hi; ++e)
@@ -332,11 +339,10 @@ int vertical_edge_regions(const RgbView& img, const VehicleRayTable& rays, const
     int f = foot;
     for (;;) {
       const int e = f - 1;
-      int n = 0, k = 0;
-      for (int b = c0; b <= c1; ++b)
-        if (e >= bot[static_cast<std::size_t>(b)] && e <= top[static_cast<std::size_t>(b)])
-          ++n, k += buf.cell_any[static_cast<std::size_t>(e) * kN + static_cast<std::size_t>(b)] >= 1;
-      if (e < 0 || 2 * n < c1 - c0 + 1 || k > p.edge_max_busy * n) break;
+      if (e < 0) break;
+      // The cells of row e inside the window's view in their column.
+      const RowSteps s = row_steps(e, c0, c1, [&](int b) { return e >= bot[static_cast<std::size_t>(b)] && e <= top[static_cast<std::size_t>(b)]; });
+      if (2 * s.n < c1 - c0 + 1 || s.k > p.edge_max_busy * s.n) break;
       f = e;
     }
     if (f == foot) return foot;
