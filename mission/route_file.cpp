@@ -4,7 +4,6 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -104,11 +103,7 @@ RouteStatus load_route(const std::string& path, Route& out) {
   try {
     if (!j.is_object() || !j.contains("format") || !j["format"].is_string() || j["format"] != kRouteFormat)
       return {false, path + ": not a guidedog route file"};
-    // Compared as the double it is (a cast of 1e300 to int is undefined); named as the file writes it.
-    const double version = number(j, "version");
-    if (version > kRouteFileVersion)
-      return {false, path + ": route version " + j["version"].dump() + " is newer than this firmware reads (" + std::to_string(kRouteFileVersion) + ")"};
-    if (!(version >= 1) || version != std::floor(version)) return {false, path + ": bad route version " + j["version"].dump()};
+    if (const std::string why = vision::json_fields::version_problem(j, kRouteFileVersion, "route"); !why.empty()) return {false, path + ": " + why};
     const std::string sum = field(j, "checksum", json::value_t::string).get<std::string>();
     json body = j;
     body.erase("checksum");

@@ -38,4 +38,20 @@ inline nlohmann::json hostile_value(std::mt19937& rng) {
   return kValues[std::uniform_int_distribution<std::size_t>(0, std::size(kValues) - 1)(rng)];
 }
 
+// Calls fn(at, value, text) for n files: `good` with one number after another (in turn, round the file)
+// replaced by a hostile value under a good checksum. Returns how many numbers the file has.
+template <class Fn>
+std::size_t for_each_hostile_file(const std::string& good, int n, unsigned seed, Fn&& fn) {
+  std::vector<nlohmann::json::json_pointer> leaves;
+  number_leaves(nlohmann::json::parse(good), nlohmann::json::json_pointer(), leaves);
+  if (leaves.empty()) return 0;
+  std::mt19937 rng(seed);
+  for (int i = 0; i < n; ++i) {
+    const nlohmann::json::json_pointer& at = leaves[static_cast<std::size_t>(i) % leaves.size()];
+    const nlohmann::json v = hostile_value(rng);
+    fn(at, v, resigned(good, [&](nlohmann::json& j) { j[at] = v; }));
+  }
+  return leaves.size();
+}
+
 }  // namespace gd::test

@@ -41,9 +41,7 @@ using json_fields::field;
 using json_fields::number;
 
 void read_model(const json& j, RadialModel& m, double& rms, std::vector<int>& outliers) {
-  if (const double d = number(j, "degree"); !(d >= 1 && d <= kMaxRadialDegree) || d != std::floor(d))
-    throw std::runtime_error("degree " + j["degree"].dump() + " out of range");
-  const int deg = static_cast<int>(number(j, "degree"));
+  const int deg = json_fields::whole(j, "degree", 1, kMaxRadialDegree);
   const json& c = field(j, "coef_px", json::value_t::array);
   if (static_cast<int>(c.size()) != deg + 1) throw std::runtime_error("coef_px must hold degree + 1 numbers");
   m.degree = deg;
@@ -96,12 +94,7 @@ FileStatus load_calibration(const std::string& path, PanoCalibration& out) {
   try {
     if (!j.is_object() || !j.contains("format") || !j["format"].is_string() || j["format"] != kCalibrationFormat)
       return {false, path + ": not a guidedog calibration file"};
-    // Compared as the double it is (a cast of 1e300 to int is undefined); named as the file writes it.
-    const double version = number(j, "version");
-    if (version > kCalibrationFileVersion)
-      return {false, path + ": calibration version " + j["version"].dump() + " is newer than this firmware reads (" +
-                         std::to_string(kCalibrationFileVersion) + ")"};
-    if (!(version >= 1) || version != std::floor(version)) return {false, path + ": bad calibration version " + j["version"].dump()};
+    if (const std::string why = json_fields::version_problem(j, kCalibrationFileVersion, "calibration"); !why.empty()) return {false, path + ": " + why};
     const std::string sum = field(j, "checksum", json::value_t::string).get<std::string>();
     json body = j;
     body.erase("checksum");

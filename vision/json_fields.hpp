@@ -50,6 +50,15 @@ inline int to_whole(const json& v, const char* what, int lo, int hi) {
 }
 inline int whole(const json& j, const char* key, int lo, int hi) { return to_whole(field(j, key, json::value_t::number_float), key, lo, hi); }
 
+// The file's "version" against the newest this firmware reads: "" or why the file is refused (`kind`
+// names the file: "route", "calibration"). Compared as the double it is, named as the file writes it.
+inline std::string version_problem(const json& j, int newest, const char* kind) {
+  const double v = number(j, "version");
+  if (v > newest) return std::string(kind) + " version " + j.at("version").dump() + " is newer than this firmware reads (" + std::to_string(newest) + ")";
+  if (!(v >= 1) || v != std::floor(v)) return std::string("bad ") + kind + " version " + j.at("version").dump();
+  return "";
+}
+
 // An array of whole numbers in [lo, hi].
 inline std::vector<int> wholes(const json& j, const char* key, int lo, int hi) {
   const json& a = field(j, key, json::value_t::array);

@@ -10,7 +10,6 @@
 #include <functional>
 #include <fstream>
 #include <memory>
-#include <random>
 #include <sstream>
 
 #include "../synthetic_calibration.hpp"
@@ -101,7 +100,7 @@ TEST(CalibrationFile, ValuesOutOfRangeUnderAGoodChecksumAreRefusedByName) {
       {"version fractional", [](json& j) { j["version"] = 0.5; }, "bad calibration version"},
       {"width beyond int", [](json& j) { j["image"]["width_px"] = 1e300; }, "'width_px' is not a whole number"},
       {"height fractional", [](json& j) { j["image"]["height_px"] = 1200.5; }, "'height_px' is not a whole number"},
-      {"degree beyond int", [](json& j) { j["mirror_a"]["degree"] = -1e300; }, "out of range"},
+      {"degree beyond int", [](json& j) { j["mirror_a"]["degree"] = -1e300; }, "'degree' is not a whole number in [1, "},
       {"an outlier beyond int", [](json& j) { j["mirror_b"]["outliers"] = {3, 1e300}; }, "'outliers' is not a whole number"},
       {"centre off the image", [](json& j) { j["center_px"]["col"] = 1e300; }, "outside the image"},
       {"mount 1 km up", [](json& j) { j["mount"]["height_m"] = 1000.0; }, "mount is not plausible"},
@@ -124,21 +123,15 @@ TEST(CalibrationFile, AnyNumberReplacedByAHostileValueLoadsUsableOrIsRefused) {
   const std::string p = temp_path("cal.json");
   ASSERT_TRUE(save_calibration(p, synthetic()).ok);
   const std::string good = slurp(p);
-  std::vector<nlohmann::json::json_pointer> leaves;
-  test::number_leaves(nlohmann::json::parse(good), nlohmann::json::json_pointer(), leaves);
-  ASSERT_GT(leaves.size(), 20u);
-  std::mt19937 rng(5);
   int refused = 0, loaded = 0;
-  for (int i = 0; i < 1000; ++i) {
-    const auto& at = leaves[static_cast<std::size_t>(i) % leaves.size()];
-    const nlohmann::json v = test::hostile_value(rng);
-    { std::ofstream(p, std::ios::binary) << test::resigned(good, [&](nlohmann::json& j) { j[at] = v; }); }
+  const std::size_t numbers = test::for_each_hostile_file(good, 1000, 5, [&](const auto& at, const nlohmann::json& v, const std::string& text) {
+    { std::ofstream(p, std::ios::binary) << text; }
     PanoCalibration c;
     const FileStatus st = load_calibration(p, c);
     if (!st.ok) {
       ++refused;
       EXPECT_EQ(st.reason.rfind(p, 0), 0u) << st.reason;
-      continue;
+      return;
     }
     ++loaded;
     ASSERT_TRUE(c.valid()) << at.to_string() << " = " << v.dump();
@@ -150,7 +143,8 @@ TEST(CalibrationFile, AnyNumberReplacedByAHostileValueLoadsUsableOrIsRefused) {
           EXPECT_TRUE(std::isfinite(alpha) && std::isfinite(theta)) << at.to_string() << " = " << v.dump();
         }
       }
-  }
+  });
+  EXPECT_GT(numbers, 20u);
   EXPECT_GT(refused, 100);
   EXPECT_GT(loaded, 50);  // in-range values where a number may be anything (an outlier id, a residual)
 }

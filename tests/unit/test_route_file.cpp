@@ -6,7 +6,6 @@
 #include <functional>
 #include <fstream>
 #include <memory>
-#include <random>
 
 #include "../resigned_json.hpp"
 #include "../test_files.hpp"
@@ -69,6 +68,16 @@ TEST(RouteFile, RoundTripKeepsEveryField) {
   EXPECT_EQ(mission::list_routes(d.string()), std::vector<std::string>{"home_to_shop"});
 }
 
+// Loading `path` is refused with `reason` in its message, and nothing of the file half-loaded.
+void expect_refused_whole(const std::string& path, const char* reason) {
+  auto out = std::make_unique<mission::Route>();
+  out->nodes.clear();
+  const mission::RouteStatus st = mission::load_route(path, *out);
+  EXPECT_FALSE(st.ok);
+  EXPECT_NE(st.reason.find(reason), std::string::npos) << st.reason;
+  EXPECT_EQ(out->nodes.size(), 0u) << "half-loaded";
+}
+
 TEST(RouteFile, BadFilesAreRefusedWholeAndThePreviousVersionStillLoads) {
   const fs::path d = fresh_dir("gd_route_bad");
   const std::string path = mission::route_path(d.string(), "r");
@@ -91,13 +100,9 @@ TEST(RouteFile, BadFilesAreRefusedWholeAndThePreviousVersionStillLoads) {
   for (const Case& c : cases) {
     SCOPED_TRACE(c.what);
     { std::ofstream(path, std::ios::binary) << c.text; }
-    auto out = std::make_unique<mission::Route>();
-    out->nodes.clear();
-    const mission::RouteStatus st = mission::load_route(path, *out);
-    EXPECT_FALSE(st.ok);
-    EXPECT_NE(st.reason.find(c.reason), std::string::npos) << st.reason;
-    EXPECT_EQ(out->nodes.size(), 0u) << "half-loaded";
+    expect_refused_whole(path, c.reason);
     // The previous version is still there and loads.
+    auto out = std::make_unique<mission::Route>();
     const mission::RouteStatus prev = mission::load_route_or_previous(path, *out);
     ASSERT_TRUE(prev.ok) << prev.reason;
     EXPECT_NE(prev.reason.find(".prev"), std::string::npos);
@@ -128,12 +133,7 @@ TEST(RouteFile, ValuesOutOfRangeUnderAGoodChecksumAreRefusedByName) {
   for (const Case& c : cases) {
     SCOPED_TRACE(c.what);
     { std::ofstream(path, std::ios::binary) << test::resigned(good, c.edit); }
-    auto out = std::make_unique<mission::Route>();
-    out->nodes.clear();
-    const mission::RouteStatus st = mission::load_route(path, *out);
-    EXPECT_FALSE(st.ok);
-    EXPECT_NE(st.reason.find(c.reason), std::string::npos) << st.reason;
-    EXPECT_EQ(out->nodes.size(), 0u) << "half-loaded";
+    expect_refused_whole(path, c.reason);
   }
 }
 
@@ -145,16 +145,9 @@ TEST(RouteFile, AnyNumberReplacedByAHostileValueLoadsValidOrIsRefused) {
   const std::string path = mission::route_path(d.string(), "r");
   ASSERT_TRUE(mission::save_route(path, *sample_route()).ok);
   const std::string good = test::slurp(path);
-  std::vector<nlohmann::json::json_pointer> leaves;
-  test::number_leaves(nlohmann::json::parse(good), nlohmann::json::json_pointer(), leaves);
-  ASSERT_GT(leaves.size(), 100u);
-  std::mt19937 rng(11);
   int refused = 0, loaded = 0;
-  for (int i = 0; i < 1500; ++i) {
-    const auto& at = leaves[static_cast<std::size_t>(i) % leaves.size()];
-    if (at.to_string() == "/checksum") continue;
-    const nlohmann::json v = test::hostile_value(rng);
-    { std::ofstream(path, std::ios::binary) << test::resigned(good, [&](nlohmann::json& j) { j[at] = v; }); }
+  const std::size_t numbers = test::for_each_hostile_file(good, 1500, 11, [&](const auto& at, const nlohmann::json& v, const std::string& text) {
+    { std::ofstream(path, std::ios::binary) << text; }
     auto out = std::make_unique<mission::Route>();
     out->nodes.clear();
     const mission::RouteStatus st = mission::load_route(path, *out);
@@ -162,12 +155,13 @@ TEST(RouteFile, AnyNumberReplacedByAHostileValueLoadsValidOrIsRefused) {
       ++refused;
       EXPECT_EQ(st.reason.rfind(path, 0), 0u) << st.reason;
       EXPECT_EQ(out->nodes.size(), 0u) << at.to_string() << " = " << v.dump() << ": half-loaded";
-      continue;
+      return;
     }
     ++loaded;
     EXPECT_EQ(mission::validate(*out), "") << at.to_string() << " = " << v.dump();
     EXPECT_TRUE(mission::save_route((d / "again.route.json").string(), *out).ok) << at.to_string() << " = " << v.dump();
-  }
+  });
+  EXPECT_GT(numbers, 100u);
   EXPECT_GT(refused, 100);
   EXPECT_GT(loaded, 10);  // values in range (0, -1, 0.5 where a number may be anything) still load
 }
