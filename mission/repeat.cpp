@@ -506,25 +506,33 @@ double Repeat::map_clearance(const Vec2& p0, const Vec2& p1) const {
   return best;
 }
 
-bool Repeat::return_clear(const Vec2& post) const {
-  // After the post node the dog steers back onto the route's line, converging within about the
-  // lookahead: the legs to the point of the line that far ahead and on to its waypoint must clear the
-  // map. The segment is the one the post node lies along: a detour may pass the current waypoint (it
-  // then counts as reached at once), and the way back is onto the next segment.
-  std::size_t j = k_;
+Vec2 Repeat::route_ahead(const Vec2& p, double ahead_m, std::size_t& j, double& off_m) const {
+  // The segment is the one p lies along: a detour may pass the current waypoint (it then counts as
+  // reached at once), and the way back is onto the next segment.
+  j = k_;
   Vec2 a = segment_start();
   for (;;) {
     const Vec2 d = sub(wps_[j].pos, a);
     const double len = norm(d);
-    const double along = len > 1e-6 ? dot(sub(post, a), d) / len : 0.0;
+    const double along = len > 1e-6 ? dot(sub(p, a), d) / len : 0.0;
     if (along < len || j + 1 >= wps_.size()) {
-      const double join_along = std::clamp(along + cfg_.lookahead_m + 0.5, 0.0, len);
-      const Vec2 join = len > 1e-6 ? add_scaled(a, d, join_along / len) : wps_[j].pos;
-      return map_clearance(post, join) >= 0.05 && map_clearance(join, wps_[j].pos) >= 0.05;
+      off_m = len > 1e-6 ? std::abs(d.x * (p.y - a.y) - d.y * (p.x - a.x)) / len : norm(sub(p, a));
+      const double at = std::clamp(along + ahead_m, 0.0, len);
+      return len > 1e-6 ? add_scaled(a, d, at / len) : wps_[j].pos;
     }
     a = wps_[j].pos;
     ++j;
   }
+}
+
+bool Repeat::return_clear(const Vec2& post) const {
+  // After the post node the dog steers back onto the route's line, converging within about the
+  // lookahead: the legs to the point of the line that far ahead and on to its waypoint must clear the
+  // map.
+  std::size_t j = 0;
+  double off_m = 0;
+  const Vec2 join = route_ahead(post, cfg_.lookahead_m + 0.5, j, off_m);
+  return map_clearance(post, join) >= 0.05 && map_clearance(join, wps_[j].pos) >= 0.05;
 }
 
 // What the dog stopped for, seen standing still, now too near to be looked at again (the obstacle window
@@ -732,10 +740,24 @@ bool Repeat::plan_detour_around(const Pose2& est, const InWay* obs, std::size_t 
       continue;
     }
     if (map_clearance(pos_of(est), pre) < 0.05 || map_clearance(pre, post) < 0.05) { refused = DetourRefusal::map_in_way; continue; }
-    if (!return_clear(post)) { refused = DetourRefusal::no_way_back; continue; }
+    // The gradual way back may pass a map obstacle beside the route just beyond (default variant 1004 at
+    // twice the odometry errors waited at a box passable by 11 cm: the taught raised handles 2.2 m past
+    // it, 0.66 m beside the path, which the path itself clears by 7 cm). Then a third node on the route's
+    // line, 45 deg back from post (no steeper than the leg out), and the way on from there.
+    bool rejoin = false;
+    Vec2 back;
+    if (!return_clear(post)) {
+      std::size_t j = 0;
+      double off_m = 0;
+      (void)route_ahead(post, 0, j, off_m);
+      back = route_ahead(post, off_m, j, off_m);
+      rejoin = map_clearance(post, back) >= 0.05 && return_clear(back);
+      if (!rejoin) { refused = DetourRefusal::no_way_back; continue; }
+    }
     detour_.clear();
     (void)detour_.push_back(pre);
     (void)detour_.push_back(post);
+    if (rejoin) (void)detour_.push_back(back);
     detour_i_ = 0;
     detour_from_ = pos_of(est);
     avoiding_ = true;

@@ -196,6 +196,9 @@ class Repeat {
   const Node* curb_node_near(const Vec2& p) const;          // null where no curb was taught near p
   double curb_room_m(const Node& n, const Vec2& p) const;  // from n's taught curb line to p, toward the sidewalk
   bool return_clear(const Vec2& post) const;  // the way back onto the route from a detour's last node
+  // The point of the route's line ahead_m beyond p's foot on the segment p lies along (at most its
+  // waypoint j); off_m: p's distance from that line.
+  Vec2 route_ahead(const Vec2& p, double ahead_m, std::size_t& j, double& off_m) const;
   Vec2 segment_start() const;
   bool bend_in_view(const Pose2& est) const;  // the route turns within the curb window's reach ahead
   bool seen_standing_near(const Pose2& est) const;  // see repeat.cpp

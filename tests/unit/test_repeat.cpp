@@ -1136,6 +1136,33 @@ TEST(Repeat, TheWayBackFromADetourPastAWaypointKeepsClearOfTheMap) {
   EXPECT_GT(t.min_watch - 0.19, 0.3 + 0.05) << "the body went over the cover";
 }
 
+// A box on the path and, 1.5 m beyond it, a fixed obstacle of the map (raised handles, kept 0.4 m) 0.66 m
+// right of the path, which the taught path passes by 7 cm. Toward the curb the band is too narrow; to the
+// right there is room, but the gradual way back from the detour's last node (converging over the
+// lookahead) runs through the handles' distance. The dog steps back onto the path before them and passes
+// them as taught (default variant 1004 at twice the odometry errors waited so at a box passable by 11 cm).
+TEST(Repeat, ADetourRejoinsThePathBeforeAMapObstacleBesideIt) {
+  Node handles;
+  handles.type = NodeType::fixed_obstacle;
+  handles.pose = {14.0, -0.66, 0};
+  handles.radius_m = 0.4f;
+  const Route with = straight_route_with(handles);
+  Repeat rep;
+  start(rep, with);
+  EXPECT_EQ(rep.waypoint_count(), 4u) << "the taught path passes the handles: no avoidance nodes of their own";
+  Truth t;
+  t.box = true;
+  t.box_c = {12.0, 0.0};
+  t.watch = {handles.pose.x_m, handles.pose.y_m};
+  const RunResult r = drive(rep, t, 120);
+  EXPECT_TRUE(r.arrived);
+  EXPECT_EQ(rep.stats().obstacles_avoided, 1);
+  EXPECT_GT(t.min_box_clear, 0.19 + 0.05) << "the body came this close to the box";
+  EXPECT_GT(t.min_watch - 0.19, 0.4 - 0.03) << "the body went into the handles' avoidance distance";
+  EXPECT_GT(t.min_curb, 0.7 - 0.05);
+  EXPECT_LT(std::hypot(t.pose.x_m - 22, t.pose.y_m), 0.25);
+}
+
 // A person stands just past a fixed obstacle of the map (a sewer cover beside the path), half in the
 // dog's way. Seen within the map-known distance of the cover, it was taken for the cover, which the
 // taught path passes, and the dog drove into them (stress variant 1014, twice). The cover's own nearest
