@@ -24,6 +24,12 @@ namespace {
 
 using nlohmann::json;
 
+// What a camera on a guide dog allows (the loader refuses a file outside these): the mount's height of
+// Mirror A's focus above the ground, its offset along the body, its slant and the mirrors' baseline;
+// a mirror model's radii (a polynomial's ends, px).
+constexpr double kMaxMountHeight_m = 5, kMaxMountForward_m = 2, kMaxSlant_rad = std::numbers::pi / 2, kMaxBaseline_m = 1;
+constexpr double kMaxModelRadius_px = 1e6;
+
 json model_json(const RadialModel& m, double rms, const std::vector<int>& outliers) {
   json j;
   j["degree"] = m.degree;
@@ -124,12 +130,12 @@ FileStatus load_calibration(const std::string& path, PanoCalibration& out) {
     if (!(c.center_col_px >= 0 && c.center_col_px <= c.width_px && c.center_row_px >= 0 && c.center_row_px <= c.height_px) ||
         !(c.rim_a_px <= std::hypot(c.width_px, c.height_px)))
       return {false, path + ": the mirrors' centre or rims lie outside the image"};
-    if (!(c.mount.height_m > 0 && c.mount.height_m <= 5 && std::abs(c.mount.forward_m) <= 2 && std::abs(c.mount.slant_rad) <= std::numbers::pi / 2 &&
-          c.mount.baseline_m > 0 && c.mount.baseline_m <= 1))
+    if (!(c.mount.height_m > 0 && c.mount.height_m <= kMaxMountHeight_m && std::abs(c.mount.forward_m) <= kMaxMountForward_m &&
+          std::abs(c.mount.slant_rad) <= kMaxSlant_rad && c.mount.baseline_m > 0 && c.mount.baseline_m <= kMaxBaseline_m))
       return {false, path + ": the camera's mount is not plausible (height 0-5 m, offset within 2 m, slant within 90 deg, baseline 0-1 m)"};
     for (const auto* m : {&c.model_a, &c.model_b})
       if (!(std::abs(m->alpha_lo_rad) <= std::numbers::pi && std::abs(m->alpha_hi_rad) <= std::numbers::pi && std::abs(m->alpha_mid_rad) <= std::numbers::pi && m->alpha_half_rad <= std::numbers::pi) ||
-          !(std::isfinite(m->r_lo_px) && std::isfinite(m->r_hi_px) && std::abs(m->r_lo_px) <= 1e6 && std::abs(m->r_hi_px) <= 1e6))
+          !(std::isfinite(m->r_lo_px) && std::isfinite(m->r_hi_px) && std::abs(m->r_lo_px) <= kMaxModelRadius_px && std::abs(m->r_hi_px) <= kMaxModelRadius_px))
         return {false, path + ": a mirror's elevation range or radii are not plausible"};
     if (!(c.rms_a_px >= 0 && c.rms_b_px >= 0)) return {false, path + ": a negative fit residual"};
     out = c;
