@@ -44,6 +44,7 @@ const char* to_string(DetourRefusal r) {
     case DetourRefusal::too_steep: return "first leg too steep";
     case DetourRefusal::map_in_way: return "map obstacle in the way";
     case DetourRefusal::no_way_back: return "no clear way back";
+    case DetourRefusal::seen_in_way: return "something seen in the way";
   }
   return "?";
 }
@@ -490,9 +491,10 @@ void Repeat::enter_avoid(std::int64_t now_ms, const Pose2& est, MissionTick& t) 
   for (const Vec2& p : detour_) log_.add({EventKind::avoidance_node, now_ms, est, est, p, -1});
 }
 
-double Repeat::map_clearance(const Vec2& p0, const Vec2& p1) const {
+double Repeat::map_clearance(const Vec2& p0, const Vec2& p1, bool map_only) const {
   // The smallest gap between the body swept along p0 -> p1 and the map's obstacles (hydrants, poles,
-  // fixed obstacles with their avoidance distance).
+  // fixed obstacles with their avoidance distance); unless map_only, also what was touched and what
+  // was seen standing apart from what the plan passes.
   double best = 1e9;
   const Vec2 d = sub(p1, p0);
   const double len2 = dot(d, d);
@@ -501,6 +503,7 @@ double Repeat::map_clearance(const Vec2& p0, const Vec2& p1) const {
     best = std::min(best, norm(sub(m.c, add_scaled(p0, d, t))) - m.r - cfg_.half_width_m);
   };
   for (const MapObstacle& m : map_obs_) gap(m);
+  if (map_only) return best;
   for (const MapObstacle& m : touched_) gap(m);
   for (const Vec2& p : keep_clear_) gap({p, 0.0});
   return best;
@@ -739,7 +742,11 @@ bool Repeat::plan_detour_around(const Pose2& est, const InWay* obs, std::size_t 
       refused = too_steep_ && dir == side ? DetourRefusal::too_steep : DetourRefusal::off_sidewalk;
       continue;
     }
-    if (map_clearance(pos_of(est), pre) < 0.05 || map_clearance(pre, post) < 0.05) { refused = DetourRefusal::map_in_way; continue; }
+    if (map_clearance(pos_of(est), pre) < 0.05 || map_clearance(pre, post) < 0.05) {
+      const bool map = map_clearance(pos_of(est), pre, true) < 0.05 || map_clearance(pre, post, true) < 0.05;
+      refused = map ? DetourRefusal::map_in_way : DetourRefusal::seen_in_way;
+      continue;
+    }
     // The gradual way back may pass a map obstacle beside the route just beyond (default variant 1004 at
     // twice the odometry errors waited at a box passable by 11 cm: the taught raised handles 2.2 m past
     // it, 0.66 m beside the path, which the path itself clears by 7 cm). Then a third node on the route's

@@ -118,6 +118,7 @@ enum class DetourRefusal : std::uint8_t {
   too_steep,      // toward the curb: the first leg steeper than 45 deg from this close (steps back)
   map_in_way,     // a hydrant, a pole or a fixed obstacle of the map is in the way
   no_way_back,    // the way back onto the route after it is not clear of the map
+  seen_in_way,    // something touched, or seen standing apart from what is passed, is in the way
 };
 const char* to_string(DetourRefusal r);
 
@@ -192,7 +193,7 @@ class Repeat {
   // A way around all of `obs` (one thing, or a touch with what the camera saw there).
   bool plan_detour(const Pose2& est, const InWay* obs, std::size_t n);
   bool plan_detour_around(const Pose2& est, const InWay* obs, std::size_t n);  // all of obs, nothing else seen
-  double map_clearance(const Vec2& p0, const Vec2& p1) const;
+  double map_clearance(const Vec2& p0, const Vec2& p1, bool map_only = false) const;
   const Node* curb_node_near(const Vec2& p) const;          // null where no curb was taught near p
   double curb_room_m(const Node& n, const Vec2& p) const;  // from n's taught curb line to p, toward the sidewalk
   bool return_clear(const Vec2& post) const;  // the way back onto the route from a detour's last node

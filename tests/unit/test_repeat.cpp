@@ -1285,6 +1285,18 @@ TEST(Repeat, WhatWasSteppedAroundIsStillThereAfterAWaitForSomethingElse) {
     });
     EXPECT_EQ(r.arrived, c.arrives);
     EXPECT_GE(r.blocked_cues, c.arrives ? 1 : 3);
+    // The log says the bin refused the way to the right, not the map (this route has no map obstacle).
+    int seen_refusals = 0, map_refusals = 0;
+    for (const MissionEvent& e : rep.log().events)
+      if (e.kind == EventKind::blocked)
+        for (const std::uint8_t why : {e.refused_away, e.refused_curb_side}) {
+          seen_refusals += static_cast<DetourRefusal>(why) == DetourRefusal::seen_in_way;
+          map_refusals += static_cast<DetourRefusal>(why) == DetourRefusal::map_in_way;
+        }
+    EXPECT_EQ(map_refusals, 0);
+    if (!c.arrives) {
+      EXPECT_GE(seen_refusals, 1);
+    }
     EXPECT_GT(t.min_box_clear, 0.22 + 0.05) << "came within 5 cm of the box or the bin";
     EXPECT_GT(t.min_curb, 0.7 - 0.05);
     // It may step back to look again, not again and again.
