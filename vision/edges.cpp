@@ -4,13 +4,15 @@
 #include <cassert>
 #include <cstdlib>
 
+#include "vec_clones.hpp"
+
 namespace gd::vision {
 
 namespace {
 // One row's 3x3 Sobel gradients and their L1 magnitude (columns 1..w-2). A function of its own so that
 // __restrict holds (GCC ignores it on block-scope pointers): the byte rows may otherwise alias the
 // outputs, and the loop needs more run-time overlap checks than the vectorizer makes.
-void sobel_row(const std::uint8_t* __restrict u, const std::uint8_t* __restrict m, const std::uint8_t* __restrict d, std::int16_t* __restrict gx,
+GD_VEC_CLONES void sobel_row(const std::uint8_t* __restrict u, const std::uint8_t* __restrict m, const std::uint8_t* __restrict d, std::int16_t* __restrict gx,
                std::int16_t* __restrict gy, std::uint16_t* __restrict mg, int w) {
   for (int c = 1; c < w - 1; ++c) {
     const int sx = (u[c + 1] + 2 * m[c + 1] + d[c + 1]) - (u[c - 1] + 2 * m[c - 1] + d[c - 1]);
@@ -18,6 +20,27 @@ void sobel_row(const std::uint8_t* __restrict u, const std::uint8_t* __restrict 
     gx[c] = static_cast<std::int16_t>(sx);
     gy[c] = static_cast<std::int16_t>(sy);
     mg[c] = static_cast<std::uint16_t>((sx < 0 ? -sx : sx) + (sy < 0 ? -sy : sy));
+  }
+}
+// One row's non-maximum suppression along the gradient, quantized to 0, 45, 90, 135 deg (tan 22.5 =
+// 0.4142 as 53/128), columns 1..w-2: 1 strong, 2 weak, 0 none. Branch-free per pixel (every neighbour
+// pair loaded, one selected) so that the compiler vectorizes it: on textured ground a branch per pixel
+// on the gradient's direction mispredicts.
+GD_VEC_CLONES void nms_row(const std::uint16_t* __restrict up, const std::uint16_t* __restrict mg, const std::uint16_t* __restrict dn,
+                           const std::int16_t* __restrict gx, const std::int16_t* __restrict gy, std::uint8_t* __restrict e, int w, int low, int high) {
+  for (int c = 1; c < w - 1; ++c) {
+    const int m = mg[c], x = gx[c], y = gy[c];
+    const int ax = x < 0 ? -x : x, ay = y < 0 ? -y : y;
+    const bool horizontal = ay * 128 <= ax * 53;  // gradient near horizontal: left and right
+    const bool vertical = ax * 128 <= ay * 53;    // near vertical: above and below
+    const bool down_right = (x > 0) == (y > 0);
+    const int ul = up[c - 1], uc = up[c], ur = up[c + 1], l = mg[c - 1], rt = mg[c + 1];
+    const int dl = dn[c - 1], dc = dn[c], dr = dn[c + 1];
+    const int d1 = down_right ? ul : ur, d2 = down_right ? dr : dl;
+    const int n1 = horizontal ? l : (vertical ? uc : d1);
+    const int n2 = horizontal ? rt : (vertical ? dc : d2);
+    const bool keep = m > low && m > n1 && m >= n2;
+    e[c] = static_cast<std::uint8_t>(keep ? (m > high ? 1 : 2) : 0);
   }
 }
 }  // namespace
@@ -42,31 +65,10 @@ int canny(std::span<const std::uint8_t> in, int w, int h, int stride, int low, i
     sobel_row(u, m, d, gx, gy, mg, w);
     for (int c = 0; c < w; ++c) e[c] = 0;
   }
-  // Non-maximum suppression along the gradient, quantized to 0, 45, 90, 135 deg (tan 22.5 = 0.4142 as
-  // 53/128). Branch-free per pixel (every neighbour pair loaded, one selected) so that the compiler
-  // vectorizes it: on textured ground a branch per pixel on the gradient's direction mispredicts.
-  // Strong edges are stacked by a second, sparse scan.
+  // Non-maximum suppression row by row; then the strong edges are stacked by a second, sparse scan.
   for (int r = 1; r < h - 1; ++r) {
-    const std::uint16_t* mg = b.mag.data() + static_cast<std::size_t>(r) * stride;
-    const std::uint16_t* up = mg - stride;
-    const std::uint16_t* dn = mg + stride;
-    const std::int16_t* gx = b.gx.data() + static_cast<std::size_t>(r) * stride;
-    const std::int16_t* gy = b.gy.data() + static_cast<std::size_t>(r) * stride;
-    std::uint8_t* e = b.edges.data() + static_cast<std::size_t>(r) * stride;
-    for (int c = 1; c < w - 1; ++c) {
-      const int m = mg[c], x = gx[c], y = gy[c];
-      const int ax = x < 0 ? -x : x, ay = y < 0 ? -y : y;
-      const bool horizontal = ay * 128 <= ax * 53;  // gradient near horizontal: left and right
-      const bool vertical = ax * 128 <= ay * 53;    // near vertical: above and below
-      const bool down_right = (x > 0) == (y > 0);
-      const int ul = up[c - 1], uc = up[c], ur = up[c + 1], l = mg[c - 1], rt = mg[c + 1];
-      const int dl = dn[c - 1], dc = dn[c], dr = dn[c + 1];
-      const int d1 = down_right ? ul : ur, d2 = down_right ? dr : dl;
-      const int n1 = horizontal ? l : (vertical ? uc : d1);
-      const int n2 = horizontal ? rt : (vertical ? dc : d2);
-      const bool keep = m > low && m > n1 && m >= n2;
-      e[c] = static_cast<std::uint8_t>(keep ? (m > high ? 1 : 2) : 0);
-    }
+    const std::size_t at = static_cast<std::size_t>(r) * stride;
+    nms_row(b.mag.data() + at - stride, b.mag.data() + at, b.mag.data() + at + stride, b.gx.data() + at, b.gy.data() + at, b.edges.data() + at, w, low, high);
   }
   std::size_t top = 0;
   for (int r = 1; r < h - 1; ++r) {
