@@ -8,6 +8,7 @@
 #include <span>
 
 #include "omni_geometry.hpp"
+#include "vec_clones.hpp"
 
 namespace gd::vision {
 
@@ -136,6 +137,13 @@ double step_share(const RgbView& img, const CurbGrid& g, double a, double b, std
 namespace {
 constexpr std::uint32_t recip(int s) { return s > 0 ? static_cast<std::uint32_t>((255u * 65536u) / static_cast<unsigned>(s)) : 0u; }
 
+// The points within tol of y = sa x + sb, in double lanes as the fit's (the AVX2 clone takes four at a time).
+GD_VEC_CLONES int count_inliers(const float* __restrict x, const float* __restrict y, int n, double sa, double sb, double tol) {
+  int cnt = 0;
+  for (int k = 0; k < n; ++k) cnt += std::abs(y[k] - (sa * x[k] + sb)) < tol;
+  return cnt;
+}
+
 // Deterministic robust line fit (pairs from the two ends, then least squares on the inliers). Lines
 // passing nearer than min_dist to the vehicle centre are not candidates: a vertical object beside the
 // curb (a hydrant, a post) hides the ground behind it in a wedge that fans out from the camera, and
@@ -152,8 +160,7 @@ bool fit_line(const float* x, const float* y, int n, double tol, double min_dist
       if (x[j] - x[i] < 1e-3f) continue;
       const double sa = (y[j] - y[i]) / (x[j] - x[i]), sb = y[i] - sa * x[i];
       if (std::abs(sb) < min_dist * std::sqrt(1 + sa * sa)) continue;
-      int cnt = 0;
-      for (int k = 0; k < n; ++k) cnt += std::abs(y[k] - (sa * x[k] + sb)) < tol;
+      const int cnt = count_inliers(x, y, n, sa, sb, tol);
       if (cnt > best) { best = cnt; ba = sa; bb = sb; }
     }
   if (best < 2) return false;
