@@ -6,6 +6,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <memory>
@@ -247,7 +248,10 @@ BENCHMARK(BM_LabelSpeckled_Ours)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_LabelSpeckled_OpenCV)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_VerticalVote_Ours)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_VerticalVote_HoughLines)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_PerceptionCycle)->Unit(benchmark::kMicrosecond);
+// The fastest repetition beside the median: on a shared machine the noise only adds time.
+BENCHMARK(BM_PerceptionCycle)->Unit(benchmark::kMicrosecond)->ComputeStatistics("min", [](const std::vector<double>& v) {
+  return v.empty() ? 0.0 : *std::min_element(v.begin(), v.end());
+});
 BENCHMARK(BM_PerceptionCycle_NoParallax)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Cycle_Curb)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Cycle_Obstacle)->Unit(benchmark::kMicrosecond);
@@ -285,8 +289,11 @@ int main(int argc, char** argv) {
   const double cycle_us = rep.time("BM_PerceptionCycle"), bw_us = rep.time("BM_MemoryBandwidth");
   if (cycle_us > 0 && bw_us > 0) {
     const double bytes_per_us = 2.0 * (64u << 20) / bw_us, floor_us = cycle_bytes() / bytes_per_us;
-    std::printf("perception cycle (curb + obstacle + pole window, 1600x1200): %.2f ms (aim 3 ms); touches %.1f MB, bandwidth floor %.3f ms: %.1f x the floor\n",
-                cycle_us / 1000, cycle_bytes() / 1e6, floor_us / 1000, cycle_us / floor_us);
+    const int reps = rep.repetitions("BM_PerceptionCycle");
+    std::printf("perception cycle (curb + obstacle + pole window, 1600x1200): %.2f ms (aim 3 ms%s); touches %.1f MB, bandwidth floor %.3f ms: %.1f x the floor\n",
+                cycle_us / 1000, reps > 1 ? ", the median of the repetitions" : "", cycle_bytes() / 1e6, floor_us / 1000, cycle_us / floor_us);
+    if (const double min_us = rep.aggregate("BM_PerceptionCycle", "min"); min_us > 0)
+      std::printf("  the fastest of its %d repetitions: %.2f ms\n", reps, min_us / 1000);
   }
   if (const double no_par_us = rep.time("BM_PerceptionCycle_NoParallax"); no_par_us > 0)
     std::printf("  without the obstacle detector's parallax cue (on by default): %.2f ms\n", no_par_us / 1000);
