@@ -755,9 +755,9 @@ bool Repeat::plan_detour_around(const Pose2& est, const InWay* obs, std::size_t 
     Vec2 back;
     if (!return_clear(post)) {
       std::size_t j = 0;
-      double off_m = 0;
-      (void)route_ahead(post, 0, j, off_m);
-      back = route_ahead(post, off_m, j, off_m);
+      double post_off_m = 0, back_off_m = 0;
+      (void)route_ahead(post, 0, j, post_off_m);
+      back = route_ahead(post, post_off_m, j, back_off_m);
       rejoin = map_clearance(post, back) >= 0.05 && return_clear(back);
       if (!rejoin) { refused = DetourRefusal::no_way_back; continue; }
     }
