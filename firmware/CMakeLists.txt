@@ -12,7 +12,7 @@ add_library(gd_commands STATIC cmd_run.cpp cmd_pano_calibrate.cpp cmd_calibrate.
 target_include_directories(gd_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gd_commands PUBLIC gd_firmware gd_linux CLI11::CLI11 PRIVATE gd_warnings)
 
-add_library(gd_firmware_sim STATIC sim_tools.cpp eval_perception.cpp sim_mission.cpp box_passage.cpp)
+add_library(gd_firmware_sim STATIC sim_tools.cpp eval_perception.cpp sim_mission.cpp eval_summary.cpp box_passage.cpp)
 target_include_directories(gd_firmware_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gd_firmware_sim PUBLIC gd_firmware gd_sim CLI11::CLI11 PRIVATE gd_warnings)
 

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "eval_summary.hpp"
 #include "map_report.hpp"
 #include "mission/localization.hpp"
 #include "mission/repeat.hpp"
@@ -60,17 +61,6 @@ std::vector<TruthRow> read_truth(const std::string& path) {
     if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%u", &r.t, &r.x, &r.y, &r.h, &r.ox, &r.oy, &r.oh, &r.collisions) == 8) out.push_back(r);
   }
   return out;
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())) - 1))];
 }
 
 // Distance from p to a polyline.
@@ -519,7 +509,7 @@ int eval_mission(const EvalMissionOptions& o) {
   std::vector<std::thread> pool;
   for (int k = 0; k < std::max(1, o.jobs); ++k) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
-  nlohmann::json out;
+  nlohmann::json out = summarize_mission_runs(results, codes);
   out["runs"] = o.runs;
   out["scene"] = o.scene;
   out["seed"] = o.seed;
@@ -527,26 +517,6 @@ int eval_mission(const EvalMissionOptions& o) {
   out["use_landmarks"] = !o.no_landmarks;
   out["odometry_error_scale"] = o.odometry_scale;
   out["wheel_scale"] = o.wheel_scale;
-  int failed = 0, blocked = 0;
-  for (int i = 0; i < o.runs; ++i) {
-    const nlohmann::json& s = results[static_cast<std::size_t>(i)];
-    if (codes[static_cast<std::size_t>(i)] != 0 || !s.value("arrived", false)) ++failed;
-    blocked += s.value("blocked_without_passage", false) && s.value("collisions", 1) == 0;
-  }
-  out["failed_runs"] = failed;
-  // Of the failed: ended waiting without a collision at a box that leaves no passage by the rules (the
-  // truth's judgement): what a blocked sidewalk should end in.
-  out["blocked_runs"] = blocked;
-  for (const char* key : {"arrival_error_m", "lateral_rms_m", "lateral_max_m", "lateral_rms_all_m", "collisions", "min_curb_distance_m", "landmark_fixes",
-                          "landmarks_missed", "obstacles_avoided", "blocked", "overruns", "worst_cycle_ms", "odometry_end_error_m", "time_s"}) {
-    std::vector<double> v;
-    for (const auto& s : results)
-      if (s.contains(key) && s[key].is_number()) v.push_back(s[key].get<double>());
-    if (v.empty()) continue;
-    const bool low_is_bad = std::string(key) == "min_curb_distance_m";
-    out[key] = {{"median", median(v)}, {"p95", low_is_bad ? percentile(v, 0.05) : percentile(v, 0.95)},
-                {low_is_bad ? "min" : "max", low_is_bad ? *std::min_element(v.begin(), v.end()) : *std::max_element(v.begin(), v.end())}};
-  }
   std::printf("%s\n", out.dump(2).c_str());
   return 0;
 }
