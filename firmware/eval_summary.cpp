@@ -2,7 +2,6 @@
 #include "eval_summary.hpp"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 #include <string>
 
@@ -33,21 +32,20 @@ void add_stats(nlohmann::json& out, const std::vector<const nlohmann::json*>& ru
 
 }  // namespace
 
-nlohmann::json summarize_mission_runs(const std::vector<nlohmann::json>& results, const std::vector<int>& exit_codes) {
-  assert(results.size() == exit_codes.size());
+nlohmann::json summarize_mission_runs(const std::vector<nlohmann::json>& results) {
   nlohmann::json out;
   int failed = 0, blocked = 0, waited = 0;
   std::vector<const nlohmann::json*> all, arrived;
   for (std::size_t i = 0; i < results.size(); ++i) {
     const nlohmann::json& s = results[i];
     all.push_back(&s);
-    const bool ok = exit_codes[i] == 0 && !s.contains("error");
-    if (ok && s.value("arrived", false)) {
+    const bool reported = !s.contains("error");
+    if (reported && s.value("arrived", false)) {
       arrived.push_back(&s);
       continue;
     }
     ++failed;
-    if (!ok || s.value("collisions", 1) != 0) continue;
+    if (!reported || s.value("fault", std::string("?")) != "none" || s.value("collisions", 1) != 0) continue;
     // What a blocked sidewalk should end in, by the truth's rules; else it waited where a way was.
     if (s.value("blocked_without_passage", false)) ++blocked;
     else ++waited;

@@ -509,7 +509,7 @@ int eval_mission(const EvalMissionOptions& o) {
   std::vector<std::thread> pool;
   for (int k = 0; k < std::max(1, o.jobs); ++k) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
-  nlohmann::json out = summarize_mission_runs(results, codes);
+  nlohmann::json out = summarize_mission_runs(results);
   out["runs"] = o.runs;
   out["scene"] = o.scene;
   out["seed"] = o.seed;

@@ -8,20 +8,18 @@ namespace gd::firmware {
 namespace {
 
 nlohmann::json arrived(double err_m, double lat_rms_m) {
-  return {{"arrived", true}, {"arrival_error_m", err_m}, {"lateral_rms_m", lat_rms_m}, {"collisions", 0}, {"min_curb_distance_m", 0.9}};
+  return {{"arrived", true}, {"arrival_error_m", err_m}, {"lateral_rms_m", lat_rms_m}, {"collisions", 0}, {"fault", "none"}, {"min_curb_distance_m", 0.9}};
 }
 
 TEST(EvalSummary, CountsEachEndAndGivesTheArrivalFiguresOverTheArrivedRuns) {
   std::vector<nlohmann::json> runs;
   for (int i = 1; i <= 5; ++i) runs.push_back(arrived(0.01 * i, 0.02));  // 1..5 cm
   // Waiting at a box with no passage (the safe stop), waiting at a passable one, a collision, an error.
-  runs.push_back({{"arrived", false}, {"arrival_error_m", 40.0}, {"collisions", 0}, {"blocked_without_passage", true}, {"min_curb_distance_m", 0.95}});
-  runs.push_back({{"arrived", false}, {"arrival_error_m", 20.0}, {"collisions", 0}, {"blocked_without_passage", false}, {"min_curb_distance_m", 0.95}});
-  runs.push_back({{"arrived", false}, {"arrival_error_m", 30.0}, {"collisions", 2}, {"min_curb_distance_m", 0.5}});
+  runs.push_back({{"arrived", false}, {"arrival_error_m", 40.0}, {"collisions", 0}, {"fault", "none"}, {"blocked_without_passage", true}, {"min_curb_distance_m", 0.95}});
+  runs.push_back({{"arrived", false}, {"arrival_error_m", 20.0}, {"collisions", 0}, {"fault", "none"}, {"blocked_without_passage", false}, {"min_curb_distance_m", 0.95}});
+  runs.push_back({{"arrived", false}, {"arrival_error_m", 30.0}, {"collisions", 2}, {"fault", "none"}, {"min_curb_distance_m", 0.5}});
   runs.push_back({{"error", "teaching failed"}});
-  std::vector<int> codes(runs.size(), 0);
-  codes.back() = 101;
-  const nlohmann::json s = summarize_mission_runs(runs, codes);
+  const nlohmann::json s = summarize_mission_runs(runs);
   EXPECT_EQ(s["arrived_runs"], 5);
   EXPECT_EQ(s["failed_runs"], 4);
   EXPECT_EQ(s["blocked_runs"], 1);
@@ -39,9 +37,19 @@ TEST(EvalSummary, CountsEachEndAndGivesTheArrivalFiguresOverTheArrivedRuns) {
   EXPECT_DOUBLE_EQ(s["arrived"]["min_curb_distance_m"]["min"].get<double>(), 0.9);
 }
 
+// A run that ended in a fault (a lost link, say) did not wait at a box, whatever the box's truth says.
+TEST(EvalSummary, AFaultIsNeitherBlockedNorWaiting) {
+  const std::vector<nlohmann::json> runs{{{"arrived", false}, {"collisions", 0}, {"fault", "link_lost"}, {"blocked_without_passage", false}},
+                                         {{"arrived", false}, {"collisions", 0}, {"fault", "link_lost"}, {"blocked_without_passage", true}}};
+  const nlohmann::json s = summarize_mission_runs(runs);
+  EXPECT_EQ(s["failed_runs"], 2);
+  EXPECT_EQ(s["blocked_runs"], 0);
+  EXPECT_EQ(s["waited_runs"], 0);
+}
+
 TEST(EvalSummary, NoRunArrivedLeavesTheArrivedFiguresEmpty) {
   const std::vector<nlohmann::json> runs{{{"error", "the repeat did not run"}}};
-  const nlohmann::json s = summarize_mission_runs(runs, {0});
+  const nlohmann::json s = summarize_mission_runs(runs);
   EXPECT_EQ(s["arrived_runs"], 0);
   EXPECT_EQ(s["failed_runs"], 1);
   EXPECT_EQ(s["waited_runs"], 0);
