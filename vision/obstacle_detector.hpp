@@ -73,12 +73,7 @@ class GroundMatchLut {
   const Span& matched_span(int r) const { return matched_span_[static_cast<std::size_t>(r)]; }
   // The same clipped to [lo, hi) (lo <= c0 <= c1 <= hi): a pass that must not touch the window's first or
   // last column (a 3x3 reaching outside) asks for [1, width - 1).
-  Span matched_span(int r, int lo, int hi) const {
-    assert(lo <= hi);
-    const Span& s = matched_span(r);
-    const int c0 = std::clamp<int>(s.c0, lo, hi);
-    return {static_cast<std::int16_t>(c0), static_cast<std::int16_t>(std::clamp<int>(s.c1, c0, hi))};
-  }
+  Span matched_span(int r, int lo, int hi) const { return clip(matched_span(r), lo, hi); }
   // The vertical-edge cue's geometry (obstacle_edges.cpp): each window pixel's cell of 0.5 x 0.5 deg in
   // bearing and elevation of Mirror A's ray, as (elevation cell << 8) | bearing cell counted from
   // edge_bearing0() (kNoCell: not Mirror A, not down, or outside the 256 bearing cells); per bearing cell
@@ -86,6 +81,9 @@ class GroundMatchLut {
   static constexpr int kEdgeCells = 256;
   static constexpr std::uint16_t kNoCell = 0xFFFF;
   const std::uint16_t* edge_cell_row(int r) const { return edge_cell_.data() + static_cast<std::size_t>(r) * kWinMaxWidth; }
+  // Per window row, the columns [c0, c1) from its first pixel with a cell to its last, clipped to [lo, hi)
+  // as matched_span: outside it every pixel is kNoCell, which the cue's passes skip.
+  Span edge_span(int r, int lo, int hi) const { return clip(edge_span_[static_cast<std::size_t>(r)], lo, hi); }
   int edge_bearing0() const { return edge_b0_; }
   const std::array<std::int16_t, kEdgeCells>& edge_top() const { return edge_top_; }
   const std::array<std::int16_t, kEdgeCells>& edge_bottom() const { return edge_bot_; }
@@ -106,9 +104,15 @@ class GroundMatchLut {
   std::array<std::array<Span, kPlaneSpans>, kWinMaxHeight> plane_spans_{};
   std::array<Span, kWinMaxHeight> matched_span_{};
   std::array<std::uint16_t, kWinMaxPixels> edge_cell_{};
+  std::array<Span, kWinMaxHeight> edge_span_{};
   std::array<std::int16_t, kEdgeCells> edge_top_{}, edge_bot_{};
   std::array<std::uint16_t, kEdgeCells * kEdgeCells> edge_samples_{};
   int edge_b0_ = 0;
+  static Span clip(const Span& s, int lo, int hi) {
+    assert(lo <= hi);
+    const int c0 = std::clamp<int>(s.c0, lo, hi);
+    return {static_cast<std::int16_t>(c0), static_cast<std::int16_t>(std::clamp<int>(s.c1, c0, hi))};
+  }
   void build_parallax(const VehicleRayTable& rays);  // obstacle_parallax.cpp
   void build_edge_cells(const VehicleRayTable& rays);  // obstacle_edges.cpp
 };

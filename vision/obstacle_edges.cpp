@@ -158,9 +158,9 @@ constexpr std::uint8_t kAny = 1, kAcross = 2, kPositive = 4;
 // at least `ratio` times its part along it, kPositive for the sign of that part. Both parts are scaled by
 // the offset's length, so the threshold is too (squares: no root). In float lanes, so that it vectorizes.
 GD_VEC_CLONES void step_row(const std::uint8_t* __restrict g0, const std::uint8_t* __restrict g1, const std::uint8_t* __restrict g2,
-                            const std::uint16_t* __restrict cell, std::uint8_t* __restrict code, int w, float dy, float cx, float rel4_sq,
-                            float ratio_sq, float min_i) {
-  for (int c = 1; c + 1 < w; ++c) {
+                            const std::uint16_t* __restrict cell, std::uint8_t* __restrict code, int c_begin, int c_end, float dy, float cx,
+                            float rel4_sq, float ratio_sq, float min_i) {
+  for (int c = c_begin; c < c_end; ++c) {
     const float gx = static_cast<float>((g0[c + 1] + 2 * g1[c + 1] + g2[c + 1]) - (g0[c - 1] + 2 * g1[c - 1] + g2[c - 1]));
     const float gy = static_cast<float>((g2[c - 1] + 2 * g2[c] + g2[c + 1]) - (g0[c - 1] + 2 * g0[c] + g0[c + 1]));
     const float dx = static_cast<float>(c) - cx;
@@ -186,6 +186,7 @@ void GroundMatchLut::build_edge_cells(const VehicleRayTable& rays) {
   edge_bot_.fill(kEdgeCells);
   std::fill(edge_cell_.begin(), edge_cell_.end(), kNoCell);
   edge_samples_.fill(0);
+  edge_span_.fill({});
   for (int r = 0; r < win_.height(); ++r)
     for (int c = 0; c < win_.width(); ++c) {
       const int i = rays.index(win_.col0 + c, win_.row0 + r);
@@ -193,6 +194,9 @@ void GroundMatchLut::build_edge_cells(const VehicleRayTable& rays) {
       const int b = bearing_cell(rays.psi_q[i]) - edge_b0_, e = elevation_cell(rays.eps_q[i]);
       if (b >= kEdgeCells) continue;
       edge_cell_[static_cast<std::size_t>(r) * kWinMaxWidth + c] = static_cast<std::uint16_t>((e << 8) | b);
+      Span& sp = edge_span_[static_cast<std::size_t>(r)];
+      if (sp.c0 == sp.c1) sp.c0 = static_cast<std::int16_t>(c);
+      sp.c1 = static_cast<std::int16_t>(c + 1);
       edge_top_[static_cast<std::size_t>(b)] = static_cast<std::int16_t>(std::max<int>(edge_top_[static_cast<std::size_t>(b)], e));
       edge_bot_[static_cast<std::size_t>(b)] = static_cast<std::int16_t>(std::min<int>(edge_bot_[static_cast<std::size_t>(b)], e));
       // The sparse pass of vertical_edge_regions: rows 2, 4, ... below the last, columns 2, 4, ... below the last.
@@ -211,21 +215,24 @@ int vertical_edge_regions(const RgbView& img, const VehicleRayTable& rays, const
   // The steps per pixel (buf.mask as scratch), then tallied into their cells (a sparse pass).
   const float rel4 = static_cast<float>(4 * p.edge_min_rel), ratio = static_cast<float>(p.edge_dir_ratio);
   const float cx = static_cast<float>(rays.center_col_px - w.col0), cy = static_cast<float>(rays.center_row_px - w.row0);
+  // Only over each row's pixels with a cell (edge_span; columns 1 .. ww - 2, the 3x3's reach): code is
+  // written and read there alone.
   for (int r = 1; r + 1 < wh; ++r) {
     const std::uint8_t* g0 = buf.gray.data() + static_cast<std::size_t>(r - 1) * S;
     std::uint8_t* code = buf.mask.data() + static_cast<std::size_t>(r) * S;
     const std::uint16_t* cell = lut.edge_cell_row(r);
-    step_row(g0, g0 + S, g0 + 2 * S, cell, code, ww, static_cast<float>(r) - cy, cx, rel4 * rel4, ratio * ratio,
+    const GroundMatchLut::Span sp = lut.edge_span(r, 1, ww - 1);
+    step_row(g0, g0 + S, g0 + 2 * S, cell, code, sp.c0, sp.c1, static_cast<float>(r) - cy, cx, rel4 * rel4, ratio * ratio,
              static_cast<float>(p.edge_min_intensity));
     // Steps in any direction only at every other pixel of every other row: the busy test below needs
     // texture's presence, not its count.
     if (r % 2 == 0)
-      for (int c = 2; c + 1 < ww; c += 2) {
+      for (int c = std::max(2, (sp.c0 + 1) & ~1); c < sp.c1; c += 2) {
         const std::size_t j = cell[c];
         buf.cell_any[j] = static_cast<std::uint8_t>(buf.cell_any[j] + (code[c] & kAny));
         buf.cell_gray_sum[j] += g0[S + c];  // for edge_extend_foot's brightness (lut.edge_samples counts them)
       }
-    for (int c = 1; c + 1 < ww; ++c) {
+    for (int c = sp.c0; c < sp.c1; ++c) {
       const std::uint8_t k = code[c];
       if (!(k & kAcross)) continue;
       std::uint8_t& n = (k & kPositive ? buf.cell_pos : buf.cell_neg)[cell[c]];
@@ -513,7 +520,8 @@ int vertical_edge_regions(const RgbView& img, const VehicleRayTable& rays, const
   for (int r = 0; r < wh; ++r) {
     const std::uint8_t* q = img.at(w.col0, w.row0 + r);
     const std::uint16_t* cell = lut.edge_cell_row(r);
-    for (int c = 0; c < ww; ++c) {
+    const GroundMatchLut::Span sp = lut.edge_span(r, 0, ww);
+    for (int c = sp.c0; c < sp.c1; ++c) {
       if (cell[c] == GroundMatchLut::kNoCell || (cell[c] >> 8) < face_from[cell[c] & 0xFF]) continue;
       const std::size_t j = static_cast<std::size_t>(r) * S + c;
       if (buf.labels[j]) continue;
