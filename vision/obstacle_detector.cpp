@@ -77,10 +77,7 @@ void GroundMatchLut::build(const GroundMatchTable& t, const VehicleRayTable& ray
     Span s;
     const std::uint8_t* f = flags_row(r);
     for (int c = 0; c < kWinMaxWidth; ++c)
-      if (f[c] & kMatched) {
-        if (s.c0 == s.c1) s.c0 = static_cast<std::int16_t>(c);
-        s.c1 = static_cast<std::int16_t>(c + 1);
-      }
+      if (f[c] & kMatched) s.add(c);
     matched_span_[static_cast<std::size_t>(r)] = s;
   }
   build_parallax(rays);

@@ -65,7 +65,13 @@ class GroundMatchLut {
   const Parallax& parallax(int c, int r) const { return par_[static_cast<std::size_t>(r) * kWinMaxWidth + c]; }
   // Per window row, the column spans [c0, c1) that hold its kParallaxPlane pixels (c0 == c1: unused; a
   // row with more runs has its last span cover the rest).
-  struct Span { std::int16_t c0 = 0, c1 = 0; };
+  struct Span {
+    std::int16_t c0 = 0, c1 = 0;
+    void add(int c) {  // columns come in increasing order
+      if (c0 == c1) c0 = static_cast<std::int16_t>(c);
+      c1 = static_cast<std::int16_t>(c + 1);
+    }
+  };
   static constexpr int kPlaneSpans = 4;
   const std::array<Span, kPlaneSpans>& plane_spans(int r) const { return plane_spans_[static_cast<std::size_t>(r)]; }
   // Per window row, the columns [c0, c1) from its first kMatched pixel to its last (c0 == c1: none): the

@@ -194,9 +194,7 @@ void GroundMatchLut::build_edge_cells(const VehicleRayTable& rays) {
       const int b = bearing_cell(rays.psi_q[i]) - edge_b0_, e = elevation_cell(rays.eps_q[i]);
       if (b >= kEdgeCells) continue;
       edge_cell_[static_cast<std::size_t>(r) * kWinMaxWidth + c] = static_cast<std::uint16_t>((e << 8) | b);
-      Span& sp = edge_span_[static_cast<std::size_t>(r)];
-      if (sp.c0 == sp.c1) sp.c0 = static_cast<std::int16_t>(c);
-      sp.c1 = static_cast<std::int16_t>(c + 1);
+      edge_span_[static_cast<std::size_t>(r)].add(c);
       edge_top_[static_cast<std::size_t>(b)] = static_cast<std::int16_t>(std::max<int>(edge_top_[static_cast<std::size_t>(b)], e));
       edge_bot_[static_cast<std::size_t>(b)] = static_cast<std::int16_t>(std::min<int>(edge_bot_[static_cast<std::size_t>(b)], e));
       // The sparse pass of vertical_edge_regions: rows 2, 4, ... below the last, columns 2, 4, ... below the last.

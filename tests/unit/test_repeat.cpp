@@ -93,6 +93,14 @@ Route straight_route_with(const Node& extra, std::size_t after = 1, float free_m
   return with;
 }
 
+// A fixed obstacle of the map at (x, y), kept r_m (its size and the trainer's avoidance distance).
+Node fixed_obstacle_at(double x, double y, float r_m = 0.4f) {
+  Node n;
+  n.type = NodeType::fixed_obstacle;
+  n.pose = {x, y, 0};
+  n.radius_m = r_m;
+  return n;
+}
 // Begins the repeat on `route`, which must be valid.
 void start(Repeat& rep, const Route& route) {
   std::string why;
@@ -591,10 +599,7 @@ TEST(Repeat, AWayAroundTowardTheCurbKeepsTheBandMarginOutsideDist1) {
 // (the dog goes around and arrives) or 4 cm less (it waits, never nearer the curb than the band).
 TEST(Repeat, AWayAroundOnAnAvoidanceSegmentKeepsTheBandFromTheCurbItself) {
   const RepeatConfig cfg;
-  Node cover;
-  cover.type = NodeType::fixed_obstacle;
-  cover.pose = {15, -0.3, 0};
-  cover.radius_m = 0.4f;
+  const Node cover = fixed_obstacle_at(15, -0.3);
   const double dist1 = 0.45, lim = kCurbY - dist1 - cfg.curb_band_margin_m;  // the centre's limit, y
   struct Case {
     double box_hi_y;  // the box's edge toward the curb
@@ -924,10 +929,7 @@ FalseCurbRun drive_past_false_curb(const Node& extra, double false_m, double fro
 // They are not taken as a lost curb found again there (stress variant 1007 took such a "fix", 0.54 m,
 // and drove onto the cover); past the cover the curb is followed as before.
 TEST(Repeat, AgreeingCurbSightingsOnAWayAroundAFixedObstacleAreNotAReacquiredCurb) {
-  Node cover;
-  cover.type = NodeType::fixed_obstacle;
-  cover.pose = {15, -0.4, 0};
-  cover.radius_m = 0.4f;
+  const Node cover = fixed_obstacle_at(15, -0.4);
   const FalseCurbRun r = drive_past_false_curb(cover, 0.5, 13.5, 16.5);
   EXPECT_TRUE(r.arrived);
   EXPECT_LT(r.worst_lat_err, 0.15);
@@ -1097,10 +1099,7 @@ TEST(Repeat, NothingMovesUntilTheStartPoseIsConfirmed) {
 }
 
 TEST(Repeat, AFixedObstacleOnTheTaughtPathGetsAvoidanceNodesAtStartUp) {
-  Node obs;
-  obs.type = NodeType::fixed_obstacle;
-  obs.pose = {15, -0.4, 0};
-  obs.radius_m = 0.4f;  // 0.3 m and the trainer's 0.1 m avoidance distance
+  const Node obs = fixed_obstacle_at(15, -0.4);  // 0.3 m and the trainer's 0.1 m avoidance distance
   const Route with = straight_route_with(obs);
   Repeat rep;
   std::string why;
@@ -1119,10 +1118,7 @@ TEST(Repeat, AFixedObstacleOnTheTaughtPathGetsAvoidanceNodesAtStartUp) {
 // onto the next segment runs over the cover. The plan must check that way back (default variant 1011
 // bumped into the cover so); it steps around on the curb side if the band allows, else it waits.
 TEST(Repeat, TheWayBackFromADetourPastAWaypointKeepsClearOfTheMap) {
-  Node cover;
-  cover.type = NodeType::fixed_obstacle;
-  cover.pose = {11.3, -0.7, 0};
-  cover.radius_m = 0.4f;
+  const Node cover = fixed_obstacle_at(11.3, -0.7);
   const Route with = straight_route_with(cover);
   Repeat rep;
   std::string why;
@@ -1142,10 +1138,7 @@ TEST(Repeat, TheWayBackFromADetourPastAWaypointKeepsClearOfTheMap) {
 // lookahead) runs through the handles' distance. The dog steps back onto the path before them and passes
 // them as taught (default variant 1004 at twice the odometry errors waited so at a box passable by 11 cm).
 TEST(Repeat, ADetourRejoinsThePathBeforeAMapObstacleBesideIt) {
-  Node handles;
-  handles.type = NodeType::fixed_obstacle;
-  handles.pose = {14.0, -0.66, 0};
-  handles.radius_m = 0.4f;
+  const Node handles = fixed_obstacle_at(14.0, -0.66);
   const Route with = straight_route_with(handles);
   Repeat rep;
   start(rep, with);
@@ -1169,10 +1162,7 @@ TEST(Repeat, ADetourRejoinsThePathBeforeAMapObstacleBesideIt) {
 // point cannot lie in the body's band along the path (the trainer drove past it): what does is something
 // else. Here no way around stays on the sidewalk (the band toward the curb is too narrow): the dog waits.
 TEST(Repeat, SomeoneStandingBesideAFixedObstacleOfTheMapIsNotTakenForIt) {
-  Node cover;
-  cover.type = NodeType::fixed_obstacle;
-  cover.pose = {15.0, -0.62, 0};
-  cover.radius_m = 0.4f;  // 0.3 m and the trainer's 0.1 m: the path passes it without avoidance nodes
+  const Node cover = fixed_obstacle_at(15.0, -0.62);  // 0.3 m and the trainer's 0.1 m: the path passes it without avoidance nodes
   const Route with = straight_route_with(cover);
   Repeat rep;
   start(rep, with);
