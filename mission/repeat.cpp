@@ -327,8 +327,11 @@ bool Repeat::obstacle_in_way(const Pose2& est, const PerceptionResult& r, double
   if (std::abs(pn.y) >= cfg_.half_width_m && is_map_object(est, to_parent(est, r.obstacle_v))) return false;
   // The obstacle being stepped around is seen again and again, from its side and its corner, while the
   // dog passes it: that is not a new obstacle. Outside the detour (after a wait for something else, or
-  // on the way back) it is in the way again and must be planned around again.
-  if (avoiding_ && phase_ == RepeatPhase::avoid) {
+  // on the way back) it is in the way again and must be planned around again. Not when its nearest
+  // point lies in the body's own band: the detour passes the obstacle beside the body, so that is
+  // something else standing just beyond it (people across the sidewalk 0.35 m past a box were taken
+  // for the box and driven into: unit.Repeat.PeopleWhoStoodBehindABox...).
+  if (avoiding_ && phase_ == RepeatPhase::avoid && std::abs(pn.y) >= cfg_.half_width_m) {
     const Vec2 g = to_parent(est, r.obstacle_v);
     if (norm(sub(g, avoided_c_)) < avoided_r_ + 0.45) return false;
   }
@@ -406,17 +409,17 @@ const Repeat::InWay& Repeat::remember_seen(const Pose2& est, const PerceptionRes
 
 void Repeat::forget_standing_not_seen(const Pose2& est, const PerceptionResult& r) {
   // The detector reports the nearest thing in its window: one remembered well inside the window with
-  // nothing reported, or only something farther, is not there any more (a person walked on);
-  // hidden behind what it reports, it is as good as seen again. Outside the window the camera cannot
-  // tell: forgotten after standing_memory_ms, so that a wait ends in a new try instead of lasting for
-  // ever for something that may have gone (the try's own look stops it if it has not). Passed by 2 m:
-  // forgotten.
+  // nothing reported, or only something farther, is not there any more (a person walked on). Behind
+  // something nearer, or outside the window, the camera cannot tell: forgotten standing_memory_ms after it was
+  // last seen, so that a wait ends in a new try instead of lasting for ever for something that may have
+  // gone (the try's own look stops it if it has not). Not kept fresh while hidden: a person who had
+  // stopped beside a box and walked on stayed "behind" the box for ever and closed the way past it
+  // (stress variant 1011 waited so to the time limit). Passed by 2 m: forgotten.
   const double seen_range_m = r.obstacle_found ? norm(r.obstacle_v) : 1e9;
   for (std::size_t i = 0; i < standing_.size();) {
     const Vec2 v = to_vehicle(est, standing_[i].w.near);
     const bool in_window = v.x > cfg_.camera_blind_m && v.x < cfg_.obstacle_window_far_m - 0.2 && std::abs(v.y) < cfg_.obstacle_window_half_m - 0.1;
     const bool hidden = seen_range_m <= norm(v) + cfg_.standing_range_tol_m;
-    if (in_window && hidden) standing_[i].t_ms = now_ms_;
     const bool gone = in_window && !hidden;
     if (gone || v.x < -2.0 || now_ms_ - standing_[i].t_ms > cfg_.standing_memory_ms) {
       standing_[i] = standing_.back();

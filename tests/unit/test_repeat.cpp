@@ -1294,6 +1294,45 @@ TEST(Repeat, WhatWasSteppedAroundIsStillThereAfterAWaitForSomethingElse) {
   }
 }
 
+// People stand across the sidewalk 2.6 m ahead: no way past them, the dog waits before them, telling
+// the user. The camera then sees a box 0.6 m in front of them (it had missed it, as in deep shade) and
+// the people walk on. From where the dog waits the box stands nearer than their place, and the
+// detector, which reports the nearest thing, shows the box: the camera cannot tell that the place
+// behind it is empty. They are forgotten a while after they were last seen, and the dog steps around
+// the box and arrives (stress variant 1011 kept a person "hidden behind" its box for ever and waited
+// to the time limit). While they stay, the dog, forgetting them, tries the way past the box, sees them
+// again in its body's band and stops: the box's own sightings from its side are not taken for them
+// (without that rule it drove into them). Never within 5 cm of the box or of them.
+TEST(Repeat, PeopleWhoStoodBehindABoxAndWalkedOnAreForgotten) {
+  const Route route = straight_route(false);
+  struct Case {
+    double gone_s;  // when the people walk on (never: 1e9)
+    bool arrives;
+  };
+  for (const Case c : {Case{1e9, false}, Case{40.0, true}}) {
+    SCOPED_TRACE(c.gone_s);
+    Repeat rep;
+    start(rep, route);
+    Truth t;
+    t.blind_m = 0.8;
+    t.box = true;  // (6, 0), 0.25 m
+    t.camera_sees_box = false;
+    t.rect = true;  // the people, across the sidewalk from the curb's band to its far edge
+    t.rect_lo = {6.6, -1.0};
+    t.rect_hi = {6.9, 0.5};
+    int tick = 0;
+    const RunResult r = drive(rep, t, 200, true, [&](Truth& w) {
+      const double now_s = ++tick * 0.05;
+      if (now_s > 20.0) w.camera_sees_box = true;
+      if (now_s > c.gone_s) w.rect_lo = w.rect_hi = {100, 100};
+    });
+    EXPECT_EQ(r.arrived, c.arrives);
+    EXPECT_GE(r.blocked_cues, 1);
+    EXPECT_GT(t.min_box_clear, 0.22 + 0.05) << "came within 5 cm of the box or the people";
+    EXPECT_GT(t.min_curb, 0.7 - 0.05);
+  }
+}
+
 // A box wider than its nearest point shows (0.55 m across, its nearest point straight ahead): passed by
 // its seen edge with the margin, on the side away from the curb. Planned from the nearest point and an
 // assumed 0.3 m radius, the body would have brushed its right edge.
