@@ -699,12 +699,11 @@ bool Repeat::plan_detour_around(const Pose2& est, const InWay* obs, std::size_t 
     // road (stress variant 1018 stepped toward the road so in the driveway gap).
     if (dir == side && !curb_seen_lately()) { refused = DetourRefusal::curb_unseen; continue; }
     bool found = false;
-    double off = 0;
     Vec2 pre, post;
     const double pre_along = std::max(along_p + 0.3, along_lo - 0.6);
     for (int q = 0; q <= (measured ? kSqueezeSteps : 0) && !found; ++q) {
       const double margin = cfg_.avoid_margin_m - (cfg_.avoid_margin_m - cfg_.squeeze_margin_m) * q / kSqueezeSteps;
-      off = (dir > 0 ? lat_hi : lat_lo) + dir * (cfg_.half_width_m + margin);
+      const double off = (dir > 0 ? lat_hi : lat_lo) + dir * (cfg_.half_width_m + margin);
       pre = add_scaled(add_scaled(a, u, pre_along), nn, off);
       post = add_scaled(add_scaled(a, u, along_hi + 0.6), nn, off);
       // Away from the curb, the taught path also has the trainer's free space beyond it (the far edge from
@@ -953,18 +952,18 @@ MissionTick Repeat::step(std::int64_t now_ms, const Pose2& odometry, const Perce
       // In the way: what the camera sees, or a place touched earlier that it did not see (the nearer).
       InWay ow{}, tw{};
       bool in_way = false, moving = false;
-      const bool seen_in_way = fresh && obstacle_in_way(e, *fresh, cfg_.obstacle_react_m);
+      const bool sighted_in_way = fresh && obstacle_in_way(e, *fresh, cfg_.obstacle_react_m);
       // Stopping for it just before a landmark's look-from point: look from here first. A detour around it
       // rejoins the path beyond the point, the node counts as reached there (Fig 4.1 b), and from there
       // the landmark is beside or behind the dog (stress variant 1018 stepped around a person 0.57 m
       // before its hydrant's look-from point, reached the node 1.3 m past it and missed the hydrant).
-      if (seen_in_way && w.type == NodeType::localization && w.landmark_node >= 0 && cfg_.use_landmarks &&
+      if (sighted_in_way && w.type == NodeType::localization && w.landmark_node >= 0 && cfg_.use_landmarks &&
           norm(sub(w.pos, pos_of(e))) < cfg_.look_early_m) {
         look_early_ = true;
         next_waypoint(now_ms, t);
         break;
       }
-      if (seen_in_way) {
+      if (sighted_in_way) {
         // First sighting: stand and look once more. Then it is the same thing if it is near where it
         // was, and moving if it got there faster than a box's sightings wander.
         const Vec2 g = to_parent(e, fresh->obstacle_v);
