@@ -682,7 +682,7 @@ struct Evaluator {
     }
     int with = 0, det = 0, without = 0, fa = 0, shadow_frames = 0, shadow_fa = 0;
     std::array<int, 4> bin_with{}, bin_det{};
-    std::vector<double> err, ext_err;
+    std::vector<double> err, ext_err, side_wide;
     int narrow = 0, misplaced = 0, found = 0, too_far = 0;
     const sim::Rgb palette[] = {{0.1f, 0.25f, 0.6f}, {0.6f, 0.3f, 0.1f}, {0.15f, 0.45f, 0.15f}, {0.7f, 0.7f, 0.65f}, {0.08f, 0.08f, 0.09f}, {0.55f, 0.1f, 0.4f}};
     for (int k = 0; k < 2 * opt.frames; ++k) {
@@ -790,6 +790,10 @@ struct Evaluator {
           const double t_lo = std::max(-half, is_box ? fp_lo.y() : fp_c.y() - fp_r), t_hi = std::min(half, is_box ? fp_hi.y() : fp_c.y() + fp_r);
           const double under = std::max(r.right_v.y() - t_lo, t_hi - r.left_v.y());
           ext_err.push_back(std::max(std::abs(r.right_v.y() - t_lo), std::abs(r.left_v.y() - t_hi)));
+          // Each side that lies inside the window: how much wider than the truth (negative: narrower), so
+          // that a bias of the edges shows apart from their scatter.
+          if (t_lo > -half + 0.05) side_wide.push_back(t_lo - r.right_v.y());
+          if (t_hi < half - 0.05) side_wide.push_back(r.left_v.y() - t_hi);
           narrow += under > 0.05;
           ++found;
         }
@@ -817,6 +821,8 @@ struct Evaluator {
             {"extent_error_median_m", num(median(ext_err))},
             {"extent_error_p95_m", num(percentile(ext_err, 0.95))},
             {"extent_narrow_rate", found ? static_cast<double>(narrow) / found : NAN},
+            {"side_wider_median_m", num(median(side_wide))},
+            {"side_wider_p05_m", num(percentile(side_wide, 0.05))},
             {"detection_rate_by_distance", {{"0.5-1.0_m", bin_with[0] ? static_cast<double>(bin_det[0]) / bin_with[0] : NAN},
                                             {"1.0-1.5_m", bin_with[1] ? static_cast<double>(bin_det[1]) / bin_with[1] : NAN},
                                             {"1.5-2.0_m", bin_with[2] ? static_cast<double>(bin_det[2]) / bin_with[2] : NAN},
