@@ -327,13 +327,18 @@ bool Repeat::obstacle_in_way(const Pose2& est, const PerceptionResult& r, double
   if (std::abs(pn.y) >= cfg_.half_width_m && is_map_object(est, to_parent(est, r.obstacle_v))) return false;
   // The obstacle being stepped around is seen again and again, from its side and its corner, while the
   // dog passes it: that is not a new obstacle. Outside the detour (after a wait for something else, or
-  // on the way back) it is in the way again and must be planned around again. Not when its nearest
-  // point lies in the body's own band: the detour passes the obstacle beside the body, so that is
-  // something else standing just beyond it (people across the sidewalk 0.35 m past a box were taken
-  // for the box and driven into: unit.Repeat.PeopleWhoStoodBehindABox...).
-  if (avoiding_ && phase_ == RepeatPhase::avoid && std::abs(pn.y) >= cfg_.half_width_m) {
+  // on the way back) it is in the way again and must be planned around again. Its nearest point on or
+  // near its seen extent (within the edges' error, as for the sonar's echoes of it) is it, wherever it
+  // falls (default variant 1014 stopped for good on its detour for its box's corner seen 0.12 m inside
+  // the band, 0.17 m from the extent, and waited at a box passable by 3.3 cm). Farther from the extent
+  // but near it (its centre's circle widened by 0.45 m), only outside the body's band: the detour passes
+  // the obstacle beside the body, so that is something else standing just beyond it (people across the
+  // sidewalk 0.35 m past a box, 0.42 m from its seen extent, were taken for the box and driven into:
+  // unit.Repeat.PeopleWhoStoodBehindABox...).
+  if (avoiding_ && phase_ == RepeatPhase::avoid) {
+    if (extent_gap(est, r.obstacle_v) < cfg_.passed_echo_tol_m) return false;
     const Vec2 g = to_parent(est, r.obstacle_v);
-    if (norm(sub(g, avoided_c_)) < avoided_r_ + 0.45) return false;
+    if (std::abs(pn.y) >= cfg_.half_width_m && norm(sub(g, avoided_c_)) < avoided_r_ + 0.45) return false;
   }
   return true;
 }
