@@ -634,6 +634,52 @@ bool Repeat::plan_detour(const Pose2& est, const InWay* given, std::size_t n_giv
   return ok;
 }
 
+bool Repeat::route_leg_out(const Pose2& est, const Vec2& pre, double along_max_m, const Vec2& a, const Vec2& u, Vec2& mid) const {
+  // Walks the route's nodes from the foot of the dog's position on its current segment, in 0.1 m steps:
+  // the first point whose leg to pre clears the map, what was touched and what was seen standing by the
+  // usual 5 cm. The leg there along the route needs only what the route itself keeps (the dog drives it
+  // anyway): the route may pass a fixed obstacle's circle, which holds the trainer's avoidance distance,
+  // closer than 5 cm (stress variant 2005's by -5.2 cm where one taught segment ends beside the cover);
+  // a straight leg that cut a corner of the route nearer than the route passes is refused.
+  const Vec2 here = pos_of(est);
+  Vec2 s0 = segment_start();
+  std::size_t j = k_;
+  double t = 0;  // along the segment s0 -> wps_[j]
+  {
+    const Vec2 d = sub(wps_[j].pos, s0);
+    const double len = norm(d);
+    if (len > 1e-6) t = std::clamp(dot(sub(here, s0), d) / len, 0.0, len);
+  }
+  Vec2 last = norm(sub(wps_[j].pos, s0)) > 1e-6 ? add_scaled(s0, sub(wps_[j].pos, s0), t / norm(sub(wps_[j].pos, s0))) : s0;
+  double route_clear = map_clearance(here, last);
+  for (int step = 1; step <= 40; ++step) {
+    double go = 0.1;
+    Vec2 p{};
+    for (;;) {
+      const Vec2 d = sub(wps_[j].pos, s0);
+      const double len = norm(d);
+      if (t + go <= len || j + 1 >= wps_.size()) {
+        t = std::min(len, t + go);
+        p = len > 1e-6 ? add_scaled(s0, d, t / len) : wps_[j].pos;
+        break;
+      }
+      go -= len - t;
+      route_clear = std::min(route_clear, map_clearance(last, wps_[j].pos));
+      last = s0 = wps_[j].pos;
+      ++j;
+      t = 0;
+    }
+    route_clear = std::min(route_clear, map_clearance(last, p));
+    last = p;
+    if (dot(sub(p, a), u) > along_max_m) return false;
+    if (map_clearance(here, p) >= std::min(0.05, route_clear) - 0.005 && map_clearance(p, pre) >= 0.05) {
+      mid = p;
+      return true;
+    }
+  }
+  return false;
+}
+
 bool Repeat::plan_detour_around(const Pose2& est, const InWay* obs, std::size_t n) {
   assert(n > 0);
   too_steep_ = false;
@@ -749,8 +795,19 @@ bool Repeat::plan_detour_around(const Pose2& est, const InWay* obs, std::size_t 
       refused = too_steep_ && dir == side ? DetourRefusal::too_steep : DetourRefusal::off_sidewalk;
       continue;
     }
-    if (map_clearance(pos_of(est), pre) < 0.05 || map_clearance(pre, post) < 0.05) {
-      const bool map = map_clearance(pos_of(est), pre, true) < 0.05 || map_clearance(pre, post, true) < 0.05;
+    // The leg out from where it stands may cross what the map keeps it clear of where a leg out from
+    // a little farther along the route does not: a fixed obstacle the route itself is just passing
+    // (stress variant 2005 stopped beside its sewer cover for a box 1.7 m on, whose way past on the far
+    // side from the curb the truth's rule finds by 4 cm; the leg out cut the cover's circle by 0.19 m
+    // and the dog waited for good). Then first along the route's own nodes to a point from which the
+    // leg out is clear, at least 0.2 m before the way past begins (a leg out of up to about 60 deg: away
+    // from the curb the dog turns in place onto it; toward the curb, legs steeper than 45 deg are refused).
+    bool via = false;
+    Vec2 mid{};
+    if (dir == away && map_clearance(pre, post) >= 0.05 && map_clearance(pos_of(est), pre) < 0.05)
+      via = route_leg_out(est, pre, dot(sub(pre, a), u) - 0.2, a, u, mid);
+    if ((!via && map_clearance(pos_of(est), pre) < 0.05) || map_clearance(pre, post) < 0.05) {
+      const bool map = (!via && map_clearance(pos_of(est), pre, true) < 0.05) || map_clearance(pre, post, true) < 0.05;
       refused = map ? DetourRefusal::map_in_way : DetourRefusal::seen_in_way;
       continue;
     }
@@ -769,6 +826,7 @@ bool Repeat::plan_detour_around(const Pose2& est, const InWay* obs, std::size_t 
       if (!rejoin) { refused = DetourRefusal::no_way_back; continue; }
     }
     detour_.clear();
+    if (via) (void)detour_.push_back(mid);
     (void)detour_.push_back(pre);
     (void)detour_.push_back(post);
     if (rejoin) (void)detour_.push_back(back);

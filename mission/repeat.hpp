@@ -197,6 +197,9 @@ class Repeat {
   const Node* curb_node_near(const Vec2& p) const;          // null where no curb was taught near p
   double curb_room_m(const Node& n, const Vec2& p) const;  // from n's taught curb line to p, toward the sidewalk
   bool return_clear(const Vec2& post) const;  // the way back onto the route from a detour's last node
+  // A point along the route ahead (along the plan's line a + t u no farther than along_max_m) from which
+  // the leg to pre clears what the map and the sightings keep the dog from; false: none.
+  bool route_leg_out(const Pose2& est, const Vec2& pre, double along_max_m, const Vec2& a, const Vec2& u, Vec2& mid) const;
   // The point of the route's line ahead_m beyond p's foot on the segment p lies along (at most its
   // waypoint j); off_m: p's distance from that line.
   Vec2 route_ahead(const Vec2& p, double ahead_m, std::size_t& j, double& off_m) const;

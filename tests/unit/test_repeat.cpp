@@ -1156,6 +1156,31 @@ TEST(Repeat, ADetourRejoinsThePathBeforeAMapObstacleBesideIt) {
   EXPECT_LT(std::hypot(t.pose.x_m - 22, t.pose.y_m), 0.25);
 }
 
+// A box 1.9 m ahead where the dog passes a fixed obstacle of the map beside its path (a sewer cover on
+// the side away from the curb, which the path passes 3 cm outside its circle). The way past the box is
+// on the cover's side, beyond the cover; the straight leg out from where the dog sees the box cuts the
+// cover's circle by 0.1 m. The dog first goes on along its path past the cover, then out (stress variant
+// 2005 waited for good beside its cover for a box the truth's rule finds passable by 4 cm).
+TEST(Repeat, AWayPastABoxJustBeyondAFixedObstacleLeavesThePathPastTheObstacle) {
+  const Node cover = fixed_obstacle_at(13.0, -0.62);  // 0.3 m and the trainer's 0.1 m: no avoidance nodes
+  const Route with = straight_route_with(cover);
+  Repeat rep;
+  start(rep, with);
+  EXPECT_EQ(rep.waypoint_count(), 4u);
+  Truth t;
+  t.rect = true;
+  t.rect_lo = {14.6, -0.1};
+  t.rect_hi = {15.0, 0.45};  // toward the curb no room (the band); away, beside the cover's side
+  t.watch = {cover.pose.x_m, cover.pose.y_m};
+  const RunResult r = drive(rep, t, 120);
+  EXPECT_TRUE(r.arrived);
+  EXPECT_EQ(rep.stats().obstacles_avoided, 1);
+  EXPECT_GT(t.min_box_clear, 0.19 + 0.05) << "the body came this close to the box";
+  EXPECT_GT(t.min_watch - 0.19, 0.4 - 0.02) << "the body went into the cover's avoidance distance";
+  EXPECT_GT(t.min_curb, 0.7 - 0.05);
+  EXPECT_LT(std::hypot(t.pose.x_m - 22, t.pose.y_m), 0.25);
+}
+
 // A person stands just past a fixed obstacle of the map (a sewer cover beside the path), half in the
 // dog's way. Seen within the map-known distance of the cover, it was taken for the cover, which the
 // taught path passes, and the dog drove into them (stress variant 1014, twice). The cover's own nearest
