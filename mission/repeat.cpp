@@ -645,12 +645,15 @@ bool Repeat::route_leg_out(const Pose2& est, const Vec2& pre, double along_max_m
   Vec2 s0 = segment_start();
   std::size_t j = k_;
   double t = 0;  // along the segment s0 -> wps_[j]
+  Vec2 last = s0;  // the walk's last point on the route: first the foot of here
   {
     const Vec2 d = sub(wps_[j].pos, s0);
     const double len = norm(d);
-    if (len > 1e-6) t = std::clamp(dot(sub(here, s0), d) / len, 0.0, len);
+    if (len > 1e-6) {
+      t = std::clamp(dot(sub(here, s0), d) / len, 0.0, len);
+      last = add_scaled(s0, d, t / len);
+    }
   }
-  Vec2 last = norm(sub(wps_[j].pos, s0)) > 1e-6 ? add_scaled(s0, sub(wps_[j].pos, s0), t / norm(sub(wps_[j].pos, s0))) : s0;
   double route_clear = map_clearance(here, last);
   for (int step = 1; step <= 40; ++step) {
     double go = 0.1;

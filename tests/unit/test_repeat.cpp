@@ -1137,6 +1137,18 @@ TEST(Repeat, TheWayBackFromADetourPastAWaypointKeepsClearOfTheMap) {
 // right there is room, but the gradual way back from the detour's last node (converging over the
 // lookahead) runs through the handles' distance. The dog steps back onto the path before them and passes
 // them as taught (default variant 1004 at twice the odometry errors waited so at a box passable by 11 cm).
+// The end of a run past a box beside a map obstacle watched by t.watch: arrived after one detour, the
+// body clear of the box by 5 cm, kept keep_m from the obstacle's centre (its circle, the route's own
+// clearance allowed), outside Dist1 - 5 cm, and at the end within the odometry's error.
+void expect_passed_beside(const Repeat& rep, const RunResult& r, const Truth& t, double keep_m, const char* what) {
+  EXPECT_TRUE(r.arrived);
+  EXPECT_EQ(rep.stats().obstacles_avoided, 1);
+  EXPECT_GT(t.min_box_clear, 0.19 + 0.05) << "the body came this close to the box";
+  EXPECT_GT(t.min_watch - 0.19, keep_m) << "the body went into the " << what << "'s avoidance distance";
+  EXPECT_GT(t.min_curb, 0.7 - 0.05);
+  EXPECT_LT(std::hypot(t.pose.x_m - 22, t.pose.y_m), 0.25);
+}
+
 TEST(Repeat, ADetourRejoinsThePathBeforeAMapObstacleBesideIt) {
   const Node handles = fixed_obstacle_at(14.0, -0.66);
   const Route with = straight_route_with(handles);
@@ -1148,12 +1160,7 @@ TEST(Repeat, ADetourRejoinsThePathBeforeAMapObstacleBesideIt) {
   t.box_c = {12.0, 0.0};
   t.watch = {handles.pose.x_m, handles.pose.y_m};
   const RunResult r = drive(rep, t, 120);
-  EXPECT_TRUE(r.arrived);
-  EXPECT_EQ(rep.stats().obstacles_avoided, 1);
-  EXPECT_GT(t.min_box_clear, 0.19 + 0.05) << "the body came this close to the box";
-  EXPECT_GT(t.min_watch - 0.19, 0.4 - 0.03) << "the body went into the handles' avoidance distance";
-  EXPECT_GT(t.min_curb, 0.7 - 0.05);
-  EXPECT_LT(std::hypot(t.pose.x_m - 22, t.pose.y_m), 0.25);
+  expect_passed_beside(rep, r, t, 0.4 - 0.03, "handles");
 }
 
 // A box 1.9 m ahead where the dog passes a fixed obstacle of the map beside its path (a sewer cover on
@@ -1173,12 +1180,7 @@ TEST(Repeat, AWayPastABoxJustBeyondAFixedObstacleLeavesThePathPastTheObstacle) {
   t.rect_hi = {15.0, 0.45};  // toward the curb no room (the band); away, beside the cover's side
   t.watch = {cover.pose.x_m, cover.pose.y_m};
   const RunResult r = drive(rep, t, 120);
-  EXPECT_TRUE(r.arrived);
-  EXPECT_EQ(rep.stats().obstacles_avoided, 1);
-  EXPECT_GT(t.min_box_clear, 0.19 + 0.05) << "the body came this close to the box";
-  EXPECT_GT(t.min_watch - 0.19, 0.4 - 0.02) << "the body went into the cover's avoidance distance";
-  EXPECT_GT(t.min_curb, 0.7 - 0.05);
-  EXPECT_LT(std::hypot(t.pose.x_m - 22, t.pose.y_m), 0.25);
+  expect_passed_beside(rep, r, t, 0.4 - 0.02, "cover");
 }
 
 // A person stands just past a fixed obstacle of the map (a sewer cover beside the path), half in the
